@@ -1,0 +1,11 @@
+"""parawalk: closed-chain dynamics, optimal control and RL for legged robots with parallel actuation.
+
+The package follows the data flow of the project:
+
+``robots`` (one description, read by Pinocchio and MuJoCo) -> ``dynamics`` (constrained dynamics of
+closed kinematic chains and their analytical derivatives) -> ``ocp`` (walking optimal control with
+Crocoddyl) -> ``gaits`` (reference gait files) -> ``envs`` (Gymnasium/MuJoCo environment) ->
+``policies`` and ``training`` (PPO, warm-started from the OCP).
+"""
+
+__version__ = "0.1.0"

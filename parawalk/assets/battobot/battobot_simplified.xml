@@ -1,0 +1,215 @@
+<!-- Generated from parawalk/robots/battobot/description.py: edit that file, not this one. -->
+<mujoco model="battobot">
+  <compiler angle="radian" autolimits="true" />
+  <option timestep="0.002" integrator="implicitfast" />
+  <default>
+    <geom contype="0" conaffinity="0" group="1" density="0" />
+    <default class="collision">
+      <geom contype="1" conaffinity="1" group="3" friction="1.0 0.02 0.001" condim="6" priority="1" solref="0.005 1" />
+    </default>
+  </default>
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" width="512" height="512" rgb1="0.25 0.3 0.35" rgb2="0.35 0.4 0.45" />
+    <material name="grid" texture="grid" texrepeat="8 8" />
+  </asset>
+  <worldbody>
+    <body name="pelvis" pos="0 0 0">
+      <inertial pos="0 0 0.05" mass="8.163" diaginertia="0.0745554 0.0307473 0.0786369" />
+      <freejoint name="root" />
+      <geom name="pelvis_geom" type="box" size="0.07 0.16 0.06" rgba="0.75 0.75 0.78 1" pos="0 0 0.04" />
+      <body name="left_hip_yaw_link" pos="0 0.125 -0.051">
+        <inertial pos="0 0 -0.03" mass="2.641" diaginertia="0.002200833333 0.002200833333 0.002817066667" />
+        <joint name="left_hip_yaw" type="hinge" axis="0 0 1" range="-0.6 0.6" armature="0.001" />
+        <geom name="left_hip_yaw_geom" type="box" size="0.04 0.035 0.025" rgba="0.2 0.2 0.22 1" pos="0 0 -0.025" />
+        <body name="left_hip_roll_link" pos="0 0 -0.052">
+          <inertial pos="0 0 -0.02" mass="2.251" diaginertia="0.002401066667 0.002719958333 0.002719958333" />
+          <joint name="left_hip_roll" type="hinge" axis="1 0 0" range="-0.4 0.5" armature="0.001" />
+          <geom name="left_hip_roll_geom" type="box" size="0.045 0.04 0.035" rgba="0.2 0.2 0.22 1" pos="0 0 -0.015" />
+          <body name="left_thigh" pos="0 0 -0.03">
+            <inertial pos="0 0 -0.06" mass="1.66" diaginertia="0.004883166667 0.004675666667 0.001563166667" />
+            <joint name="left_hip_pitch" type="hinge" axis="0 1 0" range="-1.6 0.8" armature="0.001" />
+            <geom name="left_thigh_geom" type="capsule" size="0.035" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 0 -0.17" />
+            <geom name="left_knee_motor_geom" type="cylinder" size="0.035" rgba="0.2 0.2 0.22 1" fromto="-0.02 0.025 -0.02 -0.02 0.065 -0.02" />
+            <body name="left_shin" pos="0 0 -0.17">
+              <inertial pos="0 0 -0.08" mass="1.45" diaginertia="0.008325416667 0.007987083333 0.001208333333" />
+              <joint name="left_knee" type="hinge" axis="0 1 0" range="0 1.8" />
+              <geom name="left_shin_geom" type="capsule" size="0.03" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 0 -0.25" />
+              <geom name="left_knee_lever_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0.045 0 0.0624 0.045 0.036" />
+              <body name="left_ankle" pos="0 0 -0.25">
+                <inertial pos="0 0 0" mass="0.07" diaginertia="7.583333333e-06 7.583333333e-06 1.05e-05" />
+                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.5" />
+                <body name="left_foot" pos="0 0 -0.02">
+                  <inertial pos="0.02 0 -0.0075" mass="0.303" diaginertia="0.00025818125 0.00101568125 0.0012625" />
+                  <joint name="left_ankle_roll" type="hinge" axis="1 0 0" range="-0.35 0.35" />
+                  <geom name="left_foot_geom" type="box" size="0.1 0.05 0.0075" rgba="0.3 0.35 0.4 1" pos="0.02 0 -0.0075" class="collision" />
+                  <site name="left_sole" pos="0.02 0 -0.015" size="0.01" />
+                  <body name="left_ankle_rod_a_lower" pos="-0.04 0.036 -0.01" quat="0.9939364531 3.777631794e-17 0.109956024 -4.179075986e-18">
+                    <inertial pos="0 0 0.06125" mass="0.025" diaginertia="3.148802083e-05 3.148802083e-05 4.5e-07" />
+                    <geom name="left_ankle_rod_a_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.1225" />
+                  </body>
+                  <body name="left_ankle_rod_b_lower" pos="-0.04 -0.036 -0.01" quat="0.9946962185 -7.179396287e-18 0.1028563702 7.423997971e-19">
+                    <inertial pos="0 0 0.04125" mass="0.02" diaginertia="1.152375e-05 1.152375e-05 3.6e-07" />
+                    <geom name="left_ankle_rod_b_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.0825" />
+                  </body>
+                </body>
+              </body>
+              <body name="left_knee_rod_cross" pos="0.0624 0.045 0.036" quat="0.9269610748 0 -0.3751575212 0">
+                <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
+                <body name="left_knee_rod_lower" pos="0 0 0">
+                  <inertial pos="0 0 0.0455" mass="0.035" diaginertia="2.446791667e-05 2.446791667e-05 6.3e-07" />
+                  <geom name="left_knee_rod_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.091" />
+                </body>
+              </body>
+              <body name="left_ankle_crank_a" pos="-0.01 0.036 -0.035" quat="0.9882282112 0 -0.152986936 0">
+                <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
+                <geom name="left_ankle_crank_a_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
+                <geom name="left_ankle_motor_a_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
+                <body name="left_ankle_rod_a_cross" pos="-0.03 0 0" quat="0.9903870383 0 0.1383239469 0">
+                  <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
+                  <body name="left_ankle_rod_a_upper" pos="0 0 0">
+                    <inertial pos="0 0 -0.06125" mass="0.025" diaginertia="3.148802083e-05 3.148802083e-05 4.5e-07" />
+                    <geom name="left_ankle_rod_a_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.1225" />
+                  </body>
+                </body>
+              </body>
+              <body name="left_ankle_crank_b" pos="-0.01 -0.036 -0.115" quat="0.9880899947 0 -0.1538771015 0">
+                <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
+                <geom name="left_ankle_crank_b_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
+                <geom name="left_ankle_motor_b_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
+                <body name="left_ankle_rod_b_cross" pos="-0.03 0 0" quat="0.9912308099 0 0.1321418994 0">
+                  <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
+                  <body name="left_ankle_rod_b_upper" pos="0 0 0">
+                    <inertial pos="0 0 -0.04125" mass="0.02" diaginertia="1.152375e-05 1.152375e-05 3.6e-07" />
+                    <geom name="left_ankle_rod_b_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.0825" />
+                  </body>
+                </body>
+              </body>
+            </body>
+            <body name="left_knee_crank" pos="-0.02 0.045 -0.02" quat="0.9584099929 0 -0.2853949642 0">
+              <inertial pos="0.025 0 0" mass="0.135" diaginertia="5.0625e-06 3.065625e-05 3.065625e-05" />
+              <geom name="left_knee_crank_geom" type="capsule" size="0.01" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0.05 0 0" />
+              <body name="left_knee_rod_upper" pos="0.05 0 0" quat="0.9887932131 6.135833758e-18 0.1492915998 -9.264119442e-19">
+                <inertial pos="0 0 -0.0455" mass="0.035" diaginertia="2.446791667e-05 2.446791667e-05 6.3e-07" />
+                <geom name="left_knee_rod_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.091" />
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+      <body name="right_hip_yaw_link" pos="0 -0.125 -0.051">
+        <inertial pos="0 0 -0.03" mass="2.641" diaginertia="0.002200833333 0.002200833333 0.002817066667" />
+        <joint name="right_hip_yaw" type="hinge" axis="0 0 1" range="-0.6 0.6" armature="0.001" />
+        <geom name="right_hip_yaw_geom" type="box" size="0.04 0.035 0.025" rgba="0.2 0.2 0.22 1" pos="0 0 -0.025" />
+        <body name="right_hip_roll_link" pos="0 0 -0.052">
+          <inertial pos="0 0 -0.02" mass="2.251" diaginertia="0.002401066667 0.002719958333 0.002719958333" />
+          <joint name="right_hip_roll" type="hinge" axis="1 0 0" range="-0.4 0.5" armature="0.001" />
+          <geom name="right_hip_roll_geom" type="box" size="0.045 0.04 0.035" rgba="0.2 0.2 0.22 1" pos="0 0 -0.015" />
+          <body name="right_thigh" pos="0 0 -0.03">
+            <inertial pos="0 0 -0.06" mass="1.66" diaginertia="0.004883166667 0.004675666667 0.001563166667" />
+            <joint name="right_hip_pitch" type="hinge" axis="0 1 0" range="-1.6 0.8" armature="0.001" />
+            <geom name="right_thigh_geom" type="capsule" size="0.035" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 0 -0.17" />
+            <geom name="right_knee_motor_geom" type="cylinder" size="0.035" rgba="0.2 0.2 0.22 1" fromto="-0.02 -0.065 -0.02 -0.02 -0.025 -0.02" />
+            <body name="right_shin" pos="0 0 -0.17">
+              <inertial pos="0 0 -0.08" mass="1.45" diaginertia="0.008325416667 0.007987083333 0.001208333333" />
+              <joint name="right_knee" type="hinge" axis="0 1 0" range="0 1.8" />
+              <geom name="right_shin_geom" type="capsule" size="0.03" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 0 -0.25" />
+              <geom name="right_knee_lever_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 -0.045 0 0.0624 -0.045 0.036" />
+              <body name="right_ankle" pos="0 0 -0.25">
+                <inertial pos="0 0 0" mass="0.07" diaginertia="7.583333333e-06 7.583333333e-06 1.05e-05" />
+                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.5" />
+                <body name="right_foot" pos="0 0 -0.02">
+                  <inertial pos="0.02 0 -0.0075" mass="0.303" diaginertia="0.00025818125 0.00101568125 0.0012625" />
+                  <joint name="right_ankle_roll" type="hinge" axis="1 0 0" range="-0.35 0.35" />
+                  <geom name="right_foot_geom" type="box" size="0.1 0.05 0.0075" rgba="0.3 0.35 0.4 1" pos="0.02 0 -0.0075" class="collision" />
+                  <site name="right_sole" pos="0.02 0 -0.015" size="0.01" />
+                  <body name="right_ankle_rod_a_lower" pos="-0.04 -0.036 -0.01" quat="0.9939364531 3.777631794e-17 0.109956024 -4.179075986e-18">
+                    <inertial pos="0 0 0.06125" mass="0.025" diaginertia="3.148802083e-05 3.148802083e-05 4.5e-07" />
+                    <geom name="right_ankle_rod_a_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.1225" />
+                  </body>
+                  <body name="right_ankle_rod_b_lower" pos="-0.04 0.036 -0.01" quat="0.9946962185 -7.179396287e-18 0.1028563702 7.423997971e-19">
+                    <inertial pos="0 0 0.04125" mass="0.02" diaginertia="1.152375e-05 1.152375e-05 3.6e-07" />
+                    <geom name="right_ankle_rod_b_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.0825" />
+                  </body>
+                </body>
+              </body>
+              <body name="right_knee_rod_cross" pos="0.0624 -0.045 0.036" quat="0.9269610748 0 -0.3751575212 0">
+                <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
+                <body name="right_knee_rod_lower" pos="0 0 0">
+                  <inertial pos="0 0 0.0455" mass="0.035" diaginertia="2.446791667e-05 2.446791667e-05 6.3e-07" />
+                  <geom name="right_knee_rod_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.091" />
+                </body>
+              </body>
+              <body name="right_ankle_crank_a" pos="-0.01 -0.036 -0.035" quat="0.9882282112 0 -0.152986936 0">
+                <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
+                <geom name="right_ankle_crank_a_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
+                <geom name="right_ankle_motor_a_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
+                <body name="right_ankle_rod_a_cross" pos="-0.03 0 0" quat="0.9903870383 0 0.1383239469 0">
+                  <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
+                  <body name="right_ankle_rod_a_upper" pos="0 0 0">
+                    <inertial pos="0 0 -0.06125" mass="0.025" diaginertia="3.148802083e-05 3.148802083e-05 4.5e-07" />
+                    <geom name="right_ankle_rod_a_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.1225" />
+                  </body>
+                </body>
+              </body>
+              <body name="right_ankle_crank_b" pos="-0.01 0.036 -0.115" quat="0.9880899947 0 -0.1538771015 0">
+                <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
+                <geom name="right_ankle_crank_b_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
+                <geom name="right_ankle_motor_b_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
+                <body name="right_ankle_rod_b_cross" pos="-0.03 0 0" quat="0.9912308099 0 0.1321418994 0">
+                  <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
+                  <body name="right_ankle_rod_b_upper" pos="0 0 0">
+                    <inertial pos="0 0 -0.04125" mass="0.02" diaginertia="1.152375e-05 1.152375e-05 3.6e-07" />
+                    <geom name="right_ankle_rod_b_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.0825" />
+                  </body>
+                </body>
+              </body>
+            </body>
+            <body name="right_knee_crank" pos="-0.02 -0.045 -0.02" quat="0.9584099929 0 -0.2853949642 0">
+              <inertial pos="0.025 0 0" mass="0.135" diaginertia="5.0625e-06 3.065625e-05 3.065625e-05" />
+              <geom name="right_knee_crank_geom" type="capsule" size="0.01" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0.05 0 0" />
+              <body name="right_knee_rod_upper" pos="0.05 0 0" quat="0.9887932131 6.135833758e-18 0.1492915998 -9.264119442e-19">
+                <inertial pos="0 0 -0.0455" mass="0.035" diaginertia="2.446791667e-05 2.446791667e-05 6.3e-07" />
+                <geom name="right_knee_rod_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.091" />
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <position name="left_hip_yaw" joint="left_hip_yaw" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
+    <position name="left_hip_roll" joint="left_hip_roll" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
+    <position name="left_hip_pitch" joint="left_hip_pitch" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
+    <position name="left_knee" joint="left_knee" kp="150" kv="4" forcerange="-128.7 128.7" inheritrange="1" />
+    <position name="left_ankle_pitch" joint="left_ankle_pitch" kp="60" kv="2" forcerange="-81.6 81.6" inheritrange="1" />
+    <position name="left_ankle_roll" joint="left_ankle_roll" kp="60" kv="2" forcerange="-87.6 87.6" inheritrange="1" />
+    <position name="right_hip_yaw" joint="right_hip_yaw" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
+    <position name="right_hip_roll" joint="right_hip_roll" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
+    <position name="right_hip_pitch" joint="right_hip_pitch" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
+    <position name="right_knee" joint="right_knee" kp="150" kv="4" forcerange="-128.7 128.7" inheritrange="1" />
+    <position name="right_ankle_pitch" joint="right_ankle_pitch" kp="60" kv="2" forcerange="-81.6 81.6" inheritrange="1" />
+    <position name="right_ankle_roll" joint="right_ankle_roll" kp="60" kv="2" forcerange="-87.6 87.6" inheritrange="1" />
+  </actuator>
+  <custom>
+    <numeric name="velocity_limit:left_hip_yaw" data="23" />
+    <numeric name="velocity_limit:left_hip_roll" data="23" />
+    <numeric name="velocity_limit:left_hip_pitch" data="20" />
+    <numeric name="velocity_limit:left_knee" data="13.7" />
+    <numeric name="velocity_limit:left_ankle_pitch" data="10.7" />
+    <numeric name="velocity_limit:left_ankle_roll" data="10.6" />
+    <numeric name="velocity_limit:right_hip_yaw" data="23" />
+    <numeric name="velocity_limit:right_hip_roll" data="23" />
+    <numeric name="velocity_limit:right_hip_pitch" data="20" />
+    <numeric name="velocity_limit:right_knee" data="13.7" />
+    <numeric name="velocity_limit:right_ankle_pitch" data="10.7" />
+    <numeric name="velocity_limit:right_ankle_roll" data="10.6" />
+  </custom>
+  <sensor>
+    <framepos name="left_sole_pos" objtype="site" objname="left_sole" />
+    <framepos name="right_sole_pos" objtype="site" objname="right_sole" />
+  </sensor>
+  <keyframe>
+    <key name="home" qpos="0 0 0.5753555611525063 1 0 0 0 0 0 -0.23999999999999999 0.48999999999999999 -0.25 0 0 0 -0.23999999999999999 0.48999999999999999 -0.25 0" />
+  </keyframe>
+</mujoco>

@@ -1,0 +1,18 @@
+"""Walking optimal control with Crocoddyl on the closed-chain dynamics.
+
+* :class:`DifferentialActionModelClosedLoopFwdDynamics`: constrained forward dynamics with foot
+  contacts and loop closures, as a Crocoddyl differential action model.
+* :class:`ActuationModelJointSelection`: torques on a chosen set of (motor) joints.
+"""
+
+from parawalk.ocp.action_model import (
+    DifferentialActionDataClosedLoopFwdDynamics,
+    DifferentialActionModelClosedLoopFwdDynamics,
+)
+from parawalk.ocp.actuation import ActuationModelJointSelection
+
+__all__ = [
+    "ActuationModelJointSelection",
+    "DifferentialActionDataClosedLoopFwdDynamics",
+    "DifferentialActionModelClosedLoopFwdDynamics",
+]

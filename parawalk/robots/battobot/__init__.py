@@ -1,0 +1,116 @@
+"""BattoBot-like serial-parallel biped (see :mod:`.description`).
+
+:func:`generate` writes the two MJCF variants into ``parawalk/assets/battobot/``:
+
+- ``battobot_complete.xml``: the tree, the six welds, position actuators on the 12 motors, and a
+  ``home`` keyframe at the nominal closed configuration (computed by projection);
+- ``battobot_simplified.xml``: the same tree with every loop joint frozen at that closed
+  configuration, no closures, fictive actuators on the 12 serial joints.
+
+Run ``python -m parawalk.robots.battobot`` after editing the description; a test checks that the
+committed files are up to date.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from parawalk.robots.battobot.description import (
+    MOTORS,
+    NOMINAL_SERIAL,
+    PD_GAINS,
+    ROBOT_NAME,
+    SERIAL_JOINTS,
+    build_robot,
+)
+from parawalk.robots.mjcf_writer import Actuator, write_mjcf
+
+ASSET_DIR = Path(__file__).resolve().parents[2] / "assets" / ROBOT_NAME
+SIDES = ("left", "right")
+FEET_FRAMES = [f"{s}_sole" for s in SIDES]
+VARIANT_FILES = {v: ASSET_DIR / f"{ROBOT_NAME}_{v}.xml" for v in ("complete", "simplified")}
+
+
+def serial_joints() -> list[str]:
+    return [f"{s}_{j}" for s in SIDES for j in SERIAL_JOINTS]
+
+
+def motor_joints() -> list[str]:
+    return [f"{s}_{j}" for s in SIDES for j in MOTORS]
+
+
+def generate(out_dir: Path = ASSET_DIR) -> dict[str, str]:
+    """Build both variants' MJCF text from the description (and write them to ``out_dir``)."""
+    from parawalk.robots import load_from_file
+
+    root, welds, actuators = build_robot()
+    header = "Generated from parawalk/robots/battobot/description.py: edit that file, not this one."
+    with tempfile.TemporaryDirectory() as tmp:
+        draft = Path(tmp) / "draft.xml"
+        draft.write_text(write_mjcf(ROBOT_NAME, root, welds, actuators))
+        robot = load_from_file(draft, ROBOT_NAME, "complete", q0=None)
+        q = pin.neutral(robot.model)
+        for side in SIDES:
+            for joint, value in NOMINAL_SERIAL.items():
+                q[robot.q_index([f"{side}_{joint}"])] = value
+        q = robot.project(q, hold="serial")
+        data = robot.model.createData()
+        pin.framesForwardKinematics(robot.model, data, q)
+        q[2] = -min(data.oMf[f].translation[2] for f in robot.feet_frame_ids)
+        qpos = robot.q_to_qpos(q)
+
+        complete = write_mjcf(
+            ROBOT_NAME, root, welds, actuators, keyframe=qpos, header_comment=header
+        )
+        frozen = {}
+        for body in root.walk():
+            j = body.joint
+            if j is None or j.role in ("serial", "base"):
+                continue
+            jid = robot.joint_id(j.name)
+            iq, nq = robot.model.joints[jid].idx_q, robot.model.joints[jid].nq
+            frozen[j.name] = qpos[iq] if nq == 1 else qpos[iq : iq + 4]
+        serial_actuators = _fictive_actuators(robot, q, actuators)
+        serial_qpos = np.concatenate([qpos[:7], qpos[robot.q_index(robot.serial_joints)]])
+        simplified = write_mjcf(
+            ROBOT_NAME,
+            root,
+            welds,
+            serial_actuators,
+            frozen=frozen,
+            keyframe=serial_qpos,
+            header_comment=header,
+        )
+    texts = {"complete": complete, "simplified": simplified}
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for variant, text in texts.items():
+        (out_dir / VARIANT_FILES[variant].name).write_text(text)
+    return texts
+
+
+def _fictive_actuators(robot, q: np.ndarray, motors: list[Actuator]) -> list[Actuator]:
+    """Serial-joint actuators of the simplified variant.
+
+    Their torque limit is the largest torque the motors can produce on that joint alone at the
+    nominal configuration, through the transmission: tau_serial = T^-T tau_motor with
+    T = d(serial)/d(motor); the velocity limit is the motor's divided by the reduction.
+    """
+    T = robot.transmission_jacobian(q)
+    by_joint = {a.joint: a for a in motors}
+    tau_m = np.array([by_joint[m].torque_limit for m in robot.motor_joints])
+    vel_m = np.array([by_joint[m].velocity_limit for m in robot.motor_joints])
+    tau_s = np.abs(np.linalg.inv(T).T) @ tau_m
+    vel_s = 1.0 / (np.abs(np.linalg.inv(T)) @ (1.0 / vel_m))
+    out = []
+    for i, name in enumerate(robot.serial_joints):
+        kind = "hip" if "hip" in name else ("knee" if "knee" in name else "ankle")
+        out.append(
+            Actuator(
+                name, name, round(float(tau_s[i]), 1), round(float(vel_s[i]), 1), *PD_GAINS[kind]
+            )
+        )
+    return out

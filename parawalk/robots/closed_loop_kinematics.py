@@ -1,0 +1,125 @@
+"""Kinematics of closed chains: closure residuals, projection onto the closure manifold,
+forward/inverse closed-loop kinematics and the transmission Jacobian.
+
+A closure is a Pinocchio ``RigidConstraintModel`` (CONTACT_6D, LOCAL) between frame c1 (on
+``joint1``) and frame c2 (on ``joint2``). Its residual is the paper's eq. (7), ``Log(1M2)``, and
+its Jacobian the right-trivialised derivative ``Jlog6(1M2) (J_c2 - 2X1 J_c1)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+
+
+class ClosureError(RuntimeError):
+    """No closed configuration exists for the request (outside the linkage's range)."""
+
+
+def closure_residual(
+    model: pin.Model, data: pin.Data, closures: Sequence[pin.RigidConstraintModel], q: np.ndarray
+) -> np.ndarray:
+    """Stacked ``Log(1M2)`` of every closure at ``q`` (6 rows per closure)."""
+    pin.forwardKinematics(model, data, q)
+    return (
+        np.concatenate([_relative_placement(data, c)[1] for c in closures])
+        if closures
+        else (np.zeros(0))
+    )
+
+
+def _relative_placement(data: pin.Data, c: pin.RigidConstraintModel) -> tuple[pin.SE3, np.ndarray]:
+    oMc1 = data.oMi[c.joint1_id] * c.joint1_placement
+    oMc2 = data.oMi[c.joint2_id] * c.joint2_placement
+    c1Mc2 = oMc1.actInv(oMc2)
+    return c1Mc2, pin.log6(c1Mc2).vector
+
+
+def closure_jacobian(
+    model: pin.Model, data: pin.Data, closures: Sequence[pin.RigidConstraintModel], q: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Residual and its exact Jacobian with respect to the configuration tangent (rows x nv)."""
+    pin.computeJointJacobians(model, data, q)
+    res, jac = [], []
+    for c in closures:
+        c1Mc2, err = _relative_placement(data, c)
+        J1 = c.joint1_placement.toActionMatrixInverse() @ pin.getJointJacobian(
+            model, data, c.joint1_id, pin.LOCAL
+        )
+        J2 = c.joint2_placement.toActionMatrixInverse() @ pin.getJointJacobian(
+            model, data, c.joint2_id, pin.LOCAL
+        )
+        jac.append(pin.Jlog6(c1Mc2) @ (J2 - c1Mc2.toActionMatrixInverse() @ J1))
+        res.append(err)
+    if not closures:
+        return np.zeros(0), np.zeros((0, model.nv))
+    return np.concatenate(res), np.vstack(jac)
+
+
+def project(
+    model: pin.Model,
+    closures: Sequence[pin.RigidConstraintModel],
+    q: np.ndarray,
+    fixed_dofs: Sequence[int] = (),
+    tol: float = 1e-12,
+    max_iter: int = 50,
+) -> tuple[np.ndarray, int]:
+    """Project ``q`` onto the closure manifold, holding the velocity indices ``fixed_dofs``.
+
+    Gauss-Newton with a least-norm step on the free dofs (so the free joints move as little as
+    possible). Returns the closed configuration and the number of iterations.
+
+    Raises:
+        ClosureError: if the residual does not fall below ``tol`` (the fixed joints ask for a
+            configuration outside the linkage's range, or the linkage is singular there).
+    """
+    data = model.createData()
+    free = np.setdiff1d(np.arange(model.nv), np.asarray(fixed_dofs, dtype=int))
+    q = np.array(q, dtype=float)
+    err = np.inf
+    for it in range(max_iter + 1):
+        res, jac = closure_jacobian(model, data, closures, q)
+        err = float(np.max(np.abs(res))) if res.size else 0.0
+        if err < tol:
+            return q, it
+        if not np.isfinite(err) or it == max_iter:
+            break
+        dq = np.zeros(model.nv)
+        dq[free] = -np.linalg.lstsq(jac[:, free], res, rcond=1e-10)[0]
+        q = pin.integrate(model, q, dq)
+    raise ClosureError(
+        f"no closed configuration found: closure residual {err:.3g} after {max_iter} iterations "
+        "(the fixed joints are outside the linkage's range, or at a singularity)"
+    )
+
+
+def transmission_jacobian(
+    model: pin.Model,
+    closures: Sequence[pin.RigidConstraintModel],
+    q: np.ndarray,
+    input_dofs: Sequence[int],
+    output_dofs: Sequence[int],
+    held_dofs: Sequence[int] = (),
+) -> np.ndarray:
+    """d(output velocities)/d(input velocities) on the closure manifold at ``q``.
+
+    Every dof that is neither an input nor held fixed (``held_dofs``, e.g. the floating base)
+    adjusts to keep the closures satisfied. Inputs are typically the motors and outputs the serial
+    joints (or the reverse). Raises :class:`ClosureError` at a singularity of the linkage.
+    """
+    data = model.createData()
+    _, jac = closure_jacobian(model, data, closures, q)
+    inputs = np.asarray(input_dofs, dtype=int)
+    dependent = np.setdiff1d(
+        np.arange(model.nv), np.concatenate([inputs, np.asarray(held_dofs, int)])
+    )
+    Jd = jac[:, dependent]
+    if np.linalg.matrix_rank(Jd, tol=1e-9) < min(Jd.shape):
+        raise ClosureError("the linkage is singular at this configuration")
+    sol = -np.linalg.lstsq(Jd, jac[:, inputs], rcond=None)[0]
+    full = np.zeros((model.nv, len(inputs)))
+    full[dependent] = sol
+    full[inputs] = np.eye(len(inputs))
+    return full[np.asarray(output_dofs, dtype=int)]

@@ -1,0 +1,215 @@
+"""The robot object returned by :func:`parawalk.robots.load`.
+
+One MJCF file per variant is the source that both engines read: MuJoCo directly, Pinocchio through
+its MJCF parser (welds become 6D ``RigidConstraintModel`` closures). The file's ``home`` keyframe is
+the nominal closed configuration.
+
+Conventions between the engines: Pinocchio stores quaternions (x, y, z, w), MuJoCo (w, x, y, z);
+Pinocchio's free-flyer velocity is (linear, angular) in the base frame, MuJoCo's is linear in the
+world frame and angular in the base frame. :meth:`Robot.q_to_qpos` and friends convert.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from parawalk.robots import closed_loop_kinematics as clk
+
+
+@dataclass
+class Robot:
+    """A robot variant as seen by Pinocchio and MuJoCo, with its names, indices and limits.
+
+    Attributes:
+        name: robot name (``"battobot"``).
+        variant: ``"complete"`` (tree + closures, actuated on the motors) or ``"simplified"``
+            (serial chain, loop joints frozen, fictive actuators on the serial joints).
+        mjcf_path: the MJCF file both engines were built from.
+        model: Pinocchio model (free-flyer base).
+        closures: 6D loop closures (``RigidConstraintModel``, LOCAL), named after the MJCF welds.
+        mj_model: MuJoCo model.
+        actuated_joints: names of the joints that carry actuators (the 12 motors for
+            ``complete``, the 12 serial joints for ``simplified``), in actuator order.
+        serial_joints: hip yaw/roll/pitch, knee, ankle pitch/roll of each leg.
+        motor_joints: the 12 physical motors (the three hip motors are also serial joints).
+        loop_joints: joints that are neither serial nor base (linkage motors, passive joints).
+        feet_frames: sole frames, left then right.
+        torque_limits, velocity_limits: per actuated joint.
+        q0: nominal closed configuration (Pinocchio convention).
+    """
+
+    name: str
+    variant: str
+    mjcf_path: Path
+    model: pin.Model
+    closures: list[pin.RigidConstraintModel]
+    mj_model: mujoco.MjModel
+    actuated_joints: list[str]
+    serial_joints: list[str]
+    motor_joints: list[str]
+    loop_joints: list[str]
+    feet_frames: list[str]
+    torque_limits: np.ndarray
+    velocity_limits: np.ndarray
+    q0: np.ndarray = field(repr=False)
+
+    # ----- indices -------------------------------------------------------------------------
+    def joint_id(self, name: str) -> int:
+        """Pinocchio joint id of a joint name (KeyError naming it if absent)."""
+        if not self.model.existJointName(name):
+            raise KeyError(f"no joint {name!r} in {self.name}/{self.variant}")
+        return self.model.getJointId(name)
+
+    def v_index(self, names: list[str]) -> np.ndarray:
+        """Velocity indices (Pinocchio) of 1-dof joints."""
+        return np.array([self.model.joints[self.joint_id(n)].idx_v for n in names], dtype=int)
+
+    def q_index(self, names: list[str]) -> np.ndarray:
+        """Configuration indices (Pinocchio) of 1-dof joints."""
+        return np.array([self.model.joints[self.joint_id(n)].idx_q for n in names], dtype=int)
+
+    @cached_property
+    def actuated_v(self) -> np.ndarray:
+        """Velocity indices of the actuated joints, in actuator order."""
+        return self.v_index(self.actuated_joints)
+
+    @cached_property
+    def serial_v(self) -> np.ndarray:
+        return self.v_index(self.serial_joints)
+
+    @cached_property
+    def motor_v(self) -> np.ndarray:
+        return self.v_index(self.motor_joints)
+
+    @cached_property
+    def feet_frame_ids(self) -> list[int]:
+        return [self.model.getFrameId(f) for f in self.feet_frames]
+
+    @property
+    def base_v(self) -> np.ndarray:
+        return np.arange(6)
+
+    @cached_property
+    def mass(self) -> float:
+        return float(sum(inertia.mass for inertia in self.model.inertias))
+
+    @cached_property
+    def actuation_matrix(self) -> np.ndarray:
+        """``nv x nu`` selection of the actuated joints: tau = B u."""
+        B = np.zeros((self.model.nv, len(self.actuated_joints)))
+        B[self.actuated_v, np.arange(len(self.actuated_joints))] = 1.0
+        return B
+
+    @cached_property
+    def position_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper limits of the actuated joints."""
+        iq = self.q_index(self.actuated_joints)
+        return self.model.lowerPositionLimit[iq].copy(), self.model.upperPositionLimit[iq].copy()
+
+    # ----- closed-loop kinematics ------------------------------------------------------------
+    def closure_residual(self, q: np.ndarray) -> np.ndarray:
+        """Stacked ``Log(1M2)`` of all closures (empty for the simplified variant)."""
+        return clk.closure_residual(self.model, self.model.createData(), self.closures, q)
+
+    def project(self, q: np.ndarray, hold: str = "motors", **kwargs) -> np.ndarray:
+        """Closest closed configuration to ``q`` holding the base and the ``"motors"`` or the
+        ``"serial"`` joints fixed. Raises :class:`ClosureError` outside the linkage's range."""
+        fixed = {"motors": self.motor_v, "serial": self.serial_v}
+        if hold not in fixed:
+            raise ValueError(f"hold must be 'motors' or 'serial', not {hold!r}")
+        return clk.project(
+            self.model, self.closures, q, np.concatenate([self.base_v, fixed[hold]]), **kwargs
+        )[0]
+
+    def forward_kinematics(self, motor_positions: np.ndarray, q_guess=None) -> np.ndarray:
+        """Closed configuration for given motor positions (the serial joints follow)."""
+        q = np.array(self.q0 if q_guess is None else q_guess, dtype=float)
+        q[self.q_index(self.motor_joints)] = motor_positions
+        return self.project(q, hold="motors")
+
+    def inverse_kinematics(self, serial_positions: np.ndarray, q_guess=None) -> np.ndarray:
+        """Closed configuration for given serial-joint positions (the motors follow)."""
+        q = np.array(self.q0 if q_guess is None else q_guess, dtype=float)
+        q[self.q_index(self.serial_joints)] = serial_positions
+        return self.project(q, hold="serial")
+
+    def transmission_jacobian(self, q: np.ndarray) -> np.ndarray:
+        """d(serial-joint velocities)/d(motor velocities) at a closed configuration (12 x 12)."""
+        return clk.transmission_jacobian(
+            self.model, self.closures, q, self.motor_v, self.serial_v, held_dofs=self.base_v
+        )
+
+    # ----- conversions between Pinocchio and MuJoCo ------------------------------------------
+    def q_to_qpos(self, q: np.ndarray) -> np.ndarray:
+        """Pinocchio configuration -> MuJoCo ``qpos`` (quaternions xyzw -> wxyz)."""
+        qpos = np.array(q, dtype=float)
+        for idx in self._quat_q_indices:
+            qpos[idx : idx + 4] = np.roll(q[idx : idx + 4], 1)
+        return qpos
+
+    def qpos_to_q(self, qpos: np.ndarray) -> np.ndarray:
+        """MuJoCo ``qpos`` -> Pinocchio configuration."""
+        q = np.array(qpos, dtype=float)
+        for idx in self._quat_q_indices:
+            q[idx : idx + 4] = np.roll(qpos[idx : idx + 4], -1)
+        return q
+
+    def v_to_qvel(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Pinocchio velocity -> MuJoCo ``qvel`` (base linear velocity to the world frame)."""
+        qvel = np.array(v, dtype=float)
+        R = pin.Quaternion(np.asarray(q[3:7])).toRotationMatrix()
+        qvel[0:3] = R @ v[0:3]
+        return qvel
+
+    def qvel_to_v(self, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
+        """MuJoCo ``qvel`` -> Pinocchio velocity."""
+        v = np.array(qvel, dtype=float)
+        R = pin.Quaternion(*qpos[3:7]).toRotationMatrix()
+        v[0:3] = R.T @ qvel[0:3]
+        return v
+
+    @cached_property
+    def _quat_q_indices(self) -> list[int]:
+        out = []
+        for j in self.model.joints[1:]:
+            short = j.shortname()
+            if short == "JointModelFreeFlyer":
+                out.append(j.idx_q + 3)
+            elif short == "JointModelSpherical":
+                out.append(j.idx_q)
+        return out
+
+    def summary(self) -> str:
+        """Human-readable description: sizes, masses, closures, actuators and limits."""
+        lines = [
+            f"{self.name} / {self.variant}  ({self.mjcf_path.name})",
+            f"  total mass {self.mass:.3f} kg, nq {self.model.nq}, nv {self.model.nv}, "
+            f"closures {len(self.closures)} ({6 * len(self.closures)} rows), "
+            f"actuators {len(self.actuated_joints)}",
+            f"  mobility {self.model.nv - 6 * len(self.closures)} (6 base + "
+            f"{self.model.nv - 6 - 6 * len(self.closures)} joint dofs)",
+        ]
+        data = self.model.createData()
+        com = pin.centerOfMass(self.model, data, self.q0)
+        lines.append(f"  nominal base height {self.q0[2]:.4f} m, CoM {np.round(com, 4).tolist()}")
+        if self.closures:
+            lines.append(
+                f"  nominal closure residual {np.max(np.abs(self.closure_residual(self.q0))):.2e}"
+            )
+            lines.append("  closures: " + ", ".join(c.name for c in self.closures))
+        lo, hi = self.position_limits
+        lines.append(
+            f"  {'actuated joint':<26}{'range (rad)':>20}{'torque (Nm)':>13}{'speed (rad/s)':>15}"
+        )
+        for n, a, b, t, s in zip(
+            self.actuated_joints, lo, hi, self.torque_limits, self.velocity_limits, strict=True
+        ):
+            lines.append(f"  {n:<26}{f'[{a:+.2f}, {b:+.2f}]':>20}{t:>13.1f}{s:>15.1f}")
+        lines.append("  feet frames: " + ", ".join(self.feet_frames))
+        return "\n".join(lines)
