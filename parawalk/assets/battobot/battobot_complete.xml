@@ -37,10 +37,10 @@
               <geom name="left_knee_lever_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0.045 0 0.0624 0.045 0.036" />
               <body name="left_ankle" pos="0 0 -0.25">
                 <inertial pos="0 0 0" mass="0.07" diaginertia="7.583333333e-06 7.583333333e-06 1.05e-05" />
-                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.5" />
+                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.4" />
                 <body name="left_foot" pos="0 0 -0.02">
                   <inertial pos="0.02 0 -0.0075" mass="0.303" diaginertia="0.00025818125 0.00101568125 0.0012625" />
-                  <joint name="left_ankle_roll" type="hinge" axis="1 0 0" range="-0.35 0.35" />
+                  <joint name="left_ankle_roll" type="hinge" axis="1 0 0" range="-0.3 0.3" />
                   <geom name="left_foot_geom" type="box" size="0.1 0.05 0.0075" rgba="0.3 0.35 0.4 1" pos="0.02 0 -0.0075" class="collision" />
                   <site name="left_sole" pos="0.02 0 -0.015" size="0.01" />
                   <body name="left_ankle_rod_a_lower" pos="-0.04 0.036 -0.01">
@@ -66,7 +66,7 @@
               </body>
               <body name="left_ankle_crank_a" pos="-0.01 0.036 -0.035">
                 <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
-                <joint name="left_ankle_motor_a" type="hinge" axis="0 1 0" range="-1 1" armature="0.001" />
+                <joint name="left_ankle_motor_a" type="hinge" axis="0 1 0" range="-1.35 1.2" armature="0.001" />
                 <geom name="left_ankle_crank_a_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
                 <geom name="left_ankle_motor_a_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
                 <body name="left_ankle_rod_a_cross" pos="-0.03 0 0">
@@ -81,7 +81,7 @@
               </body>
               <body name="left_ankle_crank_b" pos="-0.01 -0.036 -0.115">
                 <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
-                <joint name="left_ankle_motor_b" type="hinge" axis="0 1 0" range="-1 1" armature="0.001" />
+                <joint name="left_ankle_motor_b" type="hinge" axis="0 1 0" range="-1.35 1.2" armature="0.001" />
                 <geom name="left_ankle_crank_b_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
                 <geom name="left_ankle_motor_b_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
                 <body name="left_ankle_rod_b_cross" pos="-0.03 0 0">
@@ -97,7 +97,7 @@
             </body>
             <body name="left_knee_crank" pos="-0.02 0.045 -0.02">
               <inertial pos="0.025 0 0" mass="0.135" diaginertia="5.0625e-06 3.065625e-05 3.065625e-05" />
-              <joint name="left_knee_motor" type="hinge" axis="0 1 0" range="-1.7 1" armature="0.001" />
+              <joint name="left_knee_motor" type="hinge" axis="0 1 0" range="-1.55 0.9" armature="0.001" />
               <geom name="left_knee_crank_geom" type="capsule" size="0.01" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0.05 0 0" />
               <body name="left_knee_rod_upper" pos="0.05 0 0">
                 <inertial pos="0 0 -0.0455" mass="0.035" diaginertia="2.446791667e-05 2.446791667e-05 6.3e-07" />
@@ -128,10 +128,10 @@
               <geom name="right_knee_lever_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 -0.045 0 0.0624 -0.045 0.036" />
               <body name="right_ankle" pos="0 0 -0.25">
                 <inertial pos="0 0 0" mass="0.07" diaginertia="7.583333333e-06 7.583333333e-06 1.05e-05" />
-                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.5" />
+                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.4" />
                 <body name="right_foot" pos="0 0 -0.02">
                   <inertial pos="0.02 0 -0.0075" mass="0.303" diaginertia="0.00025818125 0.00101568125 0.0012625" />
-                  <joint name="right_ankle_roll" type="hinge" axis="1 0 0" range="-0.35 0.35" />
+                  <joint name="right_ankle_roll" type="hinge" axis="1 0 0" range="-0.3 0.3" />
                   <geom name="right_foot_geom" type="box" size="0.1 0.05 0.0075" rgba="0.3 0.35 0.4 1" pos="0.02 0 -0.0075" class="collision" />
                   <site name="right_sole" pos="0.02 0 -0.015" size="0.01" />
                   <body name="right_ankle_rod_a_lower" pos="-0.04 -0.036 -0.01">
@@ -157,7 +157,7 @@
               </body>
               <body name="right_ankle_crank_a" pos="-0.01 -0.036 -0.035">
                 <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
-                <joint name="right_ankle_motor_a" type="hinge" axis="0 1 0" range="-1 1" armature="0.001" />
+                <joint name="right_ankle_motor_a" type="hinge" axis="0 1 0" range="-1.35 1.2" armature="0.001" />
                 <geom name="right_ankle_crank_a_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
                 <geom name="right_ankle_motor_a_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
                 <body name="right_ankle_rod_a_cross" pos="-0.03 0 0">
@@ -172,7 +172,7 @@
               </body>
               <body name="right_ankle_crank_b" pos="-0.01 0.036 -0.115">
                 <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
-                <joint name="right_ankle_motor_b" type="hinge" axis="0 1 0" range="-1 1" armature="0.001" />
+                <joint name="right_ankle_motor_b" type="hinge" axis="0 1 0" range="-1.35 1.2" armature="0.001" />
                 <geom name="right_ankle_crank_b_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
                 <geom name="right_ankle_motor_b_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
                 <body name="right_ankle_rod_b_cross" pos="-0.03 0 0">
@@ -188,7 +188,7 @@
             </body>
             <body name="right_knee_crank" pos="-0.02 -0.045 -0.02">
               <inertial pos="0.025 0 0" mass="0.135" diaginertia="5.0625e-06 3.065625e-05 3.065625e-05" />
-              <joint name="right_knee_motor" type="hinge" axis="0 1 0" range="-1.7 1" armature="0.001" />
+              <joint name="right_knee_motor" type="hinge" axis="0 1 0" range="-1.55 0.9" armature="0.001" />
               <geom name="right_knee_crank_geom" type="capsule" size="0.01" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0.05 0 0" />
               <body name="right_knee_rod_upper" pos="0.05 0 0">
                 <inertial pos="0 0 -0.0455" mass="0.035" diaginertia="2.446791667e-05 2.446791667e-05 6.3e-07" />

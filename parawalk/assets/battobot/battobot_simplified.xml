@@ -37,10 +37,10 @@
               <geom name="left_knee_lever_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0.045 0 0.0624 0.045 0.036" />
               <body name="left_ankle" pos="0 0 -0.25">
                 <inertial pos="0 0 0" mass="0.07" diaginertia="7.583333333e-06 7.583333333e-06 1.05e-05" />
-                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.5" />
+                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.4" />
                 <body name="left_foot" pos="0 0 -0.02">
                   <inertial pos="0.02 0 -0.0075" mass="0.303" diaginertia="0.00025818125 0.00101568125 0.0012625" />
-                  <joint name="left_ankle_roll" type="hinge" axis="1 0 0" range="-0.35 0.35" />
+                  <joint name="left_ankle_roll" type="hinge" axis="1 0 0" range="-0.3 0.3" />
                   <geom name="left_foot_geom" type="box" size="0.1 0.05 0.0075" rgba="0.3 0.35 0.4 1" pos="0.02 0 -0.0075" class="collision" />
                   <site name="left_sole" pos="0.02 0 -0.015" size="0.01" />
                   <body name="left_ankle_rod_a_lower" pos="-0.04 0.036 -0.01" quat="0.9939364531 3.777631794e-17 0.109956024 -4.179075986e-18">
@@ -116,10 +116,10 @@
               <geom name="right_knee_lever_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 -0.045 0 0.0624 -0.045 0.036" />
               <body name="right_ankle" pos="0 0 -0.25">
                 <inertial pos="0 0 0" mass="0.07" diaginertia="7.583333333e-06 7.583333333e-06 1.05e-05" />
-                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.5" />
+                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.4" />
                 <body name="right_foot" pos="0 0 -0.02">
                   <inertial pos="0.02 0 -0.0075" mass="0.303" diaginertia="0.00025818125 0.00101568125 0.0012625" />
-                  <joint name="right_ankle_roll" type="hinge" axis="1 0 0" range="-0.35 0.35" />
+                  <joint name="right_ankle_roll" type="hinge" axis="1 0 0" range="-0.3 0.3" />
                   <geom name="right_foot_geom" type="box" size="0.1 0.05 0.0075" rgba="0.3 0.35 0.4 1" pos="0.02 0 -0.0075" class="collision" />
                   <site name="right_sole" pos="0.02 0 -0.015" size="0.01" />
                   <body name="right_ankle_rod_a_lower" pos="-0.04 -0.036 -0.01" quat="0.9939364531 3.777631794e-17 0.109956024 -4.179075986e-18">

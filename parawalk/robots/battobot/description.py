@@ -115,12 +115,12 @@ SERIAL_RANGES = {
     "hip_roll": (-0.4, 0.5),
     "hip_pitch": (-1.6, 0.8),
     "knee": (0.0, 1.8),
-    "ankle_pitch": (-0.7, 0.5),
-    "ankle_roll": (-0.35, 0.35),
+    "ankle_pitch": (-0.7, 0.4),
+    "ankle_roll": (-0.3, 0.3),
 }
 
 #: Ranges of the linkage motors (rad), covering the serial ranges above through the linkages.
-MOTOR_RANGES = {"knee_motor": (-1.7, 1.0), "ankle_motor": (-1.0, 1.0)}
+MOTOR_RANGES = {"knee_motor": (-1.55, 0.9), "ankle_motor": (-1.35, 1.2)}
 
 SERIAL_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 MOTORS = ("hip_yaw", "hip_roll", "hip_pitch", "knee_motor", "ankle_motor_a", "ankle_motor_b")
