@@ -145,6 +145,50 @@ class Robot:
             self.model, self.closures, q, self.motor_v, self.serial_v, held_dofs=self.base_v
         )
 
+    def reduction_ratios(
+        self, joint: str, angles: np.ndarray, side: str = "left"
+    ) -> tuple[np.ndarray, list[str]]:
+        """Reduction ratios dq_motor/dq_joint along a sweep of one serial joint.
+
+        ``joint`` is ``"knee"`` (one ratio: knee motor over knee) or ``"ankle_pitch"`` /
+        ``"ankle_roll"`` (two ratios: each ankle motor over that joint, the other ankle joint
+        held). The other serial joints stay at their nominal values; the sweep follows the
+        closure manifold by continuation from the nominal pose.
+
+        Returns the ratios (len(angles) x n) and the motor names of the columns.
+        """
+        if not self.closures:
+            raise ValueError("reduction ratios need the complete variant (closures)")
+        linkage = {
+            "knee": ["knee_motor"],
+            "ankle_pitch": ["ankle_motor_a", "ankle_motor_b"],
+            "ankle_roll": ["ankle_motor_a", "ankle_motor_b"],
+        }
+        if joint not in linkage:
+            raise ValueError(f"unknown linkage joint {joint!r}; choose from {sorted(linkage)}")
+        target = f"{side}_{joint}"
+        motors = [f"{side}_{m}" for m in linkage[joint]]
+        row = self.serial_joints.index(target)
+        cols = [self.motor_joints.index(m) for m in motors]
+        block_rows = [
+            self.serial_joints.index(f"{side}_{j}")
+            for j in (["knee"] if joint == "knee" else ["ankle_pitch", "ankle_roll"])
+        ]
+        serial = self.q0[self.q_index(self.serial_joints)].copy()
+        order = np.argsort(np.abs(np.asarray(angles) - serial[row]))
+        ratios = np.full((len(angles), len(motors)), np.nan)
+        guesses = {}
+        for i in order:
+            s = serial.copy()
+            s[row] = angles[i]
+            nearest = min(guesses, key=lambda a: abs(a - angles[i]), default=None)
+            q = self.inverse_kinematics(s, None if nearest is None else guesses[nearest])
+            guesses[angles[i]] = q
+            T = self.transmission_jacobian(q)
+            block = np.linalg.inv(T[np.ix_(block_rows, cols)])  # d motor / d serial
+            ratios[i] = block[:, block_rows.index(row)]
+        return ratios, motors
+
     # ----- conversions between Pinocchio and MuJoCo ------------------------------------------
     def q_to_qpos(self, q: np.ndarray) -> np.ndarray:
         """Pinocchio configuration -> MuJoCo ``qpos`` (quaternions xyzw -> wxyz)."""
