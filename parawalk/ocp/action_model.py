@@ -1,0 +1,246 @@
+"""Crocoddyl differential action model of closed-chain dynamics under contacts.
+
+:class:`DifferentialActionModelClosedLoopFwdDynamics` is the counterpart, for robots with
+kinematic loops, of Crocoddyl's ``DifferentialActionModelContactFwdDynamics``: its dynamics is
+the KKT system of :class:`parawalk.dynamics.ClosedLoopDynamics` (paper eq. 4) with foot contacts
+and 6D loop closures, and its derivatives come from either back-end of
+:mod:`parawalk.dynamics.derivatives` ("analytical", the paper's derivation, by default; or
+"pinocchio").
+
+Its data is a ``crocoddyl.DataCollectorJointActMultibodyInContact`` (which is a
+``DataCollectorMultibodyInContact``) whose contact data are those of Crocoddyl
+``ContactModel6D`` / ``ContactModel3D`` for the feet, filled with the solved forces ``f`` and
+their derivatives ``df_dx`` / ``df_du``: Crocoddyl's force-based residuals
+(``ResidualModelContactForce``, ``ResidualModelContactCoPPosition``,
+``ResidualModelContactFrictionCone``, ``ResidualModelContactWrenchCone``) work unchanged on it.
+The forces of all constraints, closures included, are in ``data.lambda_c``
+(:meth:`DifferentialActionModelClosedLoopFwdDynamics.force` slices one out).
+
+Example (a biped holding a pose in double support)::
+
+    import crocoddyl
+    from parawalk.dynamics import KinematicConstraint
+    from parawalk.ocp import (ActuationModelJointSelection,
+                              DifferentialActionModelClosedLoopFwdDynamics)
+
+    state = crocoddyl.StateMultibody(robot.model)
+    actuation = ActuationModelJointSelection.from_joints(state, robot.motor_joint_ids)
+    feet = [KinematicConstraint.contact(robot.model, f, q=robot.q0, kd=100.0)
+            for f in robot.feet_frames]
+    costs = crocoddyl.CostModelSum(state, actuation.nu)
+    x0 = np.concatenate([robot.q0, np.zeros(state.nv)])
+    costs.addCost("x", crocoddyl.CostModelResidual(
+        state, crocoddyl.ResidualModelState(state, x0, actuation.nu)), 1.0)
+    costs.addCost("u", crocoddyl.CostModelResidual(
+        state, crocoddyl.ResidualModelControl(state, actuation.nu)), 1e-3)
+    dam = DifferentialActionModelClosedLoopFwdDynamics(
+        state, actuation, feet + list(robot.closures), costs)
+    node = crocoddyl.IntegratedActionModelEuler(dam, 0.01)
+    problem = crocoddyl.ShootingProblem(x0, [node] * 50, node)
+    solver = crocoddyl.SolverFDDP(problem)
+    solver.solve([x0] * 51, problem.quasiStatic([x0] * 50), 100)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import crocoddyl
+import numpy as np
+import pinocchio as pin
+
+from parawalk.dynamics import (
+    BACKENDS,
+    ClosedLoopDynamics,
+    KinematicConstraint,
+    constrained_dynamics_derivatives,
+)
+from parawalk.dynamics.closed_loop_dynamics import (
+    DEFAULT_ACCURACY,
+    DEFAULT_MAX_ITER,
+    DEFAULT_MU,
+    require_finite,
+    require_size,
+)
+
+
+class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionModelAbstract):
+    """Constrained forward dynamics of a closed-chain robot, with costs, for Crocoddyl.
+
+    Args:
+        state: multibody state of the (cut-open) kinematic tree.
+        actuation: any Crocoddyl actuation model (full, floating base, joint selection...).
+        constraints: foot contacts and loop closures (:class:`KinematicConstraint` or Pinocchio
+            ``RigidConstraintModel``). Contacts whose ``frame1`` names a model frame are also
+            exposed to Crocoddyl as contact data named after the constraint.
+        costs: the cost sum, built for ``actuation.nu`` controls.
+        backend: "analytical" (default) or "pinocchio", the derivative back-end.
+        accuracy, mu, max_iter: proximal settings of the constrained solve.
+    """
+
+    def __init__(self, state: crocoddyl.StateMultibody,
+                 actuation: crocoddyl.ActuationModelAbstract,
+                 constraints: Sequence[KinematicConstraint | pin.RigidConstraintModel],
+                 costs: crocoddyl.CostModelSum, backend: str = "analytical",
+                 accuracy: float = DEFAULT_ACCURACY, mu: float = DEFAULT_MU,
+                 max_iter: int = DEFAULT_MAX_ITER) -> None:
+        if backend not in BACKENDS:
+            raise ValueError(f"unknown derivative back-end {backend!r}; choose one of {BACKENDS}")
+        if costs.nu != actuation.nu:
+            raise ValueError(f"costs are built for nu = {costs.nu} but the actuation has "
+                             f"nu = {actuation.nu}")
+        crocoddyl.DifferentialActionModelAbstract.__init__(self, state, actuation.nu, costs.nr)
+        self.actuation = actuation
+        self.costs = costs
+        self.backend = backend
+        self.dynamics = ClosedLoopDynamics(state.pinocchio, constraints, accuracy, mu, max_iter)
+        self.contacts = crocoddyl.ContactModelMultiple(state, actuation.nu)
+        self._exposed: list[tuple[str, slice]] = []
+        for c in self.dynamics.constraints:
+            if c.is_contact and c.frame1 is not None:
+                self.contacts.addContact(c.name, self._crocoddyl_contact(state, c, actuation.nu))
+                self._exposed.append((c.name, self.dynamics.slices[c.name]))
+
+    @staticmethod
+    def _crocoddyl_contact(state: crocoddyl.StateMultibody, c: KinematicConstraint,
+                           nu: int) -> crocoddyl.ContactModelAbstract:
+        """The Crocoddyl contact model equivalent to the world contact ``c``."""
+        fid = state.pinocchio.getFrameId(c.frame1)
+        gains = np.array([c.kp, c.kd])
+        if c.size == 6:
+            return crocoddyl.ContactModel6D(state, fid, c.placement2, pin.ReferenceFrame.LOCAL,
+                                            nu, gains)
+        return crocoddyl.ContactModel3D(state, fid, c.placement2.translation,
+                                        pin.ReferenceFrame.LOCAL, nu, gains)
+
+    @property
+    def constraints(self) -> tuple[KinematicConstraint, ...]:
+        """All constraints, in the order of the stacked forces ``lambda_c``."""
+        return self.dynamics.constraints
+
+    def force(self, data: DifferentialActionDataClosedLoopFwdDynamics, name: str) -> np.ndarray:
+        """Force of constraint ``name`` in its frame F1, from the last ``calc``."""
+        return data.lambda_c[self.dynamics.slices[name]]
+
+    def createData(self) -> DifferentialActionDataClosedLoopFwdDynamics:
+        """Allocate the data of this model."""
+        return DifferentialActionDataClosedLoopFwdDynamics(self)
+
+    def _check(self, x: np.ndarray, u: np.ndarray | None) -> None:
+        require_size("state x", x, self.state.nx)
+        require_finite("state x", x)
+        if u is not None:
+            require_size("control u", u, self.nu)
+            require_finite("control u", u)
+
+    def calc(self, data: DifferentialActionDataClosedLoopFwdDynamics, x: np.ndarray,
+             u: np.ndarray | None = None) -> None:
+        """Solve the constrained dynamics (``data.xout``, forces) and evaluate the costs.
+
+        Without ``u`` (terminal node) only the costs are evaluated.
+        """
+        self._check(x, u)
+        model = self.state.pinocchio
+        q, v = x[: model.nq], x[model.nq:]
+        pin.computeAllTerms(model, data.pinocchio, q, v)
+        pin.computeCentroidalMomentum(model, data.pinocchio)
+        if u is None:
+            self.costs.calc(data.costs, x)
+            data.cost = data.costs.cost
+            return
+        self.actuation.calc(data.actuation, x, u)
+        tau = data.actuation.tau
+        ddq = self.dynamics.solve(data.dynamics, q, v, tau)
+        data.xout[:] = ddq
+        data.joint.tau = tau
+        data.joint.a = ddq
+        lam = data.lambda_c
+        for name, rows in self._exposed:
+            contact = data.contacts.contacts[name]
+            f = lam[rows]
+            contact.f = pin.Force(f) if f.size == 6 else pin.Force(f, np.zeros(3))
+        self.costs.calc(data.costs, x, u)
+        data.cost = data.costs.cost
+
+    def calcDiff(self, data: DifferentialActionDataClosedLoopFwdDynamics, x: np.ndarray,
+                 u: np.ndarray | None = None) -> None:
+        """Derivatives of the dynamics (Fx, Fu), of the forces and of the costs.
+
+        Assumes ``calc`` was called at the same ``(x, u)``.
+        """
+        if u is None:
+            self.costs.calcDiff(data.costs, x)
+            return
+        nq, nv = self.state.nq, self.state.nv
+        d = constrained_dynamics_derivatives(self.dynamics, data.dynamics, x[:nq], x[nq:],
+                                             self.backend)
+        self.actuation.calcDiff(data.actuation, x, u)
+        # Crocoddyl returns single-column matrices as vectors: keep them 2D
+        dtau_dx = data.actuation.dtau_dx
+        dtau_du = np.reshape(data.actuation.dtau_du, (nv, self.nu))
+        data.Fx[:, :nv] = d.ddq_dq
+        data.Fx[:, nv:] = d.ddq_dv
+        data.Fx += d.ddq_dtau @ dtau_dx
+        data.Fu = d.ddq_dtau @ dtau_du
+        data.dlambda_dx[:, :nv] = d.dlambda_dq
+        data.dlambda_dx[:, nv:] = d.dlambda_dv
+        data.dlambda_dx += d.dlambda_dtau @ dtau_dx
+        data.dlambda_du[:, :] = d.dlambda_dtau @ dtau_du
+        data.joint.dtau_dx = dtau_dx
+        data.joint.dtau_du = dtau_du
+        data.joint.da_dx = data.Fx
+        data.joint.da_du = data.Fu
+        for name, rows in self._exposed:
+            contact = data.contacts.contacts[name]
+            contact.df_dx = data.dlambda_dx[rows]
+            contact.df_du = data.dlambda_du[rows]
+        self.costs.calcDiff(data.costs, x, u)
+
+    def quasiStatic(self, data: DifferentialActionDataClosedLoopFwdDynamics, x: np.ndarray,
+                    maxiter: int = 100, tol: float = 1e-9) -> np.ndarray:
+        """Controls that hold the configuration of ``x`` at rest: Gauss-Newton on ``ddq = 0``.
+
+        With the velocity set to zero, ``u`` minimises ``|ddq(q, 0, u)|``; this is exact after
+        one step for an actuation linear in ``u``. ``ShootingProblem.quasiStatic`` calls it.
+        """
+        x_rest = np.array(x, dtype=float)
+        x_rest[self.state.nq:] = 0.0
+        u = np.zeros(self.nu)
+        for _ in range(maxiter):
+            self.calc(data, x_rest, u)
+            self.calcDiff(data, x_rest, u)
+            fu = np.reshape(data.Fu, (self.state.nv, self.nu))
+            du = np.linalg.lstsq(fu, -data.xout, rcond=None)[0]
+            u += du
+            if np.linalg.norm(du) <= tol:
+                break
+        return u
+
+
+class DifferentialActionDataClosedLoopFwdDynamics(crocoddyl.DifferentialActionDataAbstract):
+    """Data of :class:`DifferentialActionModelClosedLoopFwdDynamics`.
+
+    Attributes:
+        pinocchio: Pinocchio data seen by the costs (kinematics at the current state).
+        actuation, joint, contacts: Crocoddyl actuation, joint and contact data.
+        multibody: the ``DataCollectorJointActMultibodyInContact`` given to the costs.
+        costs: the cost data (sharing Lx, Lu, ... with this data).
+        dynamics: workspace of the constrained dynamics.
+        lambda_c: stacked constraint forces; dlambda_dx, dlambda_du their derivatives.
+    """
+
+    def __init__(self, model: DifferentialActionModelClosedLoopFwdDynamics) -> None:
+        crocoddyl.DifferentialActionDataAbstract.__init__(self, model)
+        self.pinocchio = pin.Data(model.state.pinocchio)
+        self.actuation = model.actuation.createData()
+        self.joint = crocoddyl.JointDataAbstract(model.state, model.actuation, model.nu)
+        self.contacts = model.contacts.createData(self.pinocchio)
+        self.multibody = crocoddyl.DataCollectorJointActMultibodyInContact(
+            self.pinocchio, self.actuation, self.joint, self.contacts)
+        self.costs = model.costs.createData(self.multibody)
+        self.costs.shareMemory(self)
+        self.dynamics = model.dynamics.createData()
+        self.lambda_c = self.dynamics.lambda_c
+        nc = model.dynamics.nc
+        self.dlambda_dx = np.zeros((nc, model.state.ndx))
+        self.dlambda_du = np.zeros((nc, model.nu))

@@ -1,0 +1,76 @@
+"""Actuation on a chosen set of joints: the motors of a closed-chain robot.
+
+A closed-chain biped has many more degrees of freedom than motors (the complete reference biped:
+54 velocities, 12 motors); the passive joints of the linkages and the free-flyer receive no
+torque. :class:`ActuationModelJointSelection` maps the control ``u`` (one torque per motor) to
+the generalised torques ``tau = S^T u``, where ``S`` selects the given velocity indices.
+
+Example::
+
+    state = crocoddyl.StateMultibody(model)
+    actuation = ActuationModelJointSelection.from_joints(state, robot.motor_joint_ids)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import crocoddyl
+import numpy as np
+
+
+class ActuationModelJointSelection(crocoddyl.ActuationModelAbstract):
+    """``tau = S^T u``: the control drives the listed velocity indices one to one."""
+
+    def __init__(self, state: crocoddyl.StateMultibody, v_indices: Sequence[int]) -> None:
+        indices = np.asarray(v_indices, dtype=int)
+        nv = state.nv
+        if indices.ndim != 1 or indices.size == 0:
+            raise ValueError("v_indices must be a non-empty list of velocity indices")
+        if indices.min() < 0 or indices.max() >= nv:
+            raise ValueError(f"v_indices must lie in [0, {nv}), got {indices.tolist()}")
+        if np.unique(indices).size != indices.size:
+            raise ValueError(f"v_indices has repeated entries: {indices.tolist()}")
+        crocoddyl.ActuationModelAbstract.__init__(self, state, int(indices.size))
+        self.v_indices = indices
+        self._selection = np.zeros((nv, indices.size))
+        self._selection[indices, np.arange(indices.size)] = 1.0
+
+    @classmethod
+    def from_joints(cls, state: crocoddyl.StateMultibody,
+                    joint_ids: Sequence[int]) -> ActuationModelJointSelection:
+        """Actuate every velocity of the given (Pinocchio) joints, in that order."""
+        model = state.pinocchio
+        indices: list[int] = []
+        for jid in joint_ids:
+            if not 0 < jid < model.njoints:
+                raise ValueError(f"joint {jid} is not a moving joint of model {model.name!r}")
+            joint = model.joints[jid]
+            indices.extend(range(joint.idx_v, joint.idx_v + joint.nv))
+        return cls(state, indices)
+
+    def calc(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray,
+             u: np.ndarray) -> None:
+        """Generalised torques ``tau = S^T u``."""
+        data.tau[:] = 0.0
+        data.tau[self.v_indices] = u
+
+    def calcDiff(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray,
+                 u: np.ndarray) -> None:
+        """Nothing to do: ``dtau_du = S^T`` is constant (set in createData), ``dtau_dx = 0``."""
+
+    def commands(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray,
+                 tau: np.ndarray) -> None:
+        """Controls that best produce ``tau``: its motor entries."""
+        data.u[:] = tau[self.v_indices]
+
+    def torqueTransform(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray,
+                        u: np.ndarray) -> None:
+        """The matrix mapping ``tau`` to ``u`` (here ``S``)."""
+        data.Mtau = self._selection.T
+
+    def createData(self) -> crocoddyl.ActuationDataAbstract:
+        """Data with the constant ``dtau_du = S^T`` filled in."""
+        data = crocoddyl.ActuationDataAbstract(self)
+        data.dtau_du = self._selection
+        return data
