@@ -69,8 +69,15 @@ def load_from_file(path: str | Path, name: str, variant: str, q0: str | None = "
         match = [c for c in constraints if model.names[c.joint1_id] == joint1]
         if len(match) != 1:
             raise ValueError(f"malformed robot file {path}: weld {i} has no matching closure")
-        match[0].name = mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_EQUALITY, i)
-        closures.append(match[0])
+        closure = match[0]
+        closure.name = mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_EQUALITY, i)
+        # The weld point as MuJoCo simulates it: eq_data = (anchor in body2, point in body1,
+        # orientation of body2 relative to body1, torquescale).
+        eq = mj_model.eq_data[i]
+        rel = pin.Quaternion(eq[6], eq[7], eq[8], eq[9]).toRotationMatrix()
+        closure.joint1_placement = pin.SE3(rel, eq[3:6].copy())
+        closure.joint2_placement = pin.SE3(np.eye(3), eq[0:3].copy())
+        closures.append(closure)
 
     actuated = [
         mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_JOINT, mj_model.actuator_trnid[a, 0])
@@ -91,8 +98,10 @@ def load_from_file(path: str | Path, name: str, variant: str, q0: str | None = "
     ]
     for joint_name, tau, vel in zip(actuated, torque, velocity, strict=True):
         j = model.joints[model.getJointId(joint_name)]
-        model.effortLimit[j.idx_v] = tau
-        model.velocityLimit[j.idx_v] = vel
+        model.upperEffortLimit[j.idx_v] = tau
+        model.upperVelocityLimit[j.idx_v] = vel
+    model.lowerEffortLimit = -model.upperEffortLimit
+    model.lowerVelocityLimit = -model.upperVelocityLimit
 
     robot = Robot(
         name=name,

@@ -104,15 +104,18 @@ class Body:
 class Weld:
     """A 6D loop closure between two rod halves.
 
-    When closed, ``body2``'s frame sits at ``relpos`` in ``body1``'s frame with the same
-    orientation; ``anchor`` is the closure point in ``body2``'s frame.
+    The weld point (the lock) is ``point1`` in ``body1``'s frame and ``point2`` in ``body2``'s
+    frame; when closed, both frames have the same orientation. It is written as MuJoCo 4.0 reads
+    it: ``relpose`` position = the lock in body1, ``anchor`` = the lock in body2. (Pinocchio's MJCF
+    parser reads ``relpose`` as the pose of body2 in body1 instead, so the loader builds the
+    Pinocchio closures from the compiled MuJoCo weld data.)
     """
 
     name: str
     body1: str
     body2: str
-    relpos: Vec3
-    anchor: Vec3
+    point1: Vec3
+    point2: Vec3
 
 
 @dataclass
@@ -228,8 +231,8 @@ def write_mjcf(
             name=weld.name,
             body1=weld.body1,
             body2=weld.body2,
-            anchor=_fmt(weld.anchor),
-            relpose=_fmt((*weld.relpos, 1, 0, 0, 0)),
+            anchor=_fmt(weld.point2),
+            relpose=_fmt((*weld.point1, 1, 0, 0, 0)),
             solref="0.004 1",
             solimp="0.99 0.999 0.0001",
         )

@@ -202,12 +202,12 @@
     </body>
   </worldbody>
   <equality>
-    <weld name="left_knee_rod_lock" body1="left_knee_rod_upper" body2="left_knee_rod_lower" anchor="0 0 0.091" relpose="0 0 -0.182 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
-    <weld name="left_ankle_rod_a_lock" body1="left_ankle_rod_a_upper" body2="left_ankle_rod_a_lower" anchor="0 0 0.1225" relpose="0 0 -0.245 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
-    <weld name="left_ankle_rod_b_lock" body1="left_ankle_rod_b_upper" body2="left_ankle_rod_b_lower" anchor="0 0 0.0825" relpose="0 0 -0.165 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
-    <weld name="right_knee_rod_lock" body1="right_knee_rod_upper" body2="right_knee_rod_lower" anchor="0 0 0.091" relpose="0 0 -0.182 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
-    <weld name="right_ankle_rod_a_lock" body1="right_ankle_rod_a_upper" body2="right_ankle_rod_a_lower" anchor="0 0 0.1225" relpose="0 0 -0.245 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
-    <weld name="right_ankle_rod_b_lock" body1="right_ankle_rod_b_upper" body2="right_ankle_rod_b_lower" anchor="0 0 0.0825" relpose="0 0 -0.165 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="left_knee_rod_lock" body1="left_knee_rod_upper" body2="left_knee_rod_lower" anchor="0 0 0.091" relpose="0 0 -0.091 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="left_ankle_rod_a_lock" body1="left_ankle_rod_a_upper" body2="left_ankle_rod_a_lower" anchor="0 0 0.1225" relpose="0 0 -0.1225 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="left_ankle_rod_b_lock" body1="left_ankle_rod_b_upper" body2="left_ankle_rod_b_lower" anchor="0 0 0.0825" relpose="0 0 -0.0825 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="right_knee_rod_lock" body1="right_knee_rod_upper" body2="right_knee_rod_lower" anchor="0 0 0.091" relpose="0 0 -0.091 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="right_ankle_rod_a_lock" body1="right_ankle_rod_a_upper" body2="right_ankle_rod_a_lower" anchor="0 0 0.1225" relpose="0 0 -0.1225 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="right_ankle_rod_b_lock" body1="right_ankle_rod_b_upper" body2="right_ankle_rod_b_lower" anchor="0 0 0.0825" relpose="0 0 -0.0825 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
   </equality>
   <actuator>
     <position name="left_hip_yaw" joint="left_hip_yaw" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />

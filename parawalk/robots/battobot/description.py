@@ -236,8 +236,8 @@ def build_leg(side: str, g: LegGeometry) -> tuple[Body, list[Weld], list[Actuato
                 f"{p}ankle_rod_{letter}_lock",
                 upper.name,
                 lower.name,
-                relpos=(0.0, 0.0, -rod_len),
-                anchor=(0.0, 0.0, half),
+                point1=(0.0, 0.0, -half),
+                point2=(0.0, 0.0, half),
             )
         )
         ankle_motors.append(
@@ -362,8 +362,8 @@ def build_leg(side: str, g: LegGeometry) -> tuple[Body, list[Weld], list[Actuato
             f"{p}knee_rod_lock",
             k_upper.name,
             k_lower.name,
-            relpos=(0.0, 0.0, -g.knee_rod),
-            anchor=(0.0, 0.0, khalf),
+            point1=(0.0, 0.0, -khalf),
+            point2=(0.0, 0.0, khalf),
         ),
         *ankle_welds,
     ]

@@ -1,0 +1,260 @@
+"""The robot description: both engines agree, the nominal pose is closed, closed-loop kinematics
+is consistent, the simplified variant is the complete one frozen, and bad input is named."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from parawalk.robots import ClosureError, battobot, load, load_from_file
+
+
+@pytest.fixture(scope="module")
+def complete():
+    return load("battobot", "complete")
+
+
+@pytest.fixture(scope="module")
+def simplified():
+    return load("battobot", "simplified")
+
+
+def random_closed(robot, rng, scale=0.15):
+    """A closed configuration near nominal: perturbed serial joints, then projection."""
+    q = robot.q0.copy()
+    iq = robot.q_index(robot.serial_joints)
+    lo, hi = robot.model.lowerPositionLimit[iq], robot.model.upperPositionLimit[iq]
+    q[iq] = np.clip(q[iq] + scale * rng.standard_normal(len(iq)), lo + 0.05, hi - 0.05)
+    q[:3] += 0.1 * rng.standard_normal(3)
+    q[3:7] = pin.Quaternion(pin.exp3(0.3 * rng.standard_normal(3))).coeffs()
+    return robot.project(q, hold="serial") if robot.closures else q
+
+
+def mujoco_state(robot, q):
+    d = mujoco.MjData(robot.mj_model)
+    d.qpos[:] = robot.q_to_qpos(q)
+    mujoco.mj_forward(robot.mj_model, d)
+    return d
+
+
+@pytest.mark.parametrize("variant", ["complete", "simplified"])
+def test_engines_agree(variant):
+    robot = load("battobot", variant)
+    m, model = robot.mj_model, robot.model
+    data = model.createData()
+    assert m.nq == model.nq and m.nv == model.nv
+    for j in range(1, model.njoints):  # same joint order in both engines
+        assert mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j - 1) == model.names[j]
+    assert np.isclose(robot.mass, m.body_subtreemass[1])
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        q = random_closed(robot, rng)
+        d = mujoco_state(robot, q)
+        pin.framesForwardKinematics(model, data, q)
+        com = pin.centerOfMass(model, data, q)
+        np.testing.assert_allclose(com, d.subtree_com[1], atol=1e-10)
+        for frame in robot.feet_frames:
+            site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, frame)
+            oMf = data.oMf[model.getFrameId(frame)]
+            np.testing.assert_allclose(oMf.translation, d.site_xpos[site], atol=1e-10)
+            np.testing.assert_allclose(oMf.rotation, d.site_xmat[site].reshape(3, 3), atol=1e-10)
+        # Joint-space mass matrix: both engines add the joint armature to the diagonal.
+        M_pin = pin.crba(model, data, q)
+        M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
+        M_mj = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, M_mj)
+        # MuJoCo's free joint has its linear velocity in the world frame.
+        R = pin.Quaternion(q[3:7]).toRotationMatrix()
+        S = np.eye(m.nv)
+        S[:3, :3] = R
+        np.testing.assert_allclose(S.T @ M_mj @ S, M_pin, atol=1e-9)
+
+
+def test_closure_residuals_agree_with_mujoco(complete):
+    """Pinocchio's Log(1M2) and MuJoCo's weld violation are zero together, and move together."""
+    rng = np.random.default_rng(1)
+    q = random_closed(complete, rng)
+    d = mujoco_state(complete, q)
+    assert np.max(np.abs(d.efc_pos[d.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY])) < 1e-9
+    assert np.max(np.abs(complete.closure_residual(q))) < 1e-10
+    # Open the loops: both engines see a violation of the same size (position rows).
+    q_open = q.copy()
+    q_open[complete.q_index(["left_knee_motor"])] += 0.05
+    d = mujoco_state(complete, q_open)
+    eq = d.efc_pos[d.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY]
+    res = complete.closure_residual(q_open)
+    assert np.linalg.norm(eq[:3]) > 1e-3
+    c1Mc2 = pin.exp6(res[:6])
+    np.testing.assert_allclose(np.linalg.norm(eq[:3]), np.linalg.norm(c1Mc2.translation), rtol=0.05)
+
+
+def test_nominal_configuration_is_closed_and_standing(complete, simplified):
+    assert np.max(np.abs(complete.closure_residual(complete.q0))) < 1e-10
+    assert complete.q0[2] == pytest.approx(0.575, abs=2e-3)
+    data = complete.model.createData()
+    pin.framesForwardKinematics(complete.model, data, complete.q0)
+    for f in complete.feet_frame_ids:
+        assert abs(data.oMf[f].translation[2]) < 1e-9
+        np.testing.assert_allclose(data.oMf[f].rotation, np.eye(3), atol=1e-9)  # flat feet
+    knee = complete.q0[complete.q_index(["left_knee", "right_knee"])]
+    np.testing.assert_allclose(knee, 0.49)
+    np.testing.assert_allclose(
+        simplified.q0[simplified.q_index(simplified.serial_joints)],
+        complete.q0[complete.q_index(complete.serial_joints)],
+        atol=1e-12,
+    )
+
+
+def test_sizes(complete, simplified):
+    assert (complete.model.nq, complete.model.nv, len(complete.closures)) == (61, 54, 6)
+    assert (simplified.model.nq, simplified.model.nv, len(simplified.closures)) == (19, 18, 0)
+    assert len(complete.actuated_joints) == len(simplified.actuated_joints) == 12
+    assert complete.actuated_joints == complete.motor_joints
+    assert simplified.actuated_joints == simplified.serial_joints
+    assert complete.model.nv - 6 * len(complete.closures) == 18  # mobility: 6 + 12 motors
+    assert np.all(complete.torque_limits > 0) and np.all(complete.velocity_limits > 0)
+
+
+def test_closure_jacobian_has_full_rank(complete):
+    from parawalk.robots.closed_loop_kinematics import closure_jacobian
+
+    _, J = closure_jacobian(
+        complete.model, complete.model.createData(), complete.closures, complete.q0
+    )
+    assert J.shape == (36, 54)
+    assert np.linalg.matrix_rank(J) == 36
+    np.testing.assert_allclose(J[:, :6], 0.0, atol=1e-12)  # closures are internal to the legs
+
+
+def test_simplified_has_the_same_mass_and_com(complete, simplified):
+    assert simplified.mass == pytest.approx(complete.mass, rel=1e-12)
+    com_c = pin.centerOfMass(complete.model, complete.model.createData(), complete.q0)
+    com_s = pin.centerOfMass(simplified.model, simplified.model.createData(), simplified.q0)
+    np.testing.assert_allclose(com_s, com_c, atol=1e-9)
+
+
+def test_simplified_equals_the_complete_tree_frozen(complete, simplified):
+    """Pinocchio's own joint locking of the complete model gives the simplified model."""
+    locked = [complete.joint_id(n) for n in complete.loop_joints]
+    reduced = pin.buildReducedModel(complete.model, locked, complete.q0)
+    q = simplified.q0
+    M_red = pin.crba(reduced, reduced.createData(), q)
+    M_sim = pin.crba(simplified.model, simplified.model.createData(), q)
+    np.testing.assert_allclose(np.triu(M_sim), np.triu(M_red), atol=1e-10)
+
+
+def test_projection_converges_from_random_perturbations(complete):
+    rng = np.random.default_rng(2)
+    from parawalk.robots.closed_loop_kinematics import project
+
+    fixed = np.concatenate([complete.base_v, complete.motor_v])
+    for _ in range(10):
+        q = complete.q0.copy()
+        loop = complete.q_index([n for n in complete.loop_joints if "ball" not in n])
+        q[loop] += 0.05 * rng.standard_normal(len(loop))
+        q_closed, iterations = project(complete.model, complete.closures, q, fixed)
+        assert np.max(np.abs(complete.closure_residual(q_closed))) < 1e-12
+        assert iterations <= 8
+        np.testing.assert_array_equal(
+            q_closed[complete.q_index(complete.motor_joints)],
+            q[complete.q_index(complete.motor_joints)],
+        )
+
+
+def test_forward_and_inverse_kinematics_round_trip(complete):
+    rng = np.random.default_rng(3)
+    iq_s, iq_m = complete.q_index(complete.serial_joints), complete.q_index(complete.motor_joints)
+    for _ in range(5):
+        q = random_closed(complete, rng)
+        q_fk = complete.forward_kinematics(q[iq_m], q_guess=complete.q0)
+        np.testing.assert_allclose(q_fk[iq_s], q[iq_s], atol=1e-9)
+        q_ik = complete.inverse_kinematics(q[iq_s], q_guess=complete.q0)
+        np.testing.assert_allclose(q_ik[iq_m], q[iq_m], atol=1e-9)
+
+
+def test_transmission_jacobian_matches_finite_differences(complete):
+    q = random_closed(complete, np.random.default_rng(4), scale=0.1)
+    iq_s, iq_m = complete.q_index(complete.serial_joints), complete.q_index(complete.motor_joints)
+    T = complete.transmission_jacobian(q)
+    eps = 1e-6
+    T_fd = np.zeros_like(T)
+    for k in range(12):
+        m = q[iq_m].copy()
+        m[k] += eps
+        plus = complete.forward_kinematics(m, q)[iq_s]
+        m[k] -= 2 * eps
+        minus = complete.forward_kinematics(m, q)[iq_s]
+        T_fd[:, k] = (plus - minus) / (2 * eps)
+    np.testing.assert_allclose(T, T_fd, atol=1e-6)
+    np.testing.assert_allclose(T[[0, 1, 2], [0, 1, 2]], 1.0)  # hip motors are serial joints
+
+
+def test_knee_reduction_ratio_varies_like_the_reference(complete):
+    """Knee ratio dq_motor/dq_knee: about 1.46 at the nominal flexion, about 2.5 near
+    extension (the crank/rod dead centre lies just past it), about 1.1 at +25 deg of flexion.
+    The reference robot: 1.3 to 1.5 over the walking range, 0.84 to 2.46 within +-25 deg."""
+    angles = np.array([0.05, 0.3, 0.49, 0.7, 0.93])
+    ratios, motors = complete.reduction_ratios("knee", angles)
+    assert motors == ["left_knee_motor"]
+    r = ratios[:, 0]
+    assert r[2] == pytest.approx(1.46, abs=0.03)
+    assert r[0] > 2.4
+    assert 1.0 < r[-1] < 1.3
+    assert np.all(np.diff(r) < 0)  # monotonically lower as the knee flexes
+    np.testing.assert_allclose(
+        complete.reduction_ratios("knee", angles, side="right")[0][:, 0], r, rtol=1e-8
+    )
+
+
+def test_ankle_reduction_ratios(complete):
+    """Both ankle motors share pitch (same sign) and split roll (opposite signs)."""
+    pitch, _ = complete.reduction_ratios("ankle_pitch", np.array([-0.25, 0.0]))
+    roll, _ = complete.reduction_ratios("ankle_roll", np.array([0.0]))
+    assert np.all(pitch > 0.9) and np.all(pitch < 1.5)
+    assert roll[0, 0] > 1.0 and roll[0, 1] < -1.0
+
+
+def test_outside_the_linkage_range_is_an_error(complete):
+    s = complete.q0[complete.q_index(complete.serial_joints)].copy()
+    s[3] = -0.3  # knee hyper-extended past the four-bar's dead centre (-0.12 rad)
+    with pytest.raises(ClosureError, match="no closed configuration"):
+        complete.inverse_kinematics(s)
+
+
+def test_bad_input_is_named(tmp_path):
+    with pytest.raises(ValueError, match="unknown robot 'talos'.*battobot"):
+        load("talos")
+    with pytest.raises(ValueError, match="unknown variant 'serial'.*complete, simplified"):
+        load("battobot", "serial")
+    missing = tmp_path / "missing.xml"
+    with pytest.raises(FileNotFoundError, match="missing.xml"):
+        load_from_file(missing, "battobot", "complete")
+    broken = tmp_path / "broken.xml"
+    broken.write_text("<mujoco><worldbody><body name='a'>")
+    with pytest.raises(ValueError, match="broken.xml"):
+        load_from_file(broken, "battobot", "complete")
+    with pytest.raises(ValueError, match="hold must be"):
+        load("battobot").project(np.zeros(61), hold="knees")
+
+
+def test_committed_assets_are_up_to_date(tmp_path):
+    texts = battobot.generate(out_dir=tmp_path)
+    for variant, text in texts.items():
+        committed = battobot.VARIANT_FILES[variant].read_text()
+        assert committed == text, (
+            f"{battobot.VARIANT_FILES[variant].name} is stale: regenerate it"
+        )
+
+
+def test_model_cli_prints_summary_and_writes_plot(tmp_path, capsys):
+    from parawalk.cli import main
+
+    png = tmp_path / "ratio.png"
+    assert main(["model", "--variant", "complete", "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "nq 61, nv 54, closures 6" in out and "left_knee_motor" in out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert main(["model", "--robot", "nope"]) == 2
+    assert "unknown robot" in capsys.readouterr().err
