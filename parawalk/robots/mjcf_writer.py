@@ -198,7 +198,7 @@ def write_mjcf(
         "geom",
         contype="1",
         conaffinity="1",
-        group="3",
+        group="0",
         friction="1.0 0.02 0.001",
         condim="6",
         priority="1",

@@ -5,7 +5,7 @@
   <default>
     <geom contype="0" conaffinity="0" group="1" density="0" />
     <default class="collision">
-      <geom contype="1" conaffinity="1" group="3" friction="1.0 0.02 0.001" condim="6" priority="1" solref="0.005 1" />
+      <geom contype="1" conaffinity="1" group="0" friction="1.0 0.02 0.001" condim="6" priority="1" solref="0.005 1" />
     </default>
   </default>
   <asset>
