@@ -1,4 +1,4 @@
-"""parawalk: closed-chain dynamics, optimal control and RL for legged robots with parallel actuation.
+"""parawalk: closed-chain dynamics, optimal control and RL for walkers with parallel actuation.
 
 The package follows the data flow of the project:
 

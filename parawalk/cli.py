@@ -4,8 +4,8 @@ Each part of the package contributes its subcommands through a ``register(subpar
 in its own ``cli`` module, so this file only assembles them:
 
 - ``parawalk model``: robot summary and reduction-ratio plot (:mod:`parawalk.robots.cli`);
-- ``parawalk gait`` / ``compare``: walking OCPs and the paper's comparison (:mod:`parawalk.ocp.cli`);
-- ``parawalk replay`` / ``play``: reference gaits and policies in MuJoCo (:mod:`parawalk.envs.cli`);
+- ``parawalk gait`` / ``compare``: walking OCPs, the paper's comparison (:mod:`parawalk.ocp.cli`);
+- ``parawalk replay`` / ``play``: gaits and policies in MuJoCo (:mod:`parawalk.envs.cli`);
 - ``parawalk train`` / ``eval`` / ``export`` / ``bench``: PPO (:mod:`parawalk.training.cli`);
 - ``parawalk demo``: the main job of the README.
 """
