@@ -21,12 +21,12 @@ demo: $(STAMP)
 	$(VENV)/bin/parawalk demo
 
 test: $(STAMP)
-	$(VENV)/bin/ruff check parawalk tests benchmarks
+	$(VENV)/bin/ruff check .
 	MUJOCO_GL=$${MUJOCO_GL:-osmesa} $(PY) -m pytest -q
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check parawalk tests benchmarks
-	$(VENV)/bin/ruff format --check parawalk tests benchmarks
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
 
 clean:
 	rm -rf $(VENV) build *.egg-info
