@@ -1,0 +1,220 @@
+"""Reference motions for imitation: loading, interpolation, gait phase, actuator targets.
+
+A :class:`ReferenceMotion` holds an OCP gait in MuJoCo's conventions (``qpos``, ``qvel``); a
+:class:`ReferenceMotion` is built from a :class:`parawalk.gaits.reference_gait.ReferenceGait` (or
+its ``.npz`` file) with :func:`load_reference`, or as a standing reference with :func:`standing`.
+
+The actuated joints of the simulation (the 12 motors of the complete model, the 12 serial joints
+of the simplified one) are joints of the reference configuration too, so their targets are read
+from the reference ``qpos``; the feed-forward torques are the OCP's actuator torques, in actuator
+order. A reference of the complete model is closed (it satisfies the loop closures), so resetting
+the simulation onto it puts the state on the closure manifold.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from parawalk.robots import Robot
+from parawalk.robots.closed_loop_kinematics import closure_jacobian
+
+GAITS_DIR = Path(__file__).resolve().parents[1] / "assets" / "gaits"
+
+
+def default_gait_path(robot_name: str, variant: str) -> Path:
+    """Where the shipped walking gait of a robot variant lives (it may not exist)."""
+    return GAITS_DIR / f"{robot_name}_{variant}_walk.npz"
+
+
+@dataclass
+class ReferenceState:
+    """The reference at one instant (MuJoCo conventions, actuator order for ``tau``)."""
+
+    qpos: np.ndarray
+    qvel: np.ndarray
+    tau: np.ndarray
+    feet: np.ndarray
+    com: np.ndarray
+    phase: float
+
+
+@dataclass
+class ReferenceMotion:
+    """A reference trajectory on the simulation's model.
+
+    Attributes:
+        t: node times (N+1,), starting at 0.
+        qpos, qvel: MuJoCo state at the nodes (N+1, nq) and (N+1, nv).
+        tau: actuator torques on the intervals (N, 12), actuator order.
+        feet: sole positions in the world (N+1, 2, 3), left then right.
+        com: centre of mass (N+1, 3).
+        contacts: feet in contact (N+1, 2).
+        speed: commanded forward speed (m/s), 0 for a standing reference.
+        period: gait cycle (s): time between two lift-offs of the left foot.
+        phase_origin: time of the first lift-off of the left foot (phase 0).
+        variant: model variant the reference was computed for.
+    """
+
+    t: np.ndarray
+    qpos: np.ndarray
+    qvel: np.ndarray
+    tau: np.ndarray
+    feet: np.ndarray
+    com: np.ndarray
+    contacts: np.ndarray
+    speed: float
+    period: float
+    phase_origin: float
+    variant: str
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1])
+
+    def phase(self, time: float) -> float:
+        """Gait phase in [0, 1) at ``time``."""
+        return float(((time - self.phase_origin) / self.period) % 1.0)
+
+    def state(self, time: float, quat_adr: np.ndarray) -> ReferenceState:
+        """Linear interpolation at ``time`` (clamped to the reference), quaternions renormalised
+        (``quat_adr``: qpos addresses of the quaternions). Torques are piecewise constant."""
+        time = float(np.clip(time, self.t[0], self.t[-1]))
+        k = int(np.clip(np.searchsorted(self.t, time, side="right") - 1, 0, len(self.t) - 2))
+        a = (time - self.t[k]) / (self.t[k + 1] - self.t[k])
+        qpos = (1.0 - a) * self.qpos[k] + a * self.qpos[k + 1]
+        for i in quat_adr:
+            qpos[i : i + 4] /= np.linalg.norm(qpos[i : i + 4])
+        return ReferenceState(
+            qpos=qpos,
+            qvel=(1.0 - a) * self.qvel[k] + a * self.qvel[k + 1],
+            tau=self.tau[min(k, len(self.tau) - 1)],
+            feet=(1.0 - a) * self.feet[k] + a * self.feet[k + 1],
+            com=(1.0 - a) * self.com[k] + a * self.com[k + 1],
+            phase=self.phase(time),
+        )
+
+
+def _gait_period(t: np.ndarray, contacts: np.ndarray, fallback: float) -> tuple[float, float]:
+    """Gait cycle and phase origin from the left foot's lift-offs."""
+    left = np.asarray(contacts[:, 0], dtype=bool)
+    liftoff = np.flatnonzero(left[:-1] & ~left[1:]) + 1
+    if len(liftoff) >= 2:
+        return float(np.mean(np.diff(t[liftoff]))), float(t[liftoff[0]])
+    return fallback, float(t[liftoff[0]]) if len(liftoff) else 0.0
+
+
+def from_gait(gait: Any, robot: Robot) -> ReferenceMotion:
+    """Convert a gait (Pinocchio conventions: ``t, q, v, tau, contacts, feet, com, metadata``)
+    computed for ``robot``'s variant into a :class:`ReferenceMotion`.
+
+    Raises:
+        ValueError: the gait was computed for another variant, or its arrays do not fit the model.
+    """
+    meta = gait.metadata if isinstance(gait.metadata, dict) else json.loads(str(gait.metadata))
+    variant = meta.get("variant", robot.variant)
+    if variant != robot.variant:
+        raise ValueError(
+            f"the gait was computed for the {variant!r} model, the environment simulates the "
+            f"{robot.variant!r} one: use actuation={variant!r} or a {robot.variant} gait"
+        )
+    q, v = np.asarray(gait.q, float), np.asarray(gait.v, float)
+    if q.shape[1] != robot.model.nq or v.shape[1] != robot.model.nv:
+        raise ValueError(
+            f"gait of size nq={q.shape[1]}, nv={v.shape[1]} does not fit {robot.name}/"
+            f"{robot.variant} (nq={robot.model.nq}, nv={robot.model.nv})"
+        )
+    tau = np.asarray(gait.tau, float)
+    if tau.shape[1] != len(robot.actuated_joints):
+        raise ValueError(f"gait torques have {tau.shape[1]} columns, expected 12 actuators")
+    t = np.asarray(gait.t, float) - float(gait.t[0])
+    contacts = np.asarray(gait.contacts, bool)
+    period, origin = _gait_period(t, contacts, float(meta.get("period", t[-1])))
+    return ReferenceMotion(
+        t=t,
+        qpos=np.array([robot.q_to_qpos(qi) for qi in q]),
+        qvel=np.array([robot.v_to_qvel(qi, vi) for qi, vi in zip(q, v, strict=True)]),
+        tau=tau,
+        feet=np.asarray(gait.feet, float)[:, :, :3],
+        com=np.asarray(gait.com, float),
+        contacts=contacts,
+        speed=float(meta.get("speed", 0.0)),
+        period=period,
+        phase_origin=origin,
+        variant=robot.variant,
+    )
+
+
+def read_gait(path: str | Path) -> Any:
+    """Read a gait file with :class:`parawalk.gaits.reference_gait.ReferenceGait`."""
+    from parawalk.gaits.reference_gait import ReferenceGait
+
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"gait file not found: {path}")
+    return ReferenceGait.load(path)
+
+
+def standing_torques(robot: Robot, q: np.ndarray) -> np.ndarray:
+    """Smallest actuator torques holding ``q`` still in double support: the gravity forces not
+    taken by the feet contacts and the loop closures (least squares, Pinocchio)."""
+    model, data = robot.model, robot.model.createData()
+    g = pin.computeGeneralizedGravity(model, data, q)
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    rows = [pin.getFrameJacobian(model, data, f, pin.LOCAL) for f in robot.feet_frame_ids]
+    if robot.closures:
+        rows.append(closure_jacobian(model, model.createData(), robot.closures, q)[1])
+    A = np.vstack(rows).T  # nv x (contact + closure rows)
+    u, s, _ = np.linalg.svd(A)
+    left_null = u[:, int(np.sum(s > 1e-9 * s[0])) :]
+    B = robot.actuation_matrix
+    return np.linalg.lstsq(left_null.T @ B, left_null.T @ g, rcond=None)[0]
+
+
+def standing(robot: Robot, duration: float = 10.0, dt: float = 0.015) -> ReferenceMotion:
+    """A constant reference at the nominal closed pose, with gravity-compensation torques."""
+    n = int(np.ceil(duration / dt))
+    qpos0 = robot.q_to_qpos(robot.q0)
+    m = robot.mj_model
+    d = mujoco.MjData(m)
+    d.qpos[:] = qpos0
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)
+    feet = np.array([d.site(s).xpos.copy() for s in robot.feet_frames])
+    com = d.subtree_com[m.body("pelvis").id].copy()
+    return ReferenceMotion(
+        t=np.arange(n + 1) * dt,
+        qpos=np.tile(qpos0, (n + 1, 1)),
+        qvel=np.zeros((n + 1, m.nv)),
+        tau=np.tile(standing_torques(robot, robot.q0), (n, 1)),
+        feet=np.tile(feet, (n + 1, 1, 1)),
+        com=np.tile(com, (n + 1, 1)),
+        contacts=np.ones((n + 1, 2), bool),
+        speed=0.0,
+        period=1.0,
+        phase_origin=0.0,
+        variant=robot.variant,
+    )
+
+
+def load_reference(source: Any, robot: Robot, standing_duration: float = 10.0) -> ReferenceMotion:
+    """A :class:`ReferenceMotion` from ``source``: ``None`` (the shipped walking gait of the
+    variant if present, else :func:`standing`), ``"standing"``, a gait file path, a gait object,
+    or a :class:`ReferenceMotion` (returned as is)."""
+    if isinstance(source, ReferenceMotion):
+        return source
+    if source is None:
+        path = default_gait_path(robot.name, robot.variant)
+        source = path if path.is_file() else "standing"
+    if isinstance(source, str) and source == "standing":
+        return standing(robot, standing_duration)
+    if isinstance(source, str | Path):
+        source = read_gait(source)
+    return from_gait(source, robot)
