@@ -1,0 +1,157 @@
+"""Run directories and crash-safe checkpoints.
+
+A run directory holds::
+
+    config.json     the TrainConfig (``--resume`` reads it back)
+    versions.json   versions of Python and of the libraries that shape the result
+    seed            the seed, alone, for scripts
+    normalizer.npz  the frozen observation normalisation (see parawalk.training.envs)
+    checkpoint.pt   learner state: networks, optimiser, counters (tensors and numbers only)
+    policy.pt/.json the deployable actor (see parawalk.policies)
+    progress.csv    one line per checkpoint: env steps, wall time, mean episode return and length
+    tb/             TensorBoard logs
+
+Every file is written to a temporary name in the same directory and then renamed, so a run killed
+at any moment leaves the previous complete version, and ``--resume`` loses at most one checkpoint
+interval. Checkpoints hold only tensors, numbers and strings and are read with
+``torch.load(weights_only=True)``: no pickled code is ever executed when loading.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib.metadata
+import json
+import os
+import platform
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO, Any
+
+from parawalk.training.config import TrainConfig
+
+CHECKPOINT = "checkpoint.pt"
+CONFIG = "config.json"
+PROGRESS = "progress.csv"
+PROGRESS_HEADER = "env_steps,wall_time_s,mean_return,mean_length\n"
+VERSIONED = (
+    "parawalk",
+    "torch",
+    "stable-baselines3",
+    "rsl-rl-lib",
+    "gymnasium",
+    "mujoco",
+    "numpy",
+    "pin",
+)
+
+
+@contextlib.contextmanager
+def atomic_open(path: str | Path, mode: str = "w") -> Iterator[IO[Any]]:
+    """Open a temporary file next to ``path`` and rename it over ``path`` on success."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, mode) as f:
+            yield f
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def write_json(path: str | Path, data: Any) -> None:
+    """Atomically write ``data`` as indented JSON."""
+    with atomic_open(path) as f:
+        json.dump(data, f, indent=2, sort_keys=True)
+        f.write("\n")
+
+
+def versions() -> dict[str, str]:
+    """Versions of Python and of the installed libraries that shape a run's result."""
+    out = {"python": platform.python_version(), "platform": platform.platform()}
+    for name in VERSIONED:
+        try:
+            out[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+def init_run_dir(run_dir: str | Path, cfg: TrainConfig) -> Path:
+    """Create a fresh run directory with its config, versions and seed.
+
+    Raises:
+        FileExistsError: the directory already holds a run (resume it or choose another).
+    """
+    run_dir = Path(run_dir)
+    if (run_dir / CONFIG).exists():
+        raise FileExistsError(f"{run_dir} already holds a run; pass --resume or another --run-dir")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    write_json(run_dir / CONFIG, cfg.to_dict())
+    write_json(run_dir / "versions.json", versions())
+    with atomic_open(run_dir / "seed") as f:
+        f.write(f"{cfg.seed}\n")
+    with atomic_open(run_dir / PROGRESS) as f:
+        f.write(PROGRESS_HEADER)
+    return run_dir
+
+
+def load_run_config(run_dir: str | Path) -> TrainConfig:
+    """The TrainConfig a run was started with."""
+    path = Path(run_dir) / CONFIG
+    if not path.is_file():
+        raise FileNotFoundError(f"no run in {run_dir} (missing {CONFIG})")
+    return TrainConfig.load(path)
+
+
+def save_checkpoint(run_dir: str | Path, state: dict[str, Any]) -> None:
+    """Atomically write the learner state (tensors, numbers and strings only)."""
+    import torch
+
+    with atomic_open(Path(run_dir) / CHECKPOINT, "wb") as f:
+        torch.save(state, f)
+
+
+def load_checkpoint(path: str | Path, device: str = "cpu") -> dict[str, Any]:
+    """Read a checkpoint without unpickling code (``weights_only=True``)."""
+    import torch
+
+    path = Path(path)
+    if path.is_dir():
+        path = path / CHECKPOINT
+    if not path.is_file():
+        raise FileNotFoundError(f"no checkpoint at {path}")
+    return torch.load(path, map_location=device, weights_only=True)
+
+
+def append_progress(
+    run_dir: str | Path, env_steps: int, wall_time: float, mean_return: float, mean_length: float
+) -> None:
+    """Append one learning-curve point, rewriting the file atomically.
+
+    Points at or beyond ``env_steps`` (left by an interrupted run that is resumed from an
+    earlier checkpoint) are dropped first, so the curve stays monotonic.
+    """
+    path = Path(run_dir) / PROGRESS
+    lines = path.read_text().splitlines(keepends=True)[1:] if path.exists() else []
+    kept = [line for line in lines if int(line.split(",")[0]) < env_steps]
+    with atomic_open(path) as f:
+        f.write(PROGRESS_HEADER)
+        f.writelines(kept)
+        f.write(f"{env_steps},{wall_time:.3f},{mean_return:.6g},{mean_length:.6g}\n")
+
+
+def read_progress(run_dir: str | Path) -> list[dict[str, float]]:
+    """The learning curve of a run, one dict per checkpoint."""
+    path = Path(run_dir) / PROGRESS
+    if not path.exists():
+        return []
+    rows = path.read_text().splitlines()
+    keys = rows[0].split(",")
+    return [dict(zip(keys, map(float, row.split(",")), strict=True)) for row in rows[1:]]

@@ -1,0 +1,165 @@
+"""Training configuration: one plain dataclass, written to every run directory as JSON.
+
+Everything that changes a run's outcome lives here, so that ``config.json`` alone reproduces a run
+and ``--resume`` rebuilds exactly the same learner. Scaling to a GPU or a cluster is a matter of
+``device`` and ``num_envs`` (and ``n_steps``, to keep the batch size), not of code.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+ALGOS = ("sb3", "rsl-rl")
+INITS = ("scratch", "warm")
+ACTUATIONS = ("complete", "simplified")
+
+
+@dataclass
+class WarmStartConfig:
+    """How PPO is warm-started from the reference (OCP) gait.
+
+    Attributes:
+        episodes: reference-tracking rollouts collected for cloning and critic pretraining.
+        action_noise: std of the Gaussian noise added to the executed expert action while
+            collecting, so that the clone also sees (and is labelled on) states off the reference.
+        bc_epochs: passes of behaviour cloning over the collected data.
+        critic_epochs: passes of critic regression on the discounted returns of the rollouts.
+        batch_size: minibatch size of both regressions.
+        lr: Adam learning rate of both regressions.
+    """
+
+    episodes: int = 8
+    action_noise: float = 0.1
+    bc_epochs: int = 60
+    critic_epochs: int = 60
+    batch_size: int = 256
+    lr: float = 1e-3
+
+
+@dataclass
+class TrainConfig:
+    """A PPO run.
+
+    Attributes:
+        algo: ``"sb3"`` (Stable-Baselines3 PPO) or ``"rsl-rl"`` (rsl-rl's PPO with a privileged
+            critic when the environment provides one).
+        actuation: robot model the policy is trained on, ``"complete"`` (motors, loop closures) or
+            ``"simplified"`` (fictive serial actuators).
+        init: ``"scratch"`` (random initialisation) or ``"warm"`` (behaviour cloning of the
+            reference gait plus critic pretraining, see :mod:`parawalk.training.warm_start`).
+        steps: total environment steps (summed over the parallel environments).
+        seed: seed of the networks, the environments and the sampling.
+        num_envs: parallel environments; the main knob for a GPU or a cluster.
+        n_steps: steps per environment and per PPO iteration (batch = ``num_envs * n_steps``).
+        lr: Adam learning rate of PPO.
+        gamma: discount factor.
+        gae_lambda: GAE parameter.
+        n_epochs: PPO epochs per iteration.
+        num_mini_batches: minibatches per epoch.
+        clip_range: PPO ratio clipping.
+        entropy_coef: entropy bonus.
+        desired_kl: target KL of rsl-rl's adaptive learning rate (``None``: fixed ``lr``); SB3
+            stops an update early at 1.5 times this value.
+        hidden: hidden layer sizes of the actor and of the critic.
+        activation: ``"elu"`` or ``"tanh"``.
+        log_std_scratch: initial log std of the actions for a scratch run.
+        log_std_warm: initial log std for a warm run: small, so that PPO explores around the clone
+            rather than destroying it.
+        checkpoint_every: PPO iterations between atomic checkpoints (``--resume`` loses at most
+            this many).
+        device: torch device of the learner (``"cpu"``, ``"cuda"``, ``"cuda:1"``...).
+        torch_threads: CPU threads torch may use (1 on a shared machine).
+        env_id: Gymnasium id of the environment.
+        reference: reference gait file (``None``: the environment's default for ``actuation``).
+        env_kwargs: extra keyword arguments of the environment.
+        norm_episodes: reference rollouts used to fix the observation normalisation (scratch runs;
+            warm runs reuse their cloning data).
+        warm: warm-start settings.
+    """
+
+    algo: str = "sb3"
+    actuation: str = "complete"
+    init: str = "scratch"
+    steps: int = 200_000
+    seed: int = 0
+    num_envs: int = 4
+    n_steps: int = 256
+    lr: float = 3e-4
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    n_epochs: int = 5
+    num_mini_batches: int = 4
+    clip_range: float = 0.2
+    entropy_coef: float = 0.0
+    desired_kl: float | None = 0.01
+    hidden: tuple[int, ...] = (256, 128)
+    activation: str = "elu"
+    log_std_scratch: float = -0.5
+    log_std_warm: float = -2.0
+    checkpoint_every: int = 5
+    device: str = "cpu"
+    torch_threads: int = 1
+    env_id: str = "parawalk/Walk-v0"
+    reference: str | None = None
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    norm_episodes: int = 4
+    warm: WarmStartConfig = field(default_factory=WarmStartConfig)
+
+    def __post_init__(self) -> None:
+        if self.algo not in ALGOS:
+            raise ValueError(f"algo must be one of {', '.join(ALGOS)}, not {self.algo!r}")
+        if self.init not in INITS:
+            raise ValueError(f"init must be one of {', '.join(INITS)}, not {self.init!r}")
+        if self.actuation not in ACTUATIONS:
+            raise ValueError(
+                f"actuation must be one of {', '.join(ACTUATIONS)}, not {self.actuation!r}"
+            )
+        if self.activation not in ("elu", "tanh"):
+            raise ValueError(f"activation must be 'elu' or 'tanh', not {self.activation!r}")
+        if min(self.steps, self.num_envs, self.n_steps, self.checkpoint_every) < 1:
+            raise ValueError("steps, num_envs, n_steps and checkpoint_every must be positive")
+        self.hidden = tuple(int(h) for h in self.hidden)
+        if isinstance(self.warm, dict):
+            self.warm = WarmStartConfig(**self.warm)
+
+    @property
+    def batch_size(self) -> int:
+        """Transitions per PPO iteration."""
+        return self.num_envs * self.n_steps
+
+    @property
+    def iterations(self) -> int:
+        """PPO iterations needed to reach ``steps`` (the last one may overshoot)."""
+        return -(-self.steps // self.batch_size)
+
+    @property
+    def initial_log_std(self) -> float:
+        return self.log_std_warm if self.init == "warm" else self.log_std_scratch
+
+    def make_env_kwargs(self) -> dict[str, Any]:
+        """Keyword arguments of ``gymnasium.make(env_id, ...)``."""
+        kwargs: dict[str, Any] = {"actuation": self.actuation}
+        if self.reference is not None:
+            kwargs["reference"] = self.reference
+        kwargs.update(self.env_kwargs)
+        return kwargs
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
+        """Inverse of :meth:`to_dict`; unknown keys are an error, so typos do not pass silently."""
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = set(data) - names
+        if unknown:
+            raise ValueError(f"unknown training options: {', '.join(sorted(unknown))}")
+        return cls(**data)
+
+    @classmethod
+    def load(cls, path: str | Path) -> TrainConfig:
+        return cls.from_dict(json.loads(Path(path).read_text()))

@@ -1,0 +1,188 @@
+"""Environments as both learners see them.
+
+* :func:`make_env`: one Gymnasium environment of a :class:`~parawalk.training.config.TrainConfig`.
+* :class:`ObsNormalizer` and :class:`NormalizeObservation`: a *frozen* affine normalisation of the
+  observations. The statistics are measured once, on rollouts of the reference gait, before any
+  learning, and then never change: cloning, critic pretraining and PPO all see the same inputs
+  (running statistics that drift during PPO are a known way to wreck a warm start), and the
+  deployed policy embeds the same numbers.
+* :class:`RslVecEnv`: the rsl-rl ``VecEnv`` contract over Gymnasium environments, stepping them in
+  one process with same-step resets, and exposing the privileged critic observation as the
+  ``critic`` group when the environment provides one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from parawalk.policies.networks import OBS_CLIP
+from parawalk.training.config import TrainConfig
+
+CRITIC_KEY = "critic_obs"
+"""Key of the privileged critic observation in the environments' ``info``."""
+
+
+def make_env(cfg: TrainConfig, render_mode: str | None = None, **overrides: Any) -> gym.Env:
+    """A fresh environment of the run (``overrides`` replace keyword arguments, e.g. actuation)."""
+    if cfg.env_id.startswith("parawalk/"):
+        import parawalk.envs  # noqa: F401  (registers the parawalk environments)
+    kwargs = {**cfg.make_env_kwargs(), **overrides}
+    if render_mode is not None:
+        kwargs["render_mode"] = render_mode
+    return gym.make(cfg.env_id, **kwargs)
+
+
+def critic_observation(info: dict[str, Any]) -> np.ndarray | None:
+    """The privileged critic observation of one step, if the environment provides one."""
+    value = info.get(CRITIC_KEY)
+    return None if value is None else np.asarray(value, dtype=np.float32)
+
+
+@dataclass
+class ObsNormalizer:
+    """Frozen per-dimension affine normalisation ``clip((x - mean) / std, +-OBS_CLIP)``."""
+
+    mean: np.ndarray
+    std: np.ndarray
+
+    @classmethod
+    def fit(cls, samples: np.ndarray, min_std: float = 1e-2) -> ObsNormalizer:
+        """Statistics of ``samples`` (n x dim); near-constant dimensions get ``min_std``."""
+        samples = np.asarray(samples, dtype=np.float64)
+        return cls(
+            samples.mean(0).astype(np.float32),
+            np.maximum(samples.std(0), min_std).astype(np.float32),
+        )
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        return np.clip((x - self.mean) / self.std, -OBS_CLIP, OBS_CLIP).astype(np.float32)
+
+
+def save_normalizers(path: str | Path, actor: ObsNormalizer, critic: ObsNormalizer | None) -> None:
+    """Write the normalisers as a plain ``.npz`` (no pickle)."""
+    from parawalk.training.checkpoints import atomic_open
+
+    arrays = {"actor_mean": actor.mean, "actor_std": actor.std}
+    if critic is not None:
+        arrays |= {"critic_mean": critic.mean, "critic_std": critic.std}
+    with atomic_open(path, "wb") as f:
+        np.savez(f, **arrays)
+
+
+def load_normalizers(path: str | Path) -> tuple[ObsNormalizer, ObsNormalizer | None]:
+    with np.load(path, allow_pickle=False) as data:
+        actor = ObsNormalizer(data["actor_mean"], data["actor_std"])
+        critic = (
+            ObsNormalizer(data["critic_mean"], data["critic_std"])
+            if "critic_mean" in data
+            else None
+        )
+    return actor, critic
+
+
+class NormalizeObservation(gym.ObservationWrapper):
+    """Apply a frozen :class:`ObsNormalizer` to the observations (and to ``info``'s critic one)."""
+
+    def __init__(
+        self, env: gym.Env, actor: ObsNormalizer, critic: ObsNormalizer | None = None
+    ) -> None:
+        super().__init__(env)
+        self.actor_norm, self.critic_norm = actor, critic
+        shape = env.observation_space.shape
+        self.observation_space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, shape, np.float32)
+
+    def observation(self, observation: np.ndarray) -> np.ndarray:
+        return self.actor_norm(observation)
+
+    def _critic(self, info: dict[str, Any]) -> dict[str, Any]:
+        value = critic_observation(info)
+        if value is not None and self.critic_norm is not None:
+            info = {**info, CRITIC_KEY: self.critic_norm(value)}
+        return info
+
+    def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
+        obs, info = super().reset(**kwargs)
+        return obs, self._critic(info)
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        obs, reward, terminated, truncated, info = super().step(action)
+        return obs, reward, terminated, truncated, self._critic(info)
+
+
+class RslVecEnv:
+    """rsl-rl ``VecEnv`` over ``num_envs`` Gymnasium environments stepped in this process.
+
+    Observations come as a TensorDict with the group ``policy`` and, when the environments put a
+    privileged observation in ``info["critic_obs"]``, the group ``critic``. An environment that
+    ends is reset in the same step (rsl-rl expects the new episode's observation at once), and
+    truncations are reported in ``extras["time_outs"]`` so that PPO bootstraps them. Actions are
+    clipped to the action space, as Stable-Baselines3 does, so both learners act alike.
+    """
+
+    def __init__(self, envs: list[gym.Env], seed: int, device: str = "cpu") -> None:
+        import torch
+
+        self.envs = envs
+        self.num_envs = len(envs)
+        self.device = device
+        self.cfg: dict[str, Any] = {}
+        space = envs[0].action_space
+        self.num_actions = int(np.prod(space.shape))
+        self._low, self._high = space.low, space.high
+        spec = envs[0].spec
+        self.max_episode_length = (
+            int(spec.max_episode_steps) if spec and spec.max_episode_steps else 1000
+        )
+        self.episode_length_buf = torch.zeros(self.num_envs, dtype=torch.long, device=device)
+        obs, critic = [], []
+        for i, env in enumerate(envs):
+            o, info = env.reset(seed=seed + i)
+            obs.append(o)
+            critic.append(critic_observation(info))
+        self._obs = self._pack(obs, critic)
+
+    def _pack(self, obs: list[np.ndarray], critic: list[np.ndarray | None]) -> Any:
+        import torch
+        from tensordict import TensorDict
+
+        groups = {"policy": torch.as_tensor(np.stack(obs), dtype=torch.float32, device=self.device)}
+        if critic[0] is not None:
+            groups["critic"] = torch.as_tensor(
+                np.stack(critic), dtype=torch.float32, device=self.device
+            )
+        return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
+
+    def get_observations(self) -> Any:
+        return self._obs
+
+    def step(self, actions: Any) -> tuple[Any, Any, Any, dict[str, Any]]:
+        import torch
+
+        acts = np.clip(actions.detach().cpu().numpy(), self._low, self._high)
+        obs, critic = [], []
+        rewards = np.zeros(self.num_envs, dtype=np.float32)
+        dones = np.zeros(self.num_envs, dtype=bool)
+        time_outs = np.zeros(self.num_envs, dtype=bool)
+        for i, env in enumerate(self.envs):
+            o, r, terminated, truncated, info = env.step(acts[i])
+            rewards[i], dones[i] = r, terminated or truncated
+            time_outs[i] = truncated and not terminated
+            if dones[i]:
+                o, info = env.reset()
+            obs.append(o)
+            critic.append(critic_observation(info))
+        self.episode_length_buf += 1
+        done_t = torch.as_tensor(dones, device=self.device)
+        self.episode_length_buf[done_t] = 0
+        self._obs = self._pack(obs, critic)
+        extras = {"time_outs": torch.as_tensor(time_outs, device=self.device), "log": {}}
+        return self._obs, torch.as_tensor(rewards, device=self.device), done_t.long(), extras
+
+    def close(self) -> None:
+        for env in self.envs:
+            env.close()

@@ -1,0 +1,219 @@
+"""One training run, whichever the learner: preparation, warm start, checkpoints, resume.
+
+:func:`train` is what ``parawalk train`` calls. It
+
+1. creates the run directory (config, versions, seed) or, with ``resume``, reads it back;
+2. measures the frozen observation normalisation on reference rollouts, and for a warm run clones
+   the reference and pretrains the critic on the same rollouts
+   (:mod:`~parawalk.training.warm_start`);
+3. builds the learner (:class:`~parawalk.training.sb3_runner.Sb3Runner` or
+   :class:`~parawalk.training.rsl_rl_runner.RslRlRunner`), loads the last checkpoint or the warm
+   start, and trains to ``cfg.steps`` environment steps;
+4. every ``checkpoint_every`` iterations, atomically writes the learner state, the deployable
+   policy and one learning-curve point.
+
+Wall time in ``progress.csv`` includes the preparation (rollouts, cloning), so warm and scratch
+runs are compared at equal cost.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from parawalk.policies.networks import PolicyNet, copy_linear_weights, linear_layers, save_policy
+from parawalk.training import checkpoints as ck
+from parawalk.training.config import TrainConfig
+from parawalk.training.envs import ObsNormalizer, load_normalizers, save_normalizers
+
+NORMALIZER = "normalizer.npz"
+WARM_START = "warm_start.pt"
+
+
+class Learner(Protocol):
+    """What :func:`train` needs from a learning library's PPO."""
+
+    env_steps: int
+    action_space: Any
+
+    def warm_start(self, actor: Any, critic: Any) -> None:
+        """Copy a cloned actor MLP and a pretrained critic MLP into the learner."""
+
+    def state(self) -> dict[str, Any]:
+        """Learner state for a checkpoint (tensors, numbers and strings only)."""
+
+    def load_state(self, state: dict[str, Any]) -> None: ...
+
+    def actor_layers(self) -> list[Any]:
+        """Linear layers of the actor's mean, in forward order."""
+
+    def episode_stats(self) -> tuple[float, float]:
+        """Mean return and length of the recent training episodes (NaN if none ended)."""
+
+    def learn(self, on_checkpoint: Any, progress: Any) -> None:
+        """Train to ``cfg.steps``; ``on_checkpoint()`` every ``checkpoint_every`` iterations."""
+
+    def close(self) -> None: ...
+
+
+def _prepare(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
+    """Normalisation (and for a warm run the clone and critic), once per run directory."""
+    import torch
+
+    from parawalk.training import warm_start as ws
+
+    start = time.perf_counter()
+    warm = cfg.init == "warm"
+    episodes = cfg.warm.episodes if warm else cfg.norm_episodes
+    noise = cfg.warm.action_noise
+    rollouts = ws.collect_reference_rollouts(cfg, episodes, noise, seed=cfg.seed + 10_000)
+    actor_norm, critic_norm = ws.fit_normalizers(rollouts)
+    info: dict[str, Any] = {
+        "reference_episodes": episodes,
+        "reference_steps": len(rollouts.rewards),
+        "reference_mean_return": float(
+            np.mean([seg.sum() for seg in np.split(rollouts.rewards, rollouts.ends[:-1])])
+        ),
+        "reference_mean_length": float(np.mean(np.diff(np.concatenate([[0], rollouts.ends])))),
+    }
+    if warm:
+        actor, bc_loss = ws.behaviour_clone(rollouts, actor_norm, cfg)
+        # Stable-Baselines3's critic reads the actor's observation; rsl-rl's the privileged one.
+        privileged = cfg.algo == "rsl-rl" and critic_norm is not None
+        critic_in = critic_norm if privileged and critic_norm is not None else actor_norm
+        critic, critic_loss = ws.pretrain_critic(rollouts, critic_in, cfg, privileged)
+        info |= {"bc_mse": bc_loss, "critic_mse": critic_loss}
+        with ck.atomic_open(run_dir / WARM_START, "wb") as f:
+            torch.save({"actor": actor.state_dict(), "critic": critic.state_dict()}, f)
+    save_normalizers(run_dir / NORMALIZER, actor_norm, critic_norm)
+    info["prepare_time_s"] = time.perf_counter() - start
+    ck.write_json(run_dir / "prepare.json", info)
+    return info
+
+
+def _make_learner(
+    cfg: TrainConfig, run_dir: Path, norms: tuple[ObsNormalizer, ObsNormalizer | None]
+) -> Learner:
+    if cfg.algo == "sb3":
+        from parawalk.training.sb3_runner import Sb3Runner
+
+        return Sb3Runner(cfg, run_dir, *norms)
+    from parawalk.training.rsl_rl_runner import RslRlRunner
+
+    return RslRlRunner(cfg, run_dir, *norms)
+
+
+def policy_net(
+    cfg: TrainConfig, layers: list[Any], norm: ObsNormalizer, action_space: Any
+) -> PolicyNet:
+    """The deployable actor: the learner's mean MLP behind the frozen normalisation."""
+    import torch
+
+    net = PolicyNet(len(norm.mean), len(layers[-1].bias), cfg.hidden, cfg.activation)
+    copy_linear_weights(layers, linear_layers(net.mlp))
+    with torch.no_grad():
+        net.obs_mean.copy_(torch.as_tensor(norm.mean))
+        net.obs_std.copy_(torch.as_tensor(norm.std))
+        net.action_low.copy_(torch.as_tensor(action_space.low))
+        net.action_high.copy_(torch.as_tensor(action_space.high))
+    return net
+
+
+def train(
+    cfg: TrainConfig | None = None,
+    run_dir: str | Path = "runs/default",
+    resume: bool = False,
+    steps: int | None = None,
+    progress: bool = True,
+) -> Path:
+    """Train (or, with ``resume``, continue) the run in ``run_dir``; returns ``run_dir``.
+
+    ``steps`` overrides the total environment steps (to extend a finished run on resume).
+
+    Raises:
+        FileExistsError: a new run is asked for in a directory that holds one.
+        FileNotFoundError: ``resume`` without a run in ``run_dir``.
+    """
+    import torch
+    from tqdm import tqdm
+
+    run_dir = Path(run_dir)
+    if resume:
+        cfg = ck.load_run_config(run_dir)
+    elif cfg is None:
+        raise ValueError("a new run needs a TrainConfig")
+    else:
+        ck.init_run_dir(run_dir, cfg)
+    if steps is not None:
+        cfg.steps = steps
+        ck.write_json(run_dir / ck.CONFIG, cfg.to_dict())
+    torch.set_num_threads(cfg.torch_threads)
+    torch.manual_seed(cfg.seed)
+
+    prepare_path = run_dir / "prepare.json"
+    if not (run_dir / NORMALIZER).exists() or (
+        cfg.init == "warm" and not (run_dir / WARM_START).exists()
+    ):
+        prep = _prepare(cfg, run_dir)
+    else:
+        prep = json.loads(prepare_path.read_text())
+    norms = load_normalizers(run_dir / NORMALIZER)
+    learner = _make_learner(cfg, run_dir, norms)
+
+    wall = prep["prepare_time_s"]
+    if (run_dir / ck.CHECKPOINT).exists():
+        state = ck.load_checkpoint(run_dir, cfg.device)
+        learner.load_state(state)
+        wall = float(state["wall_time_s"])
+    elif cfg.init == "warm":
+        weights = torch.load(run_dir / WARM_START, map_location=cfg.device, weights_only=True)
+        learner.warm_start(weights["actor"], weights["critic"])
+    clock = time.perf_counter()
+    action_space = learner.action_space
+    meta = {
+        "algo": cfg.algo,
+        "actuation": cfg.actuation,
+        "init": cfg.init,
+        "env_id": cfg.env_id,
+        "reference": cfg.reference,
+        "seed": cfg.seed,
+    }
+
+    def on_checkpoint() -> None:
+        elapsed = wall + time.perf_counter() - clock
+        state = {**learner.state(), "wall_time_s": elapsed}
+        ck.save_checkpoint(run_dir, state)
+        net = policy_net(cfg, learner.actor_layers(), norms[0], action_space)
+        save_policy(run_dir, net, {**meta, "env_steps": learner.env_steps})
+        mean_return, mean_length = learner.episode_stats()
+        if not math.isnan(mean_return):
+            ck.append_progress(run_dir, learner.env_steps, elapsed, mean_return, mean_length)
+
+    if not (run_dir / "policy.pt").exists():
+        save_policy(
+            run_dir,
+            policy_net(cfg, learner.actor_layers(), norms[0], action_space),
+            {**meta, "env_steps": 0},
+        )
+    bar = tqdm(
+        total=cfg.steps,
+        initial=min(learner.env_steps, cfg.steps),
+        unit="step",
+        disable=not progress,
+        desc=f"{cfg.algo} {cfg.actuation} {cfg.init}",
+    )
+    try:
+        learner.learn(on_checkpoint, bar)
+    except KeyboardInterrupt:
+        bar.close()
+        print(f"interrupted: resume with `parawalk train --resume --run-dir {run_dir}`")
+        raise
+    finally:
+        learner.close()
+    bar.close()
+    return run_dir

@@ -1,0 +1,173 @@
+"""Training machinery: each learner trains a few iterations, checkpoints, resumes and evaluates;
+warm starts clone the expert; policies load safely and export to ONNX.
+
+The learners run on a tiny tracking task with the walking environment's contract (residual action
+in [-1, 1] with an expert ``reference_action()``, reward terms in ``info``, a privileged critic
+observation in ``info["critic_obs"]``), so these tests take seconds.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch")
+pytest.importorskip("stable_baselines3")
+pytest.importorskip("rsl_rl")
+
+from parawalk.policies import export_onnx, load_policy  # noqa: E402
+from parawalk.training import checkpoints as ck  # noqa: E402
+from parawalk.training.config import TrainConfig, WarmStartConfig  # noqa: E402
+from parawalk.training.run import train  # noqa: E402
+
+TOY_ID = "parawalk-test/ToyTrack-v0"
+
+
+class ToyTrack(gym.Env):
+    """A PD-driven mass tracking a sine; the residual action shifts the PD target.
+
+    A constant load makes the zero action lag the reference; the expert action is the
+    feed-forward that cancels it.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
+    dt, kp, kd, scale, load, period = 0.05, 40.0, 8.0, 0.5, 6.0, 2.0
+
+    def __init__(self, actuation: str = "complete", reference: str | None = None, render_mode=None):
+        self.actuation, self.render_mode = actuation, render_mode
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (5,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+    def _ref(self, t: float) -> float:
+        return 0.5 * math.sin(2 * math.pi * t / self.period)
+
+    def _obs(self) -> np.ndarray:
+        phase = 2 * math.pi * self.t / self.period
+        return np.array(
+            [self.x, self.v, math.sin(phase), math.cos(phase), self._ref(self.t)], dtype=np.float32
+        )
+
+    def _info(self) -> dict:
+        return {"critic_obs": np.append(self._obs(), self.load).astype(np.float32)}
+
+    def reference_action(self) -> np.ndarray:
+        return np.array([-self.load / (self.kp * self.scale)], dtype=np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.t = 0.0
+        self.x, self.v = self.np_random.normal(0.0, 0.02), 0.0
+        return self._obs(), self._info()
+
+    def step(self, action):
+        target = self._ref(self.t) + self.scale * float(np.clip(action[0], -1, 1))
+        acc = self.kp * (target - self.x) - self.kd * self.v + self.load
+        self.v += acc * self.dt
+        self.x += self.v * self.dt
+        self.t += self.dt
+        error = self.x - self._ref(self.t)
+        tracking = math.exp(-((error / 0.1) ** 2))
+        info = {**self._info(), "reward_tracking": tracking}
+        return self._obs(), tracking, abs(error) > 0.4, False, info
+
+    def render(self):
+        return np.zeros((8, 8, 3), dtype=np.uint8)
+
+
+if TOY_ID not in gym.registry:
+    gym.register(TOY_ID, entry_point=ToyTrack, max_episode_steps=60)
+
+
+def tiny(algo: str, init: str = "scratch", steps: int = 256, **kw) -> TrainConfig:
+    return TrainConfig(
+        algo=algo,
+        init=init,
+        steps=steps,
+        num_envs=2,
+        n_steps=32,
+        hidden=(16, 16),
+        n_epochs=2,
+        num_mini_batches=2,
+        checkpoint_every=2,
+        env_id=TOY_ID,
+        norm_episodes=2,
+        warm=WarmStartConfig(episodes=4, bc_epochs=40, critic_epochs=20, batch_size=64, lr=3e-3),
+        **kw,
+    )
+
+
+@pytest.mark.parametrize("algo", ["sb3", "rsl-rl"])
+def test_train_checkpoint_resume(algo: str, tmp_path: Path) -> None:
+    run = train(tiny(algo), tmp_path / "run", progress=False)
+    for name in (
+        "config.json",
+        "versions.json",
+        "seed",
+        "checkpoint.pt",
+        "policy.pt",
+        "policy.json",
+    ):
+        assert (run / name).is_file(), name
+    first = ck.load_checkpoint(run)
+    steps = 256 if algo == "rsl-rl" else first["num_timesteps"]
+    assert steps >= 256
+    assert ck.load_run_config(run).algo == algo
+    with pytest.raises(FileExistsError):
+        train(tiny(algo), run, progress=False)
+
+    train(run_dir=run, resume=True, steps=512, progress=False)
+    curve = ck.read_progress(run)
+    assert curve and curve[-1]["env_steps"] >= 512
+    assert np.all(np.diff([p["env_steps"] for p in curve]) > 0)
+    action = load_policy(run)(np.zeros(5, dtype=np.float32))
+    assert action.shape == (1,) and -1.0 <= action[0] <= 1.0
+
+
+def test_resume_after_kill_loses_at_most_one_interval(tmp_path: Path) -> None:
+    cfg = tiny("rsl-rl", steps=64 * 6)
+    run = train(cfg, tmp_path / "run", progress=False)
+    # A kill mid-write leaves a temporary file and the previous complete checkpoint.
+    (run / ".checkpoint.pt.partial.tmp").write_bytes(b"\0" * 10)
+    state = ck.load_checkpoint(run)
+    assert state["iterations"] == 6
+    train(run_dir=run, resume=True, steps=64 * 8, progress=False)
+    assert ck.load_checkpoint(run)["iterations"] == 8
+
+
+def test_warm_start_clones_expert(tmp_path: Path) -> None:
+    cfg = tiny("sb3", init="warm", steps=64)
+    run = train(cfg, tmp_path / "warm", progress=False)
+    prepare = json.loads((run / "prepare.json").read_text())
+    assert prepare["bc_mse"] < 1e-2
+    policy = load_policy(run)
+    env = gym.make(TOY_ID)
+    obs, _ = env.reset(seed=3)
+    errors = []
+    for _ in range(20):
+        errors.append(abs(policy(obs)[0] - env.unwrapped.reference_action()[0]))
+        obs, *_ = env.step(policy(obs))
+    assert max(errors) < 0.1
+
+
+def test_checkpoints_are_weights_only(tmp_path: Path) -> None:
+    run = train(tiny("sb3", steps=64), tmp_path / "run", progress=False)
+    for name in ("checkpoint.pt", "policy.pt"):
+        torch.load(run / name, weights_only=True)
+    with pytest.raises(FileNotFoundError):
+        load_policy(tmp_path / "nothing")
+
+
+def test_onnx_matches_torch(tmp_path: Path) -> None:
+    pytest.importorskip("onnxruntime")
+    run = train(tiny("rsl-rl", steps=64), tmp_path / "run", progress=False)
+    error = export_onnx(run, tmp_path / "policy.onnx")
+    assert error < 1e-5
+    obs = np.random.default_rng(0).normal(size=(7, 5)).astype(np.float32)
+    np.testing.assert_allclose(
+        load_policy(tmp_path / "policy.onnx")(obs), load_policy(run)(obs), atol=1e-5
+    )
