@@ -16,3 +16,20 @@ __all__ = [
     "DifferentialActionDataClosedLoopFwdDynamics",
     "DifferentialActionModelClosedLoopFwdDynamics",
 ]
+
+from parawalk.ocp.problem import ContactSchedule, CostWeights, Gait, ModelOptions, WalkingProblem
+from parawalk.ocp.residuals import ResidualModelCoMVelocity, ResidualModelFlyHigh
+from parawalk.ocp.solve import SolveResult, solve, solve_gait
+
+__all__ += [
+    "ContactSchedule",
+    "CostWeights",
+    "Gait",
+    "ModelOptions",
+    "ResidualModelCoMVelocity",
+    "ResidualModelFlyHigh",
+    "SolveResult",
+    "WalkingProblem",
+    "solve",
+    "solve_gait",
+]

@@ -1,0 +1,221 @@
+"""Solve a walking shooting problem with FDDP (the reference settings).
+
+:func:`solve` runs ``crocoddyl.SolverFDDP`` from the quasi-static guess or from a previous
+solution (warm start), with the reference stopping threshold 1e-3, at most 200 iterations and
+``reg_min = 1e-6``, and returns a :class:`SolveResult` with the trajectory and the solver's
+figures. :class:`ProgressCallback` prints one line per iteration.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TextIO
+
+import crocoddyl
+import numpy as np
+
+TH_STOP = 1e-3
+MAX_ITER = 200
+REG_MIN = 1e-6
+
+
+class ProgressCallback(crocoddyl.CallbackAbstract):
+    """Print iteration, cost, stopping criterion, dynamic feasibility, step and regularisation."""
+
+    def __init__(self, stream: TextIO | None = None, label: str = "") -> None:
+        crocoddyl.CallbackAbstract.__init__(self)
+        self.stream = stream or sys.stdout
+        self.label = f"[{label}] " if label else ""
+        self.start = time.perf_counter()
+
+    def __call__(self, solver: crocoddyl.SolverAbstract) -> None:
+        if solver.iter == 0:
+            self.start = time.perf_counter()
+            print(f"{self.label}{'iter':>4} {'cost':>13} {'stop':>10} {'feas':>10} "
+                  f"{'step':>6} {'reg':>8} {'time':>7}", file=self.stream)
+        print(f"{self.label}{solver.iter:>4} {solver.cost:>13.6e} {solver.stop:>10.3e} "
+              f"{solver.ffeas:>10.3e} {solver.stepLength:>6.3f} {solver.preg:>8.1e} "
+              f"{time.perf_counter() - self.start:>6.1f}s", file=self.stream, flush=True)
+
+
+@dataclass
+class SolveResult:
+    """Outcome of :func:`solve`.
+
+    Attributes:
+        xs, us: state (N+1) and control (N) trajectories.
+        converged: the stopping criterion fell below the threshold.
+        iterations: FDDP iterations done.
+        cost: total cost of the solution.
+        stop: final value of the stopping criterion.
+        feasibility: final dynamic infeasibility (max gap).
+        solve_time: wall-clock seconds spent in ``solve``.
+    """
+
+    xs: np.ndarray
+    us: np.ndarray
+    converged: bool
+    iterations: int
+    cost: float
+    stop: float
+    feasibility: float
+    solve_time: float
+
+    @property
+    def time_per_iteration(self) -> float:
+        return self.solve_time / max(self.iterations, 1)
+
+    def status(self) -> dict:
+        """Plain-data summary, for metadata and tables."""
+        return {"converged": self.converged, "iterations": self.iterations, "cost": self.cost,
+                "stop": self.stop, "feasibility": self.feasibility,
+                "solve_time": self.solve_time}
+
+
+def make_solver(problem: crocoddyl.ShootingProblem, th_stop: float = TH_STOP,
+                reg_min: float = REG_MIN) -> crocoddyl.SolverFDDP:
+    """An FDDP solver with the reference settings."""
+    solver = crocoddyl.SolverFDDP(problem)
+    solver.th_stop = th_stop
+    solver.reg_min = reg_min
+    return solver
+
+
+def solve(problem: crocoddyl.ShootingProblem,
+          init: tuple[Sequence[np.ndarray], Sequence[np.ndarray]] | None = None,
+          max_iter: int = MAX_ITER, th_stop: float = TH_STOP, reg_min: float = REG_MIN,
+          verbose: bool = False, label: str = "", stream: TextIO | None = None) -> SolveResult:
+    """Solve ``problem`` with FDDP.
+
+    Args:
+        problem: the shooting problem.
+        init: (xs, us) warm start (a previous solution); default the quasi-static guess
+            (x0 everywhere and the controls that hold it).
+        max_iter, th_stop, reg_min: solver settings (reference values by default).
+        verbose: print one line per iteration (to ``stream``, default stdout).
+        label: prefix of the printed lines.
+    """
+    if init is None:
+        xs = [np.array(problem.x0) for _ in range(problem.T + 1)]
+        us = list(problem.quasiStatic(xs[:-1]))
+    else:
+        xs, us = [np.asarray(x) for x in init[0]], [np.asarray(u) for u in init[1]]
+        if len(xs) != problem.T + 1 or len(us) != problem.T:
+            raise ValueError(f"warm start has {len(xs)} states and {len(us)} controls; the "
+                             f"problem needs {problem.T + 1} and {problem.T}")
+    solver = make_solver(problem, th_stop, reg_min)
+    if verbose:
+        solver.setCallbacks([ProgressCallback(stream, label)])
+    start = time.perf_counter()
+    solver.solve(xs, us, max_iter, False)
+    elapsed = time.perf_counter() - start
+    return SolveResult(
+        xs=np.array(solver.xs), us=np.array(solver.us),
+        converged=bool(solver.stop <= th_stop), iterations=int(solver.iter),
+        cost=float(solver.cost), stop=float(solver.stop), feasibility=float(solver.ffeas),
+        solve_time=elapsed)
+
+
+def gait_metrics(robot, traj: dict[str, np.ndarray], friction_mu: float = 0.7,
+                 cop_half_size: float = 0.05) -> dict[str, float]:
+    """Physical checks of a walking trajectory (arrays of :meth:`WalkingProblem.trajectory`).
+
+    Returns CoM height mean/max/min, the peak torque of each actuator over its limit
+    (``torque_ratio``: max over actuators), the largest stance-foot slip between two contact
+    nodes (m), the foot speed and tilt at touchdown, the largest tangential/normal force ratio,
+    the smallest normal force in contact, the largest CoP distance from the sole centre, and the
+    serial knee range.
+    """
+    import pinocchio as pin
+
+    contacts, feet, forces = traj["contacts"], traj["feet"], traj["forces"]
+    dt = float(traj["t"][1] - traj["t"][0])
+    slip, td_speed, td_tilt = 0.0, 0.0, 0.0
+    for i in range(2):
+        for k in range(1, contacts.shape[0]):
+            if contacts[k, i] and contacts[k - 1, i]:
+                slip = max(slip, float(np.linalg.norm(feet[k, i, :3] - feet[k - 1, i, :3])))
+            elif contacts[k, i] and not contacts[k - 1, i]:
+                td_speed = max(td_speed, float(np.linalg.norm(
+                    feet[k, i, :3] - feet[k - 1, i, :3]) / dt))
+                rot = pin.Quaternion(feet[k, i, 3:]).toRotationMatrix()
+                td_tilt = max(td_tilt, float(np.arccos(np.clip(rot[2, 2], -1.0, 1.0))))
+    on = contacts[:-1]
+    f = forces[on]
+    fz = f[:, 2]
+    ft = np.linalg.norm(f[:, :2], axis=1)
+    cop = np.abs(np.stack([-f[:, 4], f[:, 3]], axis=1) / np.maximum(fz, 1e-9)[:, None])
+    peak = np.abs(traj["tau"]).max(axis=0)
+    knee = traj["serial_q"][:, [3, 9]]
+    return {
+        "com_height_mean": float(traj["com"][:, 2].mean()),
+        "com_height_max": float(traj["com"][:, 2].max()),
+        "com_height_min": float(traj["com"][:, 2].min()),
+        "torque_ratio": float((peak / robot.torque_limits).max()),
+        "peak_torque_actuator": robot.actuated_joints[int(np.argmax(peak / robot.torque_limits))],
+        "stance_slip": slip,
+        "touchdown_speed": td_speed,
+        "touchdown_tilt": td_tilt,
+        "friction_ratio": float((ft / np.maximum(fz, 1e-9)).max()) if fz.size else 0.0,
+        "friction_ok": bool(fz.size == 0 or (ft <= friction_mu * fz + 1e-6).all()),
+        "min_normal_force": float(fz.min()) if fz.size else 0.0,
+        "cop_max": float(cop.max()) if cop.size else 0.0,
+        "cop_ok": bool(cop.size == 0 or cop.max() <= cop_half_size + 1e-3),
+        "knee_min": float(knee.min()),
+        "knee_max": float(knee.max()),
+        "distance": float(traj["com"][-1, 0] - traj["com"][0, 0]),
+    }
+
+
+def format_summary(robot, result: SolveResult, metrics: dict) -> str:
+    """A few lines stating convergence, time and the physical checks."""
+    status = "converged" if result.converged else "NOT converged"
+    return "\n".join([
+        f"{robot.name}/{robot.variant}: {status} in {result.iterations} iterations, "
+        f"{result.solve_time:.1f} s ({1e3 * result.time_per_iteration:.0f} ms/iter), "
+        f"cost {result.cost:.3f}, stop {result.stop:.1e}, gaps {result.feasibility:.1e}",
+        f"  walked {metrics['distance']:.3f} m; CoM height mean {metrics['com_height_mean']:.3f}"
+        f" m, max {metrics['com_height_max']:.3f} m; serial knee in "
+        f"[{metrics['knee_min']:.2f}, {metrics['knee_max']:.2f}] rad",
+        f"  peak torque {100 * metrics['torque_ratio']:.0f} % of its limit "
+        f"({metrics['peak_torque_actuator']}); stance slip {1e3 * metrics['stance_slip']:.2f} mm;"
+        f" touchdown speed {metrics['touchdown_speed']:.3f} m/s, tilt "
+        f"{np.degrees(metrics['touchdown_tilt']):.2f} deg",
+        f"  friction |ft|/fz max {metrics['friction_ratio']:.2f} (in cone: "
+        f"{metrics['friction_ok']}); min normal force {metrics['min_normal_force']:.1f} N; "
+        f"CoP max {1e3 * metrics['cop_max']:.1f} mm (in sole: {metrics['cop_ok']})",
+    ])
+
+
+def solve_gait(robot, gait, weights=None, max_iter: int = MAX_ITER, verbose: bool = False,
+               command: str = "", init=None):
+    """Build, solve and package one walk: returns (ReferenceGait, SolveResult, summary text)."""
+    import datetime
+
+    import crocoddyl as _crocoddyl
+    import pinocchio as pin
+
+    import parawalk
+    from parawalk.gaits.reference_gait import ReferenceGait
+    from parawalk.ocp.problem import WalkingProblem
+
+    wp = WalkingProblem(robot, gait, weights)
+    result = solve(wp.problem, init, max_iter=max_iter, verbose=verbose, label=robot.variant)
+    traj = wp.trajectory(result.xs, result.us)
+    costs = traj.pop("costs")
+    metrics = gait_metrics(robot, traj, wp.weights.friction_mu, wp.weights.cop_half_size)
+    meta = wp.metadata()
+    meta.update({
+        "solver": {**result.status(), "th_stop": TH_STOP, "reg_min": REG_MIN,
+                   "max_iter": max_iter},
+        "iterations": result.iterations, "cost": result.cost, "cost_terms": costs,
+        "metrics": metrics, "package_version": parawalk.__version__,
+        "versions": {"pinocchio": pin.__version__, "crocoddyl": _crocoddyl.__version__,
+                     "numpy": np.__version__},
+        "created_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+        "command": command,
+    })
+    return ReferenceGait(**traj, metadata=meta), result, format_summary(robot, result, metrics)
