@@ -5,7 +5,7 @@ VENV   ?= .venv
 PY      = $(VENV)/bin/python
 STAMP   = $(VENV)/.installed
 
-.PHONY: demo test lint venv clean
+.PHONY: demo test lint venv clean render-deps
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,9 +20,19 @@ venv: $(STAMP)
 demo: $(STAMP)
 	$(VENV)/bin/parawalk demo
 
-test: $(STAMP)
+test: $(STAMP) render-deps
 	$(VENV)/bin/ruff check .
 	MUJOCO_GL=$${MUJOCO_GL:-osmesa} $(PY) -m pytest -q
+
+# Headless rendering (MUJOCO_GL=osmesa) needs Debian's libosmesa6: installed when missing and
+# root; otherwise a notice, never a failure (EGL or a display can render instead).
+render-deps:
+	@if ldconfig -p 2>/dev/null | grep -q libOSMesa; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+		apt-get install -y -qq libosmesa6 >/dev/null 2>&1 || \
+		{ apt-get update -qq >/dev/null 2>&1 && apt-get install -y -qq libosmesa6 >/dev/null 2>&1; } || \
+		echo "render-deps: could not install libosmesa6; use MUJOCO_GL=egl"; \
+	else echo "render-deps: libosmesa6 missing (needs root: apt-get install -y libosmesa6)"; fi
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

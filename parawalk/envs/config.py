@@ -44,7 +44,7 @@ class RewardConfig:
 
 @dataclass
 class SimConfig:
-    """Physics settings. The robot file fixes the integrator (``implicitfast``) and the actuators."""
+    """Physics settings; the robot file fixes the integrator (``implicitfast``) and actuators."""
 
     #: physics time step (s); 500 Hz
     timestep: float = 0.002

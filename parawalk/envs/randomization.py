@@ -54,8 +54,12 @@ class ModelRandomizer:
         self.nominal(model)
         nu = model.nu
         if not self.cfg.enabled:
-            return Sample(float(self._friction[self.collision_geoms].max()), np.ones(model.nbody),
-                          np.ones(nu), 0)
+            return Sample(
+                float(self._friction[self.collision_geoms].max()),
+                np.ones(model.nbody),
+                np.ones(nu),
+                0,
+            )
         c = self.cfg
         friction = float(rng.uniform(*c.friction_range))
         mass_scale = rng.uniform(*c.mass_scale_range, size=model.nbody)

@@ -1,7 +1,7 @@
 """Reference motions for imitation: loading, interpolation, gait phase, actuator targets.
 
-A :class:`ReferenceMotion` holds an OCP gait in MuJoCo's conventions (``qpos``, ``qvel``); a
-:class:`ReferenceMotion` is built from a :class:`parawalk.gaits.reference_gait.ReferenceGait` (or
+A :class:`ReferenceMotion` holds an OCP gait in MuJoCo's conventions (``qpos``, ``qvel``); it
+is built from a :class:`parawalk.gaits.reference_gait.ReferenceGait` (or
 its ``.npz`` file) with :func:`load_reference`, or as a standing reference with :func:`standing`.
 
 The actuated joints of the simulation (the 12 motors of the complete model, the 12 serial joints
@@ -13,7 +13,7 @@ the simulation onto it puts the state on the closure manifold.
 
 from __future__ import annotations
 
-import json
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -22,15 +22,9 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
+from parawalk.gaits.reference_gait import ReferenceGait, default_gait_path
 from parawalk.robots import Robot
 from parawalk.robots.closed_loop_kinematics import closure_jacobian
-
-GAITS_DIR = Path(__file__).resolve().parents[1] / "assets" / "gaits"
-
-
-def default_gait_path(robot_name: str, variant: str) -> Path:
-    """Where the shipped walking gait of a robot variant lives (it may not exist)."""
-    return GAITS_DIR / f"{robot_name}_{variant}_walk.npz"
 
 
 @dataclass
@@ -57,8 +51,8 @@ class ReferenceMotion:
         com: centre of mass (N+1, 3).
         contacts: feet in contact (N+1, 2).
         speed: commanded forward speed (m/s), 0 for a standing reference.
-        period: gait cycle (s): time between two lift-offs of the left foot.
-        phase_origin: time of the first lift-off of the left foot (phase 0).
+        phase_of: gait-cycle phase in [0, 1) as a function of time (0 at the first lift-off,
+            see :meth:`ReferenceGait.phase`); constant 0 for a standing reference.
         variant: model variant the reference was computed for.
     """
 
@@ -70,17 +64,12 @@ class ReferenceMotion:
     com: np.ndarray
     contacts: np.ndarray
     speed: float
-    period: float
-    phase_origin: float
+    phase_of: Callable[[float], float]
     variant: str
 
     @property
     def duration(self) -> float:
         return float(self.t[-1])
-
-    def phase(self, time: float) -> float:
-        """Gait phase in [0, 1) at ``time``."""
-        return float(((time - self.phase_origin) / self.period) % 1.0)
 
     def state(self, time: float, quat_adr: np.ndarray) -> ReferenceState:
         """Linear interpolation at ``time`` (clamped to the reference), quaternions renormalised
@@ -97,68 +86,39 @@ class ReferenceMotion:
             tau=self.tau[min(k, len(self.tau) - 1)],
             feet=(1.0 - a) * self.feet[k] + a * self.feet[k + 1],
             com=(1.0 - a) * self.com[k] + a * self.com[k + 1],
-            phase=self.phase(time),
+            phase=float(self.phase_of(time)),
         )
 
 
-def _gait_period(t: np.ndarray, contacts: np.ndarray, fallback: float) -> tuple[float, float]:
-    """Gait cycle and phase origin from the left foot's lift-offs."""
-    left = np.asarray(contacts[:, 0], dtype=bool)
-    liftoff = np.flatnonzero(left[:-1] & ~left[1:]) + 1
-    if len(liftoff) >= 2:
-        return float(np.mean(np.diff(t[liftoff]))), float(t[liftoff[0]])
-    return fallback, float(t[liftoff[0]]) if len(liftoff) else 0.0
-
-
-def from_gait(gait: Any, robot: Robot) -> ReferenceMotion:
-    """Convert a gait (Pinocchio conventions: ``t, q, v, tau, contacts, feet, com, metadata``)
-    computed for ``robot``'s variant into a :class:`ReferenceMotion`.
+def from_gait(gait: ReferenceGait, robot: Robot) -> ReferenceMotion:
+    """Convert a gait computed for ``robot``'s variant into a :class:`ReferenceMotion`.
 
     Raises:
         ValueError: the gait was computed for another variant, or its arrays do not fit the model.
     """
-    meta = gait.metadata if isinstance(gait.metadata, dict) else json.loads(str(gait.metadata))
-    variant = meta.get("variant", robot.variant)
+    variant = gait.variant or robot.variant
     if variant != robot.variant:
         raise ValueError(
             f"the gait was computed for the {variant!r} model, the environment simulates the "
             f"{robot.variant!r} one: use actuation={variant!r} or a {robot.variant} gait"
         )
-    q, v = np.asarray(gait.q, float), np.asarray(gait.v, float)
-    if q.shape[1] != robot.model.nq or v.shape[1] != robot.model.nv:
-        raise ValueError(
-            f"gait of size nq={q.shape[1]}, nv={v.shape[1]} does not fit {robot.name}/"
-            f"{robot.variant} (nq={robot.model.nq}, nv={robot.model.nv})"
-        )
+    qpos, qvel = gait.to_mujoco(robot)
     tau = np.asarray(gait.tau, float)
     if tau.shape[1] != len(robot.actuated_joints):
         raise ValueError(f"gait torques have {tau.shape[1]} columns, expected 12 actuators")
-    t = np.asarray(gait.t, float) - float(gait.t[0])
-    contacts = np.asarray(gait.contacts, bool)
-    period, origin = _gait_period(t, contacts, float(meta.get("period", t[-1])))
+    t0 = float(gait.t[0])
     return ReferenceMotion(
-        t=t,
-        qpos=np.array([robot.q_to_qpos(qi) for qi in q]),
-        qvel=np.array([robot.v_to_qvel(qi, vi) for qi, vi in zip(q, v, strict=True)]),
+        t=np.asarray(gait.t, float) - t0,
+        qpos=qpos,
+        qvel=qvel,
         tau=tau,
         feet=np.asarray(gait.feet, float)[:, :, :3],
         com=np.asarray(gait.com, float),
-        contacts=contacts,
-        speed=float(meta.get("speed", 0.0)),
-        period=period,
-        phase_origin=origin,
+        contacts=np.asarray(gait.contacts, bool),
+        speed=float(gait.metadata.get("speed", 0.0)),
+        phase_of=lambda time: gait.phase(time + t0),
         variant=robot.variant,
     )
-
-
-def read_gait(path: str | Path) -> Any:
-    """Read a gait file with :class:`parawalk.gaits.reference_gait.ReferenceGait`."""
-    from parawalk.gaits.reference_gait import ReferenceGait
-
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"gait file not found: {path}")
-    return ReferenceGait.load(path)
 
 
 def standing_torques(robot: Robot, q: np.ndarray) -> np.ndarray:
@@ -198,8 +158,7 @@ def standing(robot: Robot, duration: float = 10.0, dt: float = 0.015) -> Referen
         com=np.tile(com, (n + 1, 1)),
         contacts=np.ones((n + 1, 2), bool),
         speed=0.0,
-        period=1.0,
-        phase_origin=0.0,
+        phase_of=lambda time: 0.0,
         variant=robot.variant,
     )
 
@@ -211,10 +170,12 @@ def load_reference(source: Any, robot: Robot, standing_duration: float = 10.0) -
     if isinstance(source, ReferenceMotion):
         return source
     if source is None:
-        path = default_gait_path(robot.name, robot.variant)
+        path = default_gait_path(robot.variant, robot.name)
         source = path if path.is_file() else "standing"
     if isinstance(source, str) and source == "standing":
         return standing(robot, standing_duration)
     if isinstance(source, str | Path):
-        source = read_gait(source)
+        if not Path(source).is_file():
+            raise FileNotFoundError(f"gait file not found: {source}")
+        source = ReferenceGait.load(source)
     return from_gait(source, robot)

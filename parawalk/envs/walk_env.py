@@ -43,7 +43,9 @@ def build_model(robot: Robot, cfg: EnvConfig) -> mujoco.MjModel:
         friction=[cfg.sim.floor_friction, 0.005, 0.0001],
     )
     spec.worldbody.add_light(
-        pos=[0, 0, 3], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
+        pos=[0, 0, 3],
+        dir=[0, 0, -1],
+        type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
         diffuse=[0.7, 0.7, 0.7],
     )
     for act in spec.actuators:
@@ -144,8 +146,9 @@ class WalkEnv(gym.Env):
     than ``max_tilt`` (0.8 rad), or the physics diverges (``info["unstable"]``). Truncated after
     ``max_episode_s`` (10 s) or at the end of the reference.
 
-    **Info.** ``reward_terms``, ``time`` (reference time, s), ``phase``, ``closure_pos`` and
-    ``closure_rot`` (largest weld violation, m and rad), ``base_height``, ``unstable``.
+    **Info.** ``reward_terms``, ``critic_obs`` (the 79-dim observation with the privileged
+    group), ``time`` (reference time, s), ``phase``, ``closure_pos`` and ``closure_rot`` (largest
+    weld violation, m and rad), ``base_height``, ``unstable`` (after a step).
 
     Args:
         actuation: ``"complete"`` or ``"simplified"`` (overrides ``config.actuation``).
@@ -255,12 +258,15 @@ class WalkEnv(gym.Env):
         d.ctrl[:] = self._targets(ref, self._action)
         mujoco.mj_forward(m, d)
         self._time, self._elapsed = t0, 0
-        return self._observation(ref), self._info(ref, {})
+        obs = self._observation(ref)
+        return obs, self._info(ref, {}, obs)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         action = np.asarray(action, dtype=float)
         if action.shape != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, not {action.shape}")
+            raise ValueError(
+                f"action must have shape {self.action_space.shape}, not {action.shape}"
+            )
         if not np.all(np.isfinite(action)):
             bad = "NaN" if np.any(np.isnan(action)) else "infinite"
             raise ValueError(
@@ -296,11 +302,12 @@ class WalkEnv(gym.Env):
             self._elapsed * self.dt >= self.cfg.termination.max_episode_s - 1e-9
             or self._time >= self.reference.duration - 1e-9
         )
-        info = self._info(ref, terms)
+        obs = self._observation(ref)
+        info = self._info(ref, terms, obs)
         info["unstable"] = unstable
         if self.render_mode == "human":
             self.render()
-        return self._observation(ref), reward, terminated, truncated, info
+        return obs, reward, terminated, truncated, info
 
     # ----- internals -----------------------------------------------------------------------
     def _targets(self, ref: ReferenceState, action: np.ndarray) -> np.ndarray:
@@ -383,10 +390,16 @@ class WalkEnv(gym.Env):
                     out[k] += f if bodies[1] == foot else -f
         return out
 
-    def _info(self, ref: ReferenceState, terms: dict[str, float]) -> dict[str, Any]:
+    def _info(
+        self, ref: ReferenceState, terms: dict[str, float], obs: np.ndarray
+    ) -> dict[str, Any]:
         pos, rot = closure_violation(self.model, self.data)
+        critic = (
+            obs if self.cfg.privileged else np.concatenate([obs, self.privileged_observation()])
+        )
         return {
             "reward_terms": terms,
+            "critic_obs": critic,
             "time": self._time,
             "phase": ref.phase,
             "closure_pos": pos,
@@ -408,9 +421,9 @@ class WalkEnv(gym.Env):
             return self._renderer.render()
         if self.render_mode == "human":
             if self._viewer is None:
-                import mujoco.viewer
+                from mujoco import viewer
 
-                self._viewer = mujoco.viewer.launch_passive(self.model, self.data)
+                self._viewer = viewer.launch_passive(self.model, self.data)
             self._viewer.sync()
         return None
 
@@ -421,4 +434,3 @@ class WalkEnv(gym.Env):
         if self._viewer is not None:
             self._viewer.close()
             self._viewer = None
-
