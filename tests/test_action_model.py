@@ -252,17 +252,28 @@ def test_tiny_ocp_holds_the_four_bar() -> None:
     assert solver.us[0] == pytest.approx(np.array(quasi_static[0]), rel=0.1)
 
 
-def test_quasi_static_control_cancels_accelerations() -> None:
+def four_bar_model(backend: str):
     link = spatial_four_bar()
     state = crocoddyl.StateMultibody(link.model)
     actuation = ActuationModelJointSelection(state, link.actuated)
     dam = DifferentialActionModelClosedLoopFwdDynamics(
-        state, actuation, link.constraints, crocoddyl.CostModelSum(state, actuation.nu))
+        state, actuation, link.constraints, crocoddyl.CostModelSum(state, actuation.nu),
+        backend=backend)
+    return dam, link.q0
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("name", ["four_bar", "biped_double_support"])
+def test_quasi_static_control_cancels_accelerations(name: str, backend: str) -> None:
+    """Also on the over-actuated biped in double support (internal-force controls exist)."""
+    builder = four_bar_model if name == "four_bar" else MODELS[name]
+    dam, q0 = builder(backend)
     data = dam.createData()
-    x = np.concatenate([link.q0, np.zeros(state.nv)])
+    x = np.concatenate([q0, np.zeros(dam.state.nv)])
     u = dam.quasiStatic(data, x)
     dam.calc(data, x, u)
     assert np.abs(data.xout).max() < 1e-8
+    assert np.abs(u).max() < 1e3
 
 
 # ----- bad input and actuation --------------------------------------------------------------------

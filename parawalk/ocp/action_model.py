@@ -180,12 +180,13 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
         dtau_du = np.reshape(data.actuation.dtau_du, (nv, self.nu))
         data.Fx[:, :nv] = d.ddq_dq
         data.Fx[:, nv:] = d.ddq_dv
-        data.Fx += d.ddq_dtau @ dtau_dx
         data.Fu = d.ddq_dtau @ dtau_du
         data.dlambda_dx[:, :nv] = d.dlambda_dq
         data.dlambda_dx[:, nv:] = d.dlambda_dv
-        data.dlambda_dx += d.dlambda_dtau @ dtau_dx
         data.dlambda_du[:, :] = d.dlambda_dtau @ dtau_du
+        if dtau_dx.any():  # state-dependent actuation; zero for the usual selection models
+            data.Fx += d.ddq_dtau @ dtau_dx
+            data.dlambda_dx += d.dlambda_dtau @ dtau_dx
         data.joint.dtau_dx = dtau_dx
         data.joint.dtau_du = dtau_du
         data.joint.da_dx = data.Fx
@@ -200,8 +201,12 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
                     maxiter: int = 100, tol: float = 1e-9) -> np.ndarray:
         """Controls that hold the configuration of ``x`` at rest: Gauss-Newton on ``ddq = 0``.
 
-        With the velocity set to zero, ``u`` minimises ``|ddq(q, 0, u)|``; this is exact after
-        one step for an actuation linear in ``u``. ``ShootingProblem.quasiStatic`` calls it.
+        With the velocity set to zero, ``u`` is the minimum-norm minimiser of
+        ``|ddq(q, 0, u)|``; this is exact after one step for an actuation linear in ``u``.
+        Singular values of ``Fu`` below ``1e-8`` of the largest are treated as zero: an
+        over-actuated closed chain (the biped in double support) has controls that produce
+        internal forces only, and round-off must not be inverted along them.
+        ``ShootingProblem.quasiStatic`` calls this method.
         """
         x_rest = np.array(x, dtype=float)
         x_rest[self.state.nq:] = 0.0
@@ -210,7 +215,7 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
             self.calc(data, x_rest, u)
             self.calcDiff(data, x_rest, u)
             fu = np.reshape(data.Fu, (self.state.nv, self.nu))
-            du = np.linalg.lstsq(fu, -data.xout, rcond=None)[0]
+            du = np.linalg.lstsq(fu, -data.xout, rcond=1e-8)[0]
             u += du
             if np.linalg.norm(du) <= tol:
                 break
