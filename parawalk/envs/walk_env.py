@@ -191,8 +191,9 @@ class WalkEnv(gym.Env):
         self.robot = load("battobot", variant=cfg.actuation)
         self.model = build_model(self.robot, cfg)
         self.data = mujoco.MjData(self.model)
+        horizon = cfg.termination.max_episode_s
         self.reference: ReferenceMotion = load_reference(
-            gait, self.robot, standing_duration=cfg.termination.max_episode_s
+            gait, self.robot, standing_duration=horizon if np.isfinite(horizon) else 10.0
         )
         self.frame_skip = cfg.sim.frame_skip
         self.dt = self.model.opt.timestep * self.frame_skip
@@ -213,7 +214,7 @@ class WalkEnv(gym.Env):
         self._qpos0 = m.key_qpos[m.key("home").id].copy()
         self._kp = m.actuator_gainprm[:, 0].copy()
         self._kv = -m.actuator_biasprm[:, 2].copy()
-        self._limits = m.actuator_forcerange[:, 1].copy()
+        self.torque_limits = m.actuator_forcerange[:, 1].copy()
         self._pelvis = m.body("pelvis").id
         self._feet_sites = [m.site(s).id for s in self.robot.feet_frames]
         self._foot_body = [m.site_bodyid[s] for s in self._feet_sites]
@@ -318,7 +319,7 @@ class WalkEnv(gym.Env):
         if self.cfg.velocity_targets:
             offset += self._kv * ref.qvel[self._act_v]
         if self.cfg.feedforward:
-            offset += np.clip(ref.tau, -self._limits, self._limits)
+            offset += np.clip(ref.tau, -self.torque_limits, self.torque_limits)
         return target + offset / self._kp
 
     def _rotation(self) -> np.ndarray:
@@ -338,7 +339,7 @@ class WalkEnv(gym.Env):
             "com": rewards.com(d.subtree_com[self._pelvis], ref.com, c),
             "base_orientation": rewards.base_orientation(d.qpos[3:7], ref.qpos[3:7], c),
             "base_height": rewards.base_height(float(d.qpos[2]), float(ref.qpos[2]), c),
-            "torque": rewards.torque(d.actuator_force, self._limits, c),
+            "torque": rewards.torque(d.actuator_force, self.torque_limits, c),
             "action_rate": rewards.action_rate(action, self._action, c),
         }
 
@@ -374,6 +375,18 @@ class WalkEnv(gym.Env):
                 self.feet_forces().ravel(),
             ]
         ).astype(np.float32)
+
+    def tracking_errors(self) -> dict[str, Any]:
+        """Errors against the reference at the current time: ``joints`` (serial joints, 12, rad),
+        ``feet`` (sole distances, 2, m), ``base`` and ``com`` (position distances, m)."""
+        ref = self.reference.state(self._time, self._quat_adr)
+        d = self.data
+        return {
+            "joints": d.qpos[self._ser_q] - ref.qpos[self._ser_q],
+            "feet": np.linalg.norm(self._feet() - ref.feet, axis=1),
+            "base": float(np.linalg.norm(d.qpos[:3] - ref.qpos[:3])),
+            "com": float(np.linalg.norm(d.subtree_com[self._pelvis] - ref.com)),
+        }
 
     def feet_forces(self) -> np.ndarray:
         """Contact force of the floor on each foot, world frame (2 x 3, N)."""
@@ -412,7 +425,13 @@ class WalkEnv(gym.Env):
         """An RGB frame (``rgb_array``) from a camera following the base, or a viewer update."""
         if self.render_mode == "rgb_array":
             if self._renderer is None:
-                self._renderer = mujoco.Renderer(self.model, self.height, self.width)
+                try:
+                    self._renderer = mujoco.Renderer(self.model, self.height, self.width)
+                except mujoco.FatalError as exc:
+                    raise RuntimeError(
+                        f"cannot render offscreen ({exc}); without a display set MUJOCO_GL=egl "
+                        "or MUJOCO_GL=osmesa before MuJoCo is imported"
+                    ) from exc
             cam = mujoco.MjvCamera()
             cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
             cam.trackbodyid = self._pelvis
