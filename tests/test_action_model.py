@@ -215,7 +215,8 @@ def test_terminal_node_evaluates_costs_only() -> None:
 
 # ----- a tiny optimal control problem ------------------------------------------------------------
 
-def test_tiny_ocp_holds_the_four_bar() -> None:
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_tiny_ocp_holds_the_four_bar(backend: str) -> None:
     """FDDP finds the crank torque that holds the spatial four-bar against gravity."""
     link = spatial_four_bar()
     model = link.model
@@ -236,7 +237,7 @@ def test_tiny_ocp_holds_the_four_bar() -> None:
 
     def node(weight_u: float, dt: float) -> crocoddyl.IntegratedActionModelEuler:
         dam = DifferentialActionModelClosedLoopFwdDynamics(state, actuation, link.constraints,
-                                                           costs(weight_u))
+                                                           costs(weight_u), backend=backend)
         return crocoddyl.IntegratedActionModelEuler(dam, dt)
 
     horizon = 10

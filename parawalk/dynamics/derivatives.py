@@ -104,8 +104,12 @@ def proximal_solve(G: np.ndarray, rhs: np.ndarray, mu: float, accuracy: float,
 
 def constrained_dynamics_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamicsData,
                                      q: np.ndarray, v: np.ndarray,
-                                     backend: str = "analytical") -> ConstrainedDynamicsDerivatives:
-    """Derivatives at the last solved state, with the back-end ``backend``."""
+                                     backend: str = "pinocchio") -> ConstrainedDynamicsDerivatives:
+    """Derivatives at the last solved state, with the back-end ``backend``.
+
+    "pinocchio" is the default because its C++ implementation is about twice as fast as the
+    analytical back-end, which it matches to 1e-12 (docs/dynamics.md).
+    """
     if backend == "analytical":
         return analytical_derivatives(dynamics, data, q, v)
     if backend == "pinocchio":
@@ -178,20 +182,20 @@ def analytical_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamic
         if not c.is_contact:
             v2_dq, a2_dq, a2_dv, j2 = pin.getFrameAccelerationDerivatives(
                 model, kin, c.joint2, c.placement2, LOCAL)
-            # 1X2 applied at once to 2J_2, d 2nu_2/dq, d 2a_2/dq, d 2a_2/dv
-            j2_1, x12_v2_dq, x12_a2_dq, x12_a2_dv = np.hsplit(
-                m12.action @ np.hstack([j2, v2_dq, a2_dq, a2_dv]), 4)
+            x12 = m12.action
+            j2_1 = x12 @ j2  # 1J_2
+            x12_v2_dq = x12 @ v2_dq
             nu2_1 = m12.act(c.placement2.actInv(kin.v[c.joint2]))  # 1nu_2 = 1X2 2nu_2
             a2_1 = m12.act(c.placement2.actInv(kin.a[c.joint2]))  # 1X2 2a_2
             jc -= j2_1  # eq. 8: J = 1J_1 - 1X2 2J_2
             ad_nu1, ad_nu2 = nu1.action, nu2_1.action
             nu2_jc = ad_nu2 @ jc
             # -d gamma_2 / dq, eq. 13 (with 1J_2 - 1J_1 = -J)
-            da_dq -= x12_a2_dq + a2_1.action @ jc
+            da_dq -= x12 @ a2_dq + a2_1.action @ jc
             # d gamma_3 / dq, eq. 15
             da_dq += ad_nu1 @ (nu2_jc + x12_v2_dq) - ad_nu2 @ v1_dq
             # velocity derivatives: 1X2 does not depend on v
-            da_dv += ad_nu1 @ j2_1 - ad_nu2 @ j1 - x12_a2_dv
+            da_dv += ad_nu1 @ j2_1 - ad_nu2 @ j1 - x12 @ a2_dv
             dnu_dq = v1_dq - nu2_jc - x12_v2_dq
             # eq. 19: d phi_2 / dq, the closure force re-expressed on the second joint
             f2 = m12.actInv(pin.Force(data.lambda_c[rows])).vector  # 2X*1 lambda

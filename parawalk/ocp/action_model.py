@@ -4,8 +4,8 @@
 kinematic loops, of Crocoddyl's ``DifferentialActionModelContactFwdDynamics``: its dynamics is
 the KKT system of :class:`parawalk.dynamics.ClosedLoopDynamics` (paper eq. 4) with foot contacts
 and 6D loop closures, and its derivatives come from either back-end of
-:mod:`parawalk.dynamics.derivatives` ("analytical", the paper's derivation, by default; or
-"pinocchio").
+:mod:`parawalk.dynamics.derivatives`: "pinocchio" (the default, about twice as fast on the biped,
+see docs/dynamics.md) or "analytical" (the paper's derivation written out); they agree to 1e-12.
 
 Its data is a ``crocoddyl.DataCollectorJointActMultibodyInContact`` (which is a
 ``DataCollectorMultibodyInContact``) whose contact data are those of Crocoddyl
@@ -74,14 +74,14 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
             ``RigidConstraintModel``). Contacts whose ``frame1`` names a model frame are also
             exposed to Crocoddyl as contact data named after the constraint.
         costs: the cost sum, built for ``actuation.nu`` controls.
-        backend: "analytical" (default) or "pinocchio", the derivative back-end.
+        backend: "pinocchio" (default) or "analytical", the derivative back-end.
         accuracy, mu, max_iter: proximal settings of the constrained solve.
     """
 
     def __init__(self, state: crocoddyl.StateMultibody,
                  actuation: crocoddyl.ActuationModelAbstract,
                  constraints: Sequence[KinematicConstraint | pin.RigidConstraintModel],
-                 costs: crocoddyl.CostModelSum, backend: str = "analytical",
+                 costs: crocoddyl.CostModelSum, backend: str = "pinocchio",
                  accuracy: float = DEFAULT_ACCURACY, mu: float = DEFAULT_MU,
                  max_iter: int = DEFAULT_MAX_ITER) -> None:
         if backend not in BACKENDS:
