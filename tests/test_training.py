@@ -38,7 +38,7 @@ class ToyTrack(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
     dt, kp, kd, scale, load, period = 0.05, 40.0, 8.0, 0.5, 6.0, 2.0
 
-    def __init__(self, actuation: str = "complete", reference: str | None = None, render_mode=None):
+    def __init__(self, actuation: str = "complete", gait: str | None = None, render_mode=None):
         self.actuation, self.render_mode = actuation, render_mode
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (5,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)

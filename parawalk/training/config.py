@@ -74,7 +74,8 @@ class TrainConfig:
         device: torch device of the learner (``"cpu"``, ``"cuda"``, ``"cuda:1"``...).
         torch_threads: CPU threads torch may use (1 on a shared machine).
         env_id: Gymnasium id of the environment.
-        reference: reference gait file (``None``: the environment's default for ``actuation``).
+        reference: reference gait file, passed as the environment's ``gait`` (``None``: the
+            environment's default for ``actuation``).
         env_kwargs: extra keyword arguments of the environment.
         norm_episodes: reference rollouts used to fix the observation normalisation (scratch runs;
             warm runs reuse their cloning data).
@@ -144,7 +145,7 @@ class TrainConfig:
         """Keyword arguments of ``gymnasium.make(env_id, ...)``."""
         kwargs: dict[str, Any] = {"actuation": self.actuation}
         if self.reference is not None:
-            kwargs["reference"] = self.reference
+            kwargs["gait"] = self.reference
         kwargs.update(self.env_kwargs)
         return kwargs
 

@@ -31,6 +31,7 @@ from parawalk.training import checkpoints as ck
 from parawalk.training.config import TrainConfig
 from parawalk.training.envs import ObsNormalizer, load_normalizers, save_normalizers
 
+ENV_ID = "parawalk/Walk-v0"
 NORMALIZER = "normalizer.npz"
 WARM_START = "warm_start.pt"
 
@@ -124,6 +125,21 @@ def policy_net(
     return net
 
 
+def _reference(cfg: TrainConfig, run_dir: Path) -> str | None:
+    """The run's reference gait: the configured one; for the complete walking robot without a
+    shipped complete gait, the shipped simplified walk converted by closed-loop inverse
+    kinematics (so both models track the same motion), written into the run directory."""
+    if cfg.reference is not None or cfg.actuation != "complete" or cfg.env_id != ENV_ID:
+        return cfg.reference
+    from parawalk.gaits.reference_gait import default_gait_path
+    from parawalk.training.transfer import complete_gait_path
+
+    if default_gait_path("complete").is_file():
+        return None
+    run_dir.mkdir(parents=True, exist_ok=True)
+    return str(complete_gait_path(default_gait_path("simplified"), run_dir))
+
+
 def train(
     cfg: TrainConfig | None = None,
     run_dir: str | Path = "runs/default",
@@ -148,6 +164,7 @@ def train(
     elif cfg is None:
         raise ValueError("a new run needs a TrainConfig")
     else:
+        cfg.reference = _reference(cfg, run_dir)
         ck.init_run_dir(run_dir, cfg)
     if steps is not None:
         cfg.steps = steps

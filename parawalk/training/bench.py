@@ -1,0 +1,154 @@
+"""``parawalk bench rl``: {simplified, complete} x {scratch, warm} x seeds, side by side.
+
+Every cell trains one PPO run with the same budget of environment steps and then evaluates it on
+the complete robot (a simplified-model policy through closed-loop inverse kinematics, as it
+would be deployed). The table reports, per cell:
+
+* environment steps and wall time until the mean training-episode return first reaches
+  ``threshold`` (the imitation reward is at most 1 per step, so 60 is about 1.2 s of good
+  tracking per episode on average); wall time includes the warm start's preparation;
+* the mean return at the end of the budget;
+* the success rate (full reference walked without falling) and the peak motor torque over its
+  limit, on the complete robot.
+
+Runs live in ``<out>/runs/<actuation>-<init>-s<seed>`` and are resumed when the bench is rerun,
+so an interrupted bench continues where it stopped. ``bench_rl.json`` (table, bench config, the
+base training config, versions), ``bench_rl.md`` and ``learning_curves.png`` are written
+atomically.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from parawalk.training import checkpoints as ck
+from parawalk.training.config import TrainConfig
+
+
+@dataclass
+class BenchConfig:
+    """A comparison of PPO set-ups (see the module docstring for the measured quantities)."""
+
+    algo: str = "rsl-rl"
+    steps: int = 20_000
+    seeds: int = 1
+    actuations: tuple[str, ...] = ("simplified", "complete")
+    inits: tuple[str, ...] = ("scratch", "warm")
+    threshold: float = 60.0
+    eval_seeds: int = 3
+    base: TrainConfig = dataclasses.field(
+        default_factory=lambda: TrainConfig(num_envs=16, n_steps=64, checkpoint_every=5)
+    )
+
+
+def first_reaching(curve: list[dict[str, float]], threshold: float) -> tuple[float, float]:
+    """Env steps and wall time of the first curve point at or above ``threshold`` (NaN: never)."""
+    for point in curve:
+        if point["mean_return"] >= threshold:
+            return point["env_steps"], point["wall_time_s"]
+    return math.nan, math.nan
+
+
+def run_cell(cfg: BenchConfig, actuation: str, init: str, seed: int, out: Path) -> dict[str, Any]:
+    """Train (or resume) and evaluate one cell; its table row."""
+    from parawalk.training.evaluate import evaluate
+    from parawalk.training.run import train
+
+    run_dir = out / "runs" / f"{actuation}-{init}-s{seed}"
+    if (run_dir / ck.CONFIG).exists():
+        train(run_dir=run_dir, resume=True, steps=cfg.steps)
+    else:
+        train_cfg = dataclasses.replace(
+            cfg.base, algo=cfg.algo, actuation=actuation, init=init, seed=seed, steps=cfg.steps
+        )
+        train(train_cfg, run_dir)
+    curve = ck.read_progress(run_dir)
+    steps, wall = first_reaching(curve, cfg.threshold)
+    ev = evaluate(run_dir, robot="complete", seeds=cfg.eval_seeds, video=False)["summary"]
+    return {
+        "actuation": actuation,
+        "init": init,
+        "seed": seed,
+        "steps_to_threshold": steps,
+        "wall_s_to_threshold": wall,
+        "final_mean_return": curve[-1]["mean_return"] if curve else math.nan,
+        "wall_s": curve[-1]["wall_time_s"] if curve else math.nan,
+        "success_rate_complete": ev["success_rate"],
+        "duration_s_complete": ev["duration_s"],
+        "peak_motor_torque_ratio": ev["peak_torque_ratio"],
+        "run_dir": str(run_dir),
+    }
+
+
+def format_table(result: dict[str, Any]) -> str:
+    """The bench table in Markdown."""
+    head = (
+        "| model | init | seed | steps to threshold | wall s to threshold | final return "
+        "| wall s | success (complete) | walked s (complete) | peak torque / limit |"
+    )
+    lines = [head, "|" + "---|" * 10]
+    for r in result["rows"]:
+        lines.append(
+            f"| {r['actuation']} | {r['init']} | {r['seed']} | {r['steps_to_threshold']:.0f} "
+            f"| {r['wall_s_to_threshold']:.0f} | {r['final_mean_return']:.1f} | {r['wall_s']:.0f} "
+            f"| {100 * r['success_rate_complete']:.0f} % | {r['duration_s_complete']:.2f} "
+            f"| {r['peak_motor_torque_ratio']:.2f} |"
+        )
+    return "\n".join(lines)
+
+
+def plot_curves(result: dict[str, Any], path: Path) -> None:
+    """Mean training-episode return against environment steps, one line per cell."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    colors = {
+        ("simplified", "scratch"): "C0",
+        ("simplified", "warm"): "C1",
+        ("complete", "scratch"): "C2",
+        ("complete", "warm"): "C3",
+    }
+    for r in result["rows"]:
+        curve = ck.read_progress(r["run_dir"])
+        label = f"{r['actuation']} {r['init']} s{r['seed']}"
+        ax.plot(
+            [p["env_steps"] for p in curve],
+            [p["mean_return"] for p in curve],
+            color=colors[r["actuation"], r["init"]],
+            label=label,
+        )
+    ax.axhline(result["bench"]["threshold"], color="k", ls="--", lw=0.8, label="threshold")
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("mean training-episode return")
+    ax.set_title(f"PPO ({result['bench']['algo']}) on the walking reference")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    with ck.atomic_open(path, "wb") as f:
+        fig.savefig(f, format="png", dpi=120)
+    plt.close(fig)
+
+
+def run_bench(cfg: BenchConfig, out: str | Path) -> dict[str, Any]:
+    """Run every cell of ``cfg`` into ``out``; the result (also written to ``out``)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = [
+        run_cell(cfg, actuation, init, seed, out)
+        for actuation in cfg.actuations
+        for init in cfg.inits
+        for seed in range(cfg.seeds)
+    ]
+    bench = dataclasses.asdict(cfg)
+    result = {"bench": bench, "rows": rows, "versions": ck.versions()}
+    ck.write_json(out / "bench_rl.json", result)
+    with ck.atomic_open(out / "bench_rl.md") as f:
+        f.write(format_table(result) + "\n")
+    plot_curves(result, out / "learning_curves.png")
+    return result

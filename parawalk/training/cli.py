@@ -1,0 +1,131 @@
+"""``parawalk train`` / ``eval`` / ``export`` / ``bench``: PPO on the walking environment.
+
+::
+
+    parawalk train --algo rsl-rl --actuation complete --init warm --steps 300000
+    parawalk train --run-dir runs/rsl-rl-complete-warm-s0 --resume      # after Ctrl-C or a kill
+    parawalk eval runs/rsl-rl-complete-warm-s0 --seeds 5                 # on the complete robot
+    parawalk export runs/rsl-rl-complete-warm-s0 -o walk.onnx
+    parawalk bench rl --steps 100000 --seeds 2
+
+Torch and the learning libraries are imported inside the handlers, so the rest of the command
+line starts fast and works without the ``train`` extra.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from parawalk.training.config import ACTUATIONS, ALGOS, INITS, TrainConfig
+
+
+def _train(args: argparse.Namespace) -> int:
+    from parawalk.training.run import train
+
+    if args.resume:
+        if args.run_dir is None:
+            raise ValueError("--resume needs --run-dir")
+        run = train(run_dir=args.run_dir, resume=True, steps=args.steps)
+    else:
+        options = json.loads(Path(args.config).read_text()) if args.config else {}
+        for key in ("algo", "actuation", "init", "steps", "seed", "num_envs", "n_steps", "lr"):
+            if getattr(args, key) is not None:
+                options[key] = getattr(args, key)
+        for key in ("device", "reference", "checkpoint_every"):
+            if getattr(args, key) is not None:
+                options[key] = getattr(args, key)
+        cfg = TrainConfig.from_dict(options)
+        run_dir = args.run_dir or f"runs/{cfg.algo}-{cfg.actuation}-{cfg.init}-s{cfg.seed}"
+        run = train(cfg, run_dir)
+    print(f"run directory: {run} (TensorBoard: tensorboard --logdir {Path(run) / 'tb'})")
+    return 0
+
+
+def _eval(args: argparse.Namespace) -> int:
+    from parawalk.training.evaluate import evaluate, format_summary
+
+    result = evaluate(
+        args.run,
+        robot=args.robot,
+        seeds=args.seeds,
+        reset_noise=args.reset_noise,
+        randomize=args.randomize,
+        video=not args.no_video,
+    )
+    print(format_summary(result))
+    return 0
+
+
+def _export(args: argparse.Namespace) -> int:
+    from parawalk.policies import export_onnx
+
+    out = args.output or str(Path(args.run) / "policy.onnx")
+    error = export_onnx(args.run, out)
+    print(f"wrote {out} (max |onnxruntime - torch| = {error:.2e})")
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from parawalk.training.bench import BenchConfig, format_table, run_bench
+
+    cfg = BenchConfig(
+        algo=args.algo,
+        steps=args.steps,
+        seeds=args.seeds,
+        actuations=tuple(args.actuations),
+        inits=tuple(args.inits),
+        threshold=args.threshold,
+        eval_seeds=args.eval_seeds,
+    )
+    result = run_bench(cfg, args.out)
+    print(format_table(result))
+    print(f"results in {args.out}")
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``train``, ``eval``, ``export`` and ``bench`` to the ``parawalk`` command line."""
+    p = subparsers.add_parser("train", help="train a walking policy with PPO")
+    p.add_argument("--algo", choices=ALGOS)
+    p.add_argument("--actuation", choices=ACTUATIONS)
+    p.add_argument("--init", choices=INITS, help="scratch, or warm start from the reference")
+    p.add_argument("--steps", type=int, help="total environment steps")
+    p.add_argument("--seed", type=int)
+    p.add_argument("--num-envs", type=int, help="parallel environments (scale up on big machines)")
+    p.add_argument("--n-steps", type=int, help="steps per environment and PPO iteration")
+    p.add_argument("--lr", type=float)
+    p.add_argument("--device", help="torch device of the learner: cpu, cuda, cuda:1...")
+    p.add_argument("--reference", help="reference gait .npz (default: the shipped walk)")
+    p.add_argument("--checkpoint-every", type=int, help="PPO iterations between checkpoints")
+    p.add_argument("--config", help="JSON file of TrainConfig fields (flags override it)")
+    p.add_argument("--run-dir", help="default: runs/<algo>-<actuation>-<init>-s<seed>")
+    p.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
+    p.set_defaults(func=_train)
+
+    p = subparsers.add_parser("eval", help="evaluate a trained policy on the robot")
+    p.add_argument("run", help="run directory")
+    p.add_argument("--robot", choices=ACTUATIONS, default="complete")
+    p.add_argument("--seeds", type=int, default=5, help="episodes (one seed each)")
+    p.add_argument("--reset-noise", type=float, default=0.02, help="joint noise at reset (rad)")
+    p.add_argument("--randomize", action="store_true", help="domain randomisation on")
+    p.add_argument("--no-video", action="store_true")
+    p.set_defaults(func=_eval)
+
+    p = subparsers.add_parser("export", help="export a policy to ONNX (checked with onnxruntime)")
+    p.add_argument("run", help="run directory or policy.pt")
+    p.add_argument("-o", "--output", help="default: <run>/policy.onnx")
+    p.set_defaults(func=_export)
+
+    p = subparsers.add_parser("bench", help="benchmarks: `bench rl` compares PPO set-ups")
+    p.add_argument("what", choices=["rl"])
+    p.add_argument("--algo", choices=ALGOS, default="rsl-rl")
+    p.add_argument("--steps", type=int, default=20_000, help="environment steps per run")
+    p.add_argument("--seeds", type=int, default=1)
+    p.add_argument("--actuations", nargs="+", choices=ACTUATIONS, default=list(ACTUATIONS))
+    p.add_argument("--inits", nargs="+", choices=INITS, default=list(INITS))
+    p.add_argument("--threshold", type=float, default=60.0, help="tracking-return threshold")
+    p.add_argument("--eval-seeds", type=int, default=3)
+    p.add_argument("--out", default="results/bench_rl")
+    p.set_defaults(func=_bench)

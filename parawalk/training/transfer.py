@@ -1,0 +1,143 @@
+"""From the simplified (serial) model to the complete robot, as a serial policy is deployed.
+
+* :func:`complete_gait_from_serial`: the complete model's version of a serial reference gait,
+  by closed-loop inverse kinematics at every node (serial joints -> motors and loop joints) and
+  virtual power for the torques, ``tau_motor = J^T tau_serial`` with ``J = d q_serial / d q_motor``
+  the transmission Jacobian. The complete robot then tracks the *same* motion as the simplified
+  one, so policies trained on either model are compared on the same task.
+* :class:`SerialPolicyOnComplete`: the complete walking environment seen through the simplified
+  model's interface. The policy observes serial joint positions and velocities (the complete
+  simulation has them; on hardware they come from the motors by forward kinematics) and outputs
+  serial residuals; each step, the serial targets are turned into motor targets by closed-loop
+  inverse kinematics (``robot.inverse_kinematics``), which become the complete environment's
+  motor residuals.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import pinocchio as pin
+
+from parawalk.gaits.reference_gait import ReferenceGait
+from parawalk.robots import Robot, load
+
+#: slices of the walking environment's observation (see parawalk.envs.walk_env)
+BASE = slice(0, 6)
+JOINT_POS, JOINT_VEL, PREV_ACTION, COMMAND = (
+    slice(6, 18),
+    slice(18, 30),
+    slice(30, 42),
+    slice(42, 45),
+)
+#: serial joint positions and velocities in WalkEnv.privileged_observation()
+PRIV_SERIAL_POS, PRIV_SERIAL_VEL = slice(4, 16), slice(16, 28)
+
+
+def complete_gait_from_serial(gait: ReferenceGait, robot: Robot | None = None) -> ReferenceGait:
+    """The complete-model gait that moves the serial joints as ``gait`` does.
+
+    Raises:
+        ValueError: ``gait`` is not a serial (simplified) gait.
+        parawalk.robots.ClosureError: a node lies outside the linkages' range.
+    """
+    if gait.variant != "simplified":
+        raise ValueError(f"expected a simplified-model gait, got variant {gait.variant!r}")
+    robot = robot or load("battobot", "complete")
+    q_serial_idx = robot.q_index(robot.serial_joints)
+    q = np.empty((len(gait.t), robot.model.nq))
+    guess = robot.q0.copy()
+    for k, serial in enumerate(gait.serial_q):
+        guess[:7] = gait.q[k, :7]
+        q[k] = guess = robot.inverse_kinematics(serial, q_guess=guess)
+    assert np.allclose(q[:, q_serial_idx], gait.serial_q, atol=1e-6)
+    v = np.empty((len(gait.t), robot.model.nv))
+    for k in range(len(gait.t) - 1):
+        v[k] = pin.difference(robot.model, q[k], q[k + 1]) / (gait.t[k + 1] - gait.t[k])
+    v[-1] = v[-2]
+    tau = np.array(
+        [robot.transmission_jacobian(q[k]).T @ gait.tau[k] for k in range(len(gait.tau))]
+    )
+    metadata = {
+        **gait.metadata,
+        "variant": "complete",
+        "converted_from": "simplified gait by closed-loop inverse kinematics",
+    }
+    return ReferenceGait(
+        t=gait.t.copy(),
+        q=q,
+        v=v,
+        tau=tau,
+        forces=gait.forces.copy(),
+        contacts=gait.contacts.copy(),
+        feet=gait.feet.copy(),
+        com=gait.com.copy(),
+        serial_q=gait.serial_q.copy(),
+        serial_v=gait.serial_v.copy(),
+        metadata=metadata,
+    )
+
+
+def complete_gait_path(serial_gait: str | Path, out_dir: str | Path) -> Path:
+    """Convert ``serial_gait`` once into ``out_dir`` (reused when already there); its path."""
+    out = Path(out_dir) / f"{Path(serial_gait).stem}_as_complete.npz"
+    if not out.is_file():
+        complete_gait_from_serial(ReferenceGait.load(serial_gait)).save(out)
+    return out
+
+
+class SerialPolicyOnComplete(gym.Wrapper):
+    """A complete-robot walking environment driven by a policy of the simplified model.
+
+    Observation and action spaces are those of the simplified environment (45 and 12). The
+    wrapped environment must simulate the complete robot on a reference that moves the serial
+    joints as the policy's simplified reference does (:func:`complete_gait_from_serial`).
+    """
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        walk = env.unwrapped
+        if walk.cfg.actuation != "complete":
+            raise ValueError("SerialPolicyOnComplete wraps a complete-actuation environment")
+        self.robot: Robot = walk.robot
+        self._motor_q = self.robot.q_index(self.robot.motor_joints)
+        self._scale = walk.cfg.action_scale
+        self._serial_action = np.zeros(12)
+        self._q = self.robot.q0.copy()
+
+    def _observation(self, obs: np.ndarray) -> np.ndarray:
+        priv = self.env.unwrapped.privileged_observation()
+        return np.concatenate(
+            [
+                obs[BASE],
+                priv[PRIV_SERIAL_POS],
+                priv[PRIV_SERIAL_VEL],
+                self._serial_action,
+                obs[COMMAND],
+            ]
+        ).astype(np.float32)
+
+    def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
+        obs, info = self.env.reset(**kwargs)
+        self._serial_action = np.zeros(12)
+        self._q = self.robot.qpos_to_q(self.env.unwrapped.data.qpos)
+        return self._observation(obs), info
+
+    def motor_action(self, serial_action: np.ndarray) -> np.ndarray:
+        """The complete environment's motor residual realising a serial residual (closed-loop IK
+        at the reference time the step targets)."""
+        walk = self.env.unwrapped
+        ref = walk.reference.state(walk._time + 0.5 * walk.dt, walk._quat_adr)
+        serial_target = ref.qpos[walk._ser_q] + self._scale * np.clip(serial_action, -1.0, 1.0)
+        self._q = self.robot.inverse_kinematics(serial_target, q_guess=self._q)
+        motor_target = self._q[self._motor_q]
+        return np.clip((motor_target - ref.qpos[walk._act_q]) / self._scale, -1.0, 1.0)
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        motor = self.motor_action(np.asarray(action, dtype=float))
+        obs, reward, terminated, truncated, info = self.env.step(motor.astype(np.float32))
+        self._serial_action = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+        return self._observation(obs), reward, terminated, truncated, info
