@@ -232,3 +232,23 @@ def test_rigid_constraint_model_round_trip() -> None:
         assert (conv.name, conv.kind, conv.kp, conv.kd, conv.frame1) == (
             orig.name, orig.kind, orig.kp, orig.kd, orig.frame1)
         assert conv.placement2.isApprox(orig.placement2)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_without_constraints_reduces_to_aba(backend: str) -> None:
+    link = linkage("humanoid_loop")
+    model = link.model
+    dyn = ClosedLoopDynamics(model, [])
+    data = dyn.createData()
+    rng = np.random.default_rng(2)
+    q, v, tau = link.q0, rng.standard_normal(model.nv), rng.standard_normal(model.nv)
+    dyn.forward(data, q, v, tau)
+    d = constrained_dynamics_derivatives(dyn, data, q, v, backend)
+    aba = model.createData()
+    pin.computeABADerivatives(model, aba, q, v, tau)
+    np.testing.assert_allclose(data.ddq, pin.aba(model, model.createData(), q, v, tau),
+                               atol=1e-10)
+    assert rel_err(d.ddq_dq, aba.ddq_dq) <= 1e-10
+    assert rel_err(d.ddq_dv, aba.ddq_dv) <= 1e-10
+    assert rel_err(d.ddq_dtau, pin.computeMinverse(model, model.createData(), q)) <= 1e-10
+    assert d.dlambda_dq.shape == (0, model.nv)

@@ -107,8 +107,8 @@ def constrained_dynamics_derivatives(dynamics: ClosedLoopDynamics, data: ClosedL
                                      backend: str = "pinocchio") -> ConstrainedDynamicsDerivatives:
     """Derivatives at the last solved state, with the back-end ``backend``.
 
-    "pinocchio" is the default because its C++ implementation is about twice as fast as the
-    analytical back-end, which it matches to 1e-12 (docs/dynamics.md).
+    "pinocchio" is the default: its C++ implementation is faster (1.4 to 2 times on the biped's
+    calcDiff) and matches the analytical back-end to 1e-12 (docs/dynamics.md).
     """
     if backend == "analytical":
         return analytical_derivatives(dynamics, data, q, v)
@@ -205,7 +205,7 @@ def analytical_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamic
             da_dv += c.kd * jc
         if c.kp:  # e = -log6(1M2): de/dq = Jlog6(1M2) 2X1 J
             da_dq += c.kp * (pin.Jlog6(m12) @ (x21 @ jc))
-    return _solve_kkt_derivatives(dynamics, data, minv, jac, da_dx, d_id)
+    return _solve_kkt_derivatives(dynamics, minv, jac, da_dx, d_id)
 
 
 def _contact_3d_terms(c: KinematicConstraint, m12: pin.SE3, nu1: pin.Motion,
@@ -228,9 +228,8 @@ def _contact_3d_terms(c: KinematicConstraint, m12: pin.SE3, nu1: pin.Motion,
         da_dx[:, :nv] += c.kp * (j1[:3] + pin.skew(-m12.translation) @ j1[3:])
 
 
-def _solve_kkt_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamicsData,
-                           minv: np.ndarray, jac: np.ndarray, da_dx: np.ndarray,
-                           d_id: np.ndarray) -> ConstrainedDynamicsDerivatives:
+def _solve_kkt_derivatives(dynamics: ClosedLoopDynamics, minv: np.ndarray, jac: np.ndarray,
+                           da_dx: np.ndarray, d_id: np.ndarray) -> ConstrainedDynamicsDerivatives:
     """Apply K^{-1} (eq. 5) by elimination through the Delassus matrix G = J M^{-1} J^T.
 
     With ``X = M^{-1} J^T``: ``d lambda = -G^+ (da + X^T r)`` and ``d ddq = M^{-1} r + X d lambda``,

@@ -4,8 +4,9 @@
 kinematic loops, of Crocoddyl's ``DifferentialActionModelContactFwdDynamics``: its dynamics is
 the KKT system of :class:`parawalk.dynamics.ClosedLoopDynamics` (paper eq. 4) with foot contacts
 and 6D loop closures, and its derivatives come from either back-end of
-:mod:`parawalk.dynamics.derivatives`: "pinocchio" (the default, about twice as fast on the biped,
-see docs/dynamics.md) or "analytical" (the paper's derivation written out); they agree to 1e-12.
+:mod:`parawalk.dynamics.derivatives`: "pinocchio" (the default, 1.4 to 2 times faster on the
+biped, see docs/dynamics.md) or "analytical" (the paper's derivation written out); they agree to
+1e-12.
 
 Its data is a ``crocoddyl.DataCollectorJointActMultibodyInContact`` (which is a
 ``DataCollectorMultibodyInContact``) whose contact data are those of Crocoddyl
