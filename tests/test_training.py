@@ -171,3 +171,51 @@ def test_onnx_matches_torch(tmp_path: Path) -> None:
     np.testing.assert_allclose(
         load_policy(tmp_path / "policy.onnx")(obs), load_policy(run)(obs), atol=1e-5
     )
+
+
+def test_cli_train_resume_export(tmp_path: Path) -> None:
+    from parawalk.cli import main
+
+    options = tiny("sb3", steps=64).to_dict()
+    (tmp_path / "cfg.json").write_text(json.dumps(options))
+    run = tmp_path / "run"
+    assert main(["train", "--config", str(tmp_path / "cfg.json"), "--run-dir", str(run)]) == 0
+    assert main(["train", "--run-dir", str(run), "--resume", "--steps", "128"]) == 0
+    assert ck.load_checkpoint(run)["num_timesteps"] >= 128
+    assert main(["export", str(run), "-o", str(tmp_path / "p.onnx")]) == 0
+    assert (tmp_path / "p.onnx").is_file()
+
+
+def test_walk_env_simplified_policy_evaluated_on_complete_robot(tmp_path: Path) -> None:
+    """A simplified-model policy runs on the complete robot through closed-loop IK."""
+    pytest.importorskip("parawalk.envs.walk_env")
+    from parawalk.gaits.reference_gait import default_gait_path
+    from parawalk.training.evaluate import evaluate
+
+    if not default_gait_path("simplified").is_file():
+        pytest.skip("no shipped simplified walk")
+    cfg = TrainConfig(
+        algo="rsl-rl",
+        actuation="simplified",
+        steps=32,
+        num_envs=2,
+        n_steps=16,
+        hidden=(16,),
+        norm_episodes=1,
+    )
+    run = train(cfg, tmp_path / "run", progress=False)
+    result = evaluate(run, robot="complete", seeds=1, video=False)
+    summary = result["summary"]
+    assert result["trained_on"] == "simplified" and result["robot"] == "complete"
+    assert 0.0 < summary["duration_s"] <= summary["target_duration_s"] + 1e-9
+    assert summary["peak_torque_ratio"] <= 1.0 + 1e-6
+    assert summary["closure_pos_m"] < 0.05
+    assert (run / "eval_complete.json").is_file()
+
+
+@pytest.mark.parametrize("algo", ["sb3", "rsl-rl"])
+def test_environments_in_subprocesses(algo: str, tmp_path: Path) -> None:
+    cfg = tiny(algo, steps=64, vector_env="async")
+    cfg.env_id = f"{__name__}:{TOY_ID}"  # worker processes import this module to register it
+    run = train(cfg, tmp_path / "run", progress=False)
+    assert ck.read_progress(run)

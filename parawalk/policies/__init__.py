@@ -16,6 +16,7 @@ unpickled.
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -90,16 +91,19 @@ def export_onnx(run_dir_or_ckpt: str | Path, out_path: str | Path, atol: float =
     out_path.parent.mkdir(parents=True, exist_ok=True)
     tmp = out_path.with_name(f".{out_path.name}.tmp")
     dummy = torch.zeros(1, net.obs_dim)
-    torch.onnx.export(
-        net,
-        (dummy,),
-        str(tmp),
-        input_names=["obs"],
-        output_names=["action"],
-        dynamic_axes={"obs": {0: "batch"}, "action": {0: "batch"}},
-        opset_version=18,
-        dynamo=False,
-    )
+    with warnings.catch_warnings():
+        # The TorchScript exporter needs no extra package (the dynamo one needs onnxscript).
+        warnings.simplefilter("ignore", DeprecationWarning)
+        torch.onnx.export(
+            net,
+            (dummy,),
+            str(tmp),
+            input_names=["obs"],
+            output_names=["action"],
+            dynamic_axes={"obs": {0: "batch"}, "action": {0: "batch"}},
+            opset_version=18,
+            dynamo=False,
+        )
     tmp.replace(out_path)
     write_json(out_path.with_suffix(".json"), meta)
 

@@ -72,6 +72,8 @@ class TrainConfig:
         checkpoint_every: PPO iterations between atomic checkpoints (``--resume`` loses at most
             this many).
         device: torch device of the learner (``"cpu"``, ``"cuda"``, ``"cuda:1"``...).
+        vector_env: ``"sync"`` (environments stepped in this process) or ``"async"`` (one process
+            per environment: the way to use many CPU cores, the simulation being on the CPU).
         torch_threads: CPU threads torch may use (1 on a shared machine).
         env_id: Gymnasium id of the environment.
         reference: reference gait file, passed as the environment's ``gait`` (``None``: the
@@ -103,6 +105,7 @@ class TrainConfig:
     log_std_warm: float = -2.0
     checkpoint_every: int = 5
     device: str = "cpu"
+    vector_env: str = "sync"
     torch_threads: int = 1
     env_id: str = "parawalk/Walk-v0"
     reference: str | None = None
@@ -121,6 +124,8 @@ class TrainConfig:
             )
         if self.activation not in ("elu", "tanh"):
             raise ValueError(f"activation must be 'elu' or 'tanh', not {self.activation!r}")
+        if self.vector_env not in ("sync", "async"):
+            raise ValueError(f"vector_env must be 'sync' or 'async', not {self.vector_env!r}")
         if min(self.steps, self.num_envs, self.n_steps, self.checkpoint_every) < 1:
             raise ValueError("steps, num_envs, n_steps and checkpoint_every must be positive")
         self.hidden = tuple(int(h) for h in self.hidden)

@@ -6,9 +6,10 @@
   learning, and then never change: cloning, critic pretraining and PPO all see the same inputs
   (running statistics that drift during PPO are a known way to wreck a warm start), and the
   deployed policy embeds the same numbers.
-* :class:`RslVecEnv`: the rsl-rl ``VecEnv`` contract over Gymnasium environments, stepping them in
-  one process with same-step resets, and exposing the privileged critic observation as the
-  ``critic`` group when the environment provides one.
+* :func:`make_vector_env` and :class:`RslVecEnv`: the rsl-rl ``VecEnv`` contract over a
+  Gymnasium vector environment (in one process, or one process per environment) with same-step
+  resets, exposing the privileged critic observation as the ``critic`` group when the
+  environment provides one.
 """
 
 from __future__ import annotations
@@ -114,8 +115,18 @@ class NormalizeObservation(gym.ObservationWrapper):
         return obs, reward, terminated, truncated, self._critic(info)
 
 
+def make_vector_env(
+    cfg: TrainConfig, actor: ObsNormalizer, critic: ObsNormalizer | None = None
+) -> gym.vector.VectorEnv:
+    """``cfg.num_envs`` normalised environments with same-step resets, in this process or, with
+    ``cfg.vector_env == "async"``, one process each (for machines with many cores)."""
+    fns = [lambda: NormalizeObservation(make_env(cfg), actor, critic)] * cfg.num_envs
+    cls = gym.vector.AsyncVectorEnv if cfg.vector_env == "async" else gym.vector.SyncVectorEnv
+    return cls(fns, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP)
+
+
 class RslVecEnv:
-    """rsl-rl ``VecEnv`` over ``num_envs`` Gymnasium environments stepped in this process.
+    """rsl-rl ``VecEnv`` over a Gymnasium vector environment with same-step resets.
 
     Observations come as a TensorDict with the group ``policy`` and, when the environments put a
     privileged observation in ``info["critic_obs"]``, the group ``critic``. An environment that
@@ -124,37 +135,31 @@ class RslVecEnv:
     clipped to the action space, as Stable-Baselines3 does, so both learners act alike.
     """
 
-    def __init__(self, envs: list[gym.Env], seed: int, device: str = "cpu") -> None:
+    def __init__(self, envs: gym.vector.VectorEnv, seed: int, device: str = "cpu") -> None:
         import torch
 
         self.envs = envs
-        self.num_envs = len(envs)
+        self.num_envs = envs.num_envs
         self.device = device
         self.cfg: dict[str, Any] = {}
-        space = envs[0].action_space
+        space = envs.single_action_space
         self.num_actions = int(np.prod(space.shape))
         self._low, self._high = space.low, space.high
-        spec = envs[0].spec
-        self.max_episode_length = (
-            int(spec.max_episode_steps) if spec and spec.max_episode_steps else 1000
-        )
+        spec = envs.spec
+        steps = spec.max_episode_steps if spec is not None else None
+        self.max_episode_length = int(steps) if steps else 1000
         self.episode_length_buf = torch.zeros(self.num_envs, dtype=torch.long, device=device)
-        obs, critic = [], []
-        for i, env in enumerate(envs):
-            o, info = env.reset(seed=seed + i)
-            obs.append(o)
-            critic.append(critic_observation(info))
-        self._obs = self._pack(obs, critic)
+        obs, info = envs.reset(seed=[seed + i for i in range(self.num_envs)])
+        self._obs = self._pack(obs, info)
 
-    def _pack(self, obs: list[np.ndarray], critic: list[np.ndarray | None]) -> Any:
+    def _pack(self, obs: np.ndarray, info: dict[str, Any]) -> Any:
         import torch
         from tensordict import TensorDict
 
-        groups = {"policy": torch.as_tensor(np.stack(obs), dtype=torch.float32, device=self.device)}
-        if critic[0] is not None:
-            groups["critic"] = torch.as_tensor(
-                np.stack(critic), dtype=torch.float32, device=self.device
-            )
+        groups = {"policy": torch.as_tensor(obs, dtype=torch.float32, device=self.device)}
+        if CRITIC_KEY in info:
+            critic = np.asarray(info[CRITIC_KEY], dtype=np.float32)
+            groups["critic"] = torch.as_tensor(critic, device=self.device)
         return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
 
     def get_observations(self) -> Any:
@@ -164,25 +169,14 @@ class RslVecEnv:
         import torch
 
         acts = np.clip(actions.detach().cpu().numpy(), self._low, self._high)
-        obs, critic = [], []
-        rewards = np.zeros(self.num_envs, dtype=np.float32)
-        dones = np.zeros(self.num_envs, dtype=bool)
-        time_outs = np.zeros(self.num_envs, dtype=bool)
-        for i, env in enumerate(self.envs):
-            o, r, terminated, truncated, info = env.step(acts[i])
-            rewards[i], dones[i] = r, terminated or truncated
-            time_outs[i] = truncated and not terminated
-            if dones[i]:
-                o, info = env.reset()
-            obs.append(o)
-            critic.append(critic_observation(info))
+        obs, rewards, terminated, truncated, info = self.envs.step(acts)
+        dones = torch.as_tensor(terminated | truncated, device=self.device)
         self.episode_length_buf += 1
-        done_t = torch.as_tensor(dones, device=self.device)
-        self.episode_length_buf[done_t] = 0
-        self._obs = self._pack(obs, critic)
-        extras = {"time_outs": torch.as_tensor(time_outs, device=self.device), "log": {}}
-        return self._obs, torch.as_tensor(rewards, device=self.device), done_t.long(), extras
+        self.episode_length_buf[dones] = 0
+        self._obs = self._pack(obs, info)
+        time_outs = torch.as_tensor(truncated & ~terminated, device=self.device)
+        rewards_t = torch.as_tensor(rewards, dtype=torch.float32, device=self.device)
+        return self._obs, rewards_t, dones.long(), {"time_outs": time_outs, "log": {}}
 
     def close(self) -> None:
-        for env in self.envs:
-            env.close()
+        self.envs.close()

@@ -24,7 +24,7 @@ import torch
 
 from parawalk.policies.networks import copy_linear_weights, linear_layers, mlp
 from parawalk.training.config import TrainConfig
-from parawalk.training.envs import NormalizeObservation, ObsNormalizer, RslVecEnv, make_env
+from parawalk.training.envs import ObsNormalizer, RslVecEnv, make_vector_env
 
 
 def rsl_rl_config(cfg: TrainConfig, privileged_critic: bool) -> dict[str, Any]:
@@ -83,11 +83,8 @@ class RslRlRunner:
         from rsl_rl.runners import OnPolicyRunner
 
         self.cfg, self.run_dir = cfg, run_dir
-        envs = [
-            NormalizeObservation(make_env(cfg), actor_norm, critic_norm)
-            for _ in range(cfg.num_envs)
-        ]
-        self.action_space = envs[0].action_space
+        envs = make_vector_env(cfg, actor_norm, critic_norm)
+        self.action_space = envs.single_action_space
         self.env = RslVecEnv(envs, seed=cfg.seed, device=cfg.device)
         privileged = "critic" in self.env.get_observations()
         learner = self

@@ -1,7 +1,8 @@
 """Stable-Baselines3 PPO on the walking environment.
 
 The environments are stepped in this process (``DummyVecEnv``: on a few cores, subprocesses cost
-more than they save; on a big machine raise ``num_envs``). Observations go through the run's
+more than they save) or, with ``vector_env="async"``, one process each (``SubprocVecEnv``, for
+many cores). Observations go through the run's
 frozen :class:`~parawalk.training.envs.NormalizeObservation`. Checkpoints hold the policy and
 optimiser ``state_dict``\\ s and the counters, not SB3's zip (whose data part is unpickled on load).
 """
@@ -34,10 +35,11 @@ class Sb3Runner:
     ) -> None:
         from stable_baselines3 import PPO
         from stable_baselines3.common.monitor import Monitor
-        from stable_baselines3.common.vec_env import DummyVecEnv
+        from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
         self.cfg = cfg
-        venv = DummyVecEnv(
+        cls = SubprocVecEnv if cfg.vector_env == "async" else DummyVecEnv
+        venv = cls(
             [lambda: NormalizeObservation(Monitor(make_env(cfg)), actor_norm)] * cfg.num_envs
         )
         venv.seed(cfg.seed)
