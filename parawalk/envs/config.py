@@ -46,12 +46,14 @@ class RewardConfig:
 class SimConfig:
     """Physics settings; the robot file fixes the integrator (``implicitfast``) and actuators."""
 
-    #: physics time step (s); 500 Hz
-    timestep: float = 0.002
-    #: physics steps per policy step; 10 gives a 50 Hz policy
-    frame_skip: int = 10
-    #: time constant and damping ratio of the six loop-closure welds (MuJoCo ``solref``)
-    closure_solref: tuple[float, float] = (0.004, 1.0)
+    #: physics time step (s); 1 kHz: at 500 Hz (solref 0.004) random actions open the loops by
+    #: up to 4 mm (1 mm median), at 1 kHz (solref 0.002) by at most 0.9 mm (0.1 mm median)
+    timestep: float = 0.001
+    #: physics steps per policy step; 20 gives a 50 Hz policy
+    frame_skip: int = 20
+    #: time constant and damping ratio of the six loop-closure welds (MuJoCo ``solref``); two
+    #: time steps, the stiffest MuJoCo keeps stable
+    closure_solref: tuple[float, float] = (0.002, 1.0)
     #: impedance of the welds (MuJoCo ``solimp``: dmin, dmax, width)
     closure_solimp: tuple[float, float, float] = (0.99, 0.999, 1e-4)
     #: sliding friction of the floor (the feet boxes have 1.0 and priority, see randomization)

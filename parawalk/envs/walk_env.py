@@ -94,8 +94,9 @@ class WalkEnv(gym.Env):
     constraints (the complete model) or with the loops frozen (the simplified, serial model).
     Its 12 actuators are MuJoCo ``position`` actuators (PD inside the simulator, force range =
     torque limits): on the 12 motors for ``actuation="complete"``, on the 12 serial joints (hip
-    yaw/roll/pitch, knee, ankle pitch/roll) for ``"simplified"``. Physics runs at 500 Hz, the
-    policy at 50 Hz (``frame_skip`` 10, ``dt`` = 0.02 s).
+    yaw/roll/pitch, knee, ankle pitch/roll) for ``"simplified"``. Physics runs at 1 kHz, the
+    policy at 50 Hz (``frame_skip`` 20, ``dt`` = 0.02 s): at 500 Hz random actions open the
+    loops by up to 4 mm, at 1 kHz by less than 1 mm (see ``docs/env.md``).
 
     **Reference.** An OCP gait of the same model (:mod:`parawalk.envs.reference`): by default the
     shipped ``battobot_<actuation>_walk.npz``, else a standing reference at the nominal pose with

@@ -1,0 +1,236 @@
+"""The walking environment: API checks, rewards, determinism, closures, reference tracking."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import parawalk.envs  # noqa: F401  (registers parawalk/Walk-v0)
+from parawalk.envs.config import EnvConfig, RandomizationConfig, TerminationConfig
+from parawalk.envs.reference import standing
+from parawalk.envs.walk_env import POLICY_OBS, PRIVILEGED_OBS, WalkEnv, closure_violation
+from parawalk.gaits.reference_gait import default_gait_path
+
+ACTUATIONS = ("complete", "simplified")
+
+
+def _random_rollout(env: WalkEnv, seed: int, steps: int) -> tuple[list, list]:
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    observations, rewards = [obs], []
+    for _ in range(steps):
+        obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
+        observations.append(obs)
+        rewards.append(reward)
+        if terminated or truncated:
+            obs, _ = env.reset()
+            observations.append(obs)
+    return observations, rewards
+
+
+@pytest.mark.parametrize("actuation", ACTUATIONS)
+def test_make_spaces_and_timing(actuation: str) -> None:
+    env = gym.make("parawalk/Walk-v0", actuation=actuation)
+    inner = env.unwrapped
+    assert env.action_space.shape == (12,)
+    assert env.observation_space.shape == (POLICY_OBS,)
+    assert inner.dt == pytest.approx(inner.model.opt.timestep * inner.frame_skip)
+    assert inner.dt == pytest.approx(0.02)
+    assert inner.model.nu == 12
+    assert np.allclose(inner.model.actuator_forcerange[:, 1], inner.robot.torque_limits)
+    obs, info = env.reset(seed=0)
+    assert obs.dtype == np.float32 and env.observation_space.contains(obs)
+    assert info["critic_obs"].shape == (POLICY_OBS + PRIVILEGED_OBS,)
+    env.close()
+
+
+@pytest.mark.parametrize("actuation", ACTUATIONS)
+def test_gymnasium_check_env(actuation: str) -> None:
+    from gymnasium.utils.env_checker import check_env
+
+    check_env(WalkEnv(actuation=actuation), skip_render_check=True)
+
+
+@pytest.mark.parametrize("actuation", ACTUATIONS)
+def test_sb3_check_env(actuation: str) -> None:
+    from stable_baselines3.common.env_checker import check_env
+
+    check_env(WalkEnv(actuation=actuation, privileged=True), warn=True)
+
+
+@pytest.mark.parametrize("actuation", ACTUATIONS)
+def test_reward_is_the_sum_of_its_terms(actuation: str) -> None:
+    env = WalkEnv(actuation=actuation)
+    env.reset(seed=1)
+    env.action_space.seed(1)
+    names = set()
+    for _ in range(40):
+        _, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        names |= info["reward_terms"].keys()
+        assert reward == pytest.approx(sum(info["reward_terms"].values()), abs=1e-12)
+        if terminated or truncated:
+            env.reset()
+    assert names == {
+        "joint_pos",
+        "joint_vel",
+        "feet_pos",
+        "com",
+        "base_orientation",
+        "base_height",
+        "torque",
+        "action_rate",
+    }
+
+
+def test_same_seed_same_episode() -> None:
+    cfg = EnvConfig(randomization=RandomizationConfig(enabled=True, obs_noise_scale=1.0))
+    first = _random_rollout(WalkEnv(config=cfg), seed=7, steps=60)
+    second = _random_rollout(WalkEnv(config=cfg), seed=7, steps=60)
+    other = _random_rollout(WalkEnv(config=cfg), seed=8, steps=60)
+    assert all(np.array_equal(a, b) for a, b in zip(first[0], second[0], strict=True))
+    assert first[1] == second[1]
+    assert not np.array_equal(first[0][0], other[0][0])
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_action_raises(bad: float) -> None:
+    env = WalkEnv()
+    env.reset(seed=0)
+    action = np.zeros(12)
+    action[3] = bad
+    with pytest.raises(ValueError, match="NaN|infinite"):
+        env.step(action)
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(11))
+
+
+def test_closure_violation_stays_below_a_millimetre_under_random_actions() -> None:
+    env = WalkEnv(actuation="complete")
+    env.reset(seed=3)
+    env.action_space.seed(3)
+    worst_pos = worst_rot = 0.0
+    for _ in range(3000):
+        obs, _, terminated, truncated, info = env.step(env.action_space.sample())
+        assert np.all(np.isfinite(obs)) and not info["unstable"]
+        worst_pos = max(worst_pos, info["closure_pos"])
+        worst_rot = max(worst_rot, info["closure_rot"])
+        if terminated or truncated:
+            env.reset()
+    assert worst_pos < 1e-3
+    assert worst_rot < 0.02
+
+
+def test_reset_is_on_the_closure_manifold() -> None:
+    env = WalkEnv(actuation="complete", config=EnvConfig(reset_noise_scale=0.05))
+    for seed in range(3):
+        env.reset(seed=seed)
+        q = env.robot.qpos_to_q(env.data.qpos)
+        assert np.max(np.abs(env.robot.closure_residual(q))) < 1e-9
+        assert closure_violation(env.model, env.data)[0] < 1e-9
+
+
+def test_reference_state_initialisation() -> None:
+    env = WalkEnv()
+    times = {env.reset(seed=s)[1]["time"] for s in range(5)}
+    assert len(times) == 5
+    latest = env.reference.duration - env.cfg.termination.min_remaining_s
+    assert all(0.0 <= t <= latest for t in times)
+    _, info = env.reset(seed=0, options={"time": 0.5})
+    assert info["time"] == 0.5
+    ref = env.reference.state(0.5, env._quat_adr)
+    assert np.allclose(env.data.qpos, ref.qpos)
+
+
+def test_privileged_observation_layout() -> None:
+    env = WalkEnv(actuation="complete", privileged=True)
+    obs, info = env.reset(seed=0)
+    assert obs.shape == (POLICY_OBS + PRIVILEGED_OBS,)
+    assert np.allclose(obs, info["critic_obs"])
+    assert obs[48] == pytest.approx(env.data.qpos[2], abs=1e-6)
+    assert np.allclose(obs[0:3], [0.0, 0.0, -1.0], atol=0.1)
+    assert np.allclose(obs[42:44] ** 2 @ np.ones(2), 1.0, atol=1e-6)
+    for _ in range(5):
+        obs, *_ = env.step(np.zeros(12))
+    weight = env.robot.mass * 9.81
+    assert obs[73:79].reshape(2, 3)[:, 2].sum() == pytest.approx(weight, rel=0.3)
+
+
+def test_domain_randomisation_changes_the_model() -> None:
+    cfg = EnvConfig(randomization=RandomizationConfig(enabled=True, max_latency_steps=4))
+    env = WalkEnv(config=cfg)
+    nominal = WalkEnv()
+    env.reset(seed=0)
+    mass, gain = env.model.body_mass.copy(), env.model.actuator_gainprm[:, 0].copy()
+    assert not np.allclose(mass, nominal.model.body_mass)
+    assert not np.allclose(gain, nominal.model.actuator_gainprm[:, 0])
+    env.reset(seed=1)
+    assert not np.allclose(env.model.body_mass, mass)
+    lo, hi = cfg.randomization.friction_range
+    assert lo <= env.model.geom_friction[env.model.geom("floor").id, 0] <= hi
+    assert nominal.model.geom_friction[nominal.model.geom("floor").id, 0] == 1.0
+
+
+def test_standing_reference_is_held() -> None:
+    env = WalkEnv(actuation="complete", gait=standing(WalkEnv().robot, duration=2.0))
+    env.reset(seed=0, options={"time": 0.0})
+    for _ in range(100):
+        _, _, terminated, _, info = env.step(np.zeros(12))
+        assert not terminated
+    assert abs(info["base_height"] - env.reference.qpos[0, 2]) < 0.01
+
+
+def test_gait_of_another_variant_is_refused() -> None:
+    path = default_gait_path("simplified")
+    if not path.is_file():
+        pytest.skip("no shipped simplified gait")
+    with pytest.raises(ValueError, match="simplified"):
+        WalkEnv(actuation="complete", gait=path)
+
+
+@pytest.mark.parametrize("actuation", ACTUATIONS)
+def test_zero_residual_tracks_the_reference_for_a_gait_cycle(actuation: str) -> None:
+    path = default_gait_path(actuation)
+    if not path.is_file():
+        pytest.skip(f"no shipped {actuation} gait yet")
+    from parawalk.envs.replay import replay_gait
+
+    report = replay_gait(path, actuation)
+    cycle = 2 * (26 + 1) * 0.015
+    first_liftoff = 13 * 0.015
+    if actuation == "complete":
+        assert report.time_up >= first_liftoff + cycle
+    assert report.closure_pos_max < 1e-3
+
+
+def test_episode_is_truncated_by_time() -> None:
+    cfg = EnvConfig(termination=dataclasses.replace(TerminationConfig(), max_episode_s=0.1))
+    env = WalkEnv(gait="standing", config=cfg)
+    env.reset(seed=0)
+    results = [env.step(np.zeros(12))[3] for _ in range(5)]
+    assert results == [False] * 4 + [True]
+
+
+def test_rgb_array_rendering() -> None:
+    env = WalkEnv(render_mode="rgb_array", width=64, height=48)
+    env.reset(seed=0)
+    try:
+        frame = env.render()
+    except RuntimeError as exc:
+        pytest.skip(f"no offscreen OpenGL here: {exc}")
+    finally:
+        env.close()
+    assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8 and frame.std() > 0
+
+
+def test_replay_command(capsys: pytest.CaptureFixture[str]) -> None:
+    from parawalk.cli import main
+
+    path = default_gait_path("simplified")
+    if not path.is_file():
+        pytest.skip("no shipped simplified gait")
+    assert main(["replay", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "closures: max violation" in out and "peak |tau|" in out
