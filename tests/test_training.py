@@ -219,3 +219,21 @@ def test_environments_in_subprocesses(algo: str, tmp_path: Path) -> None:
     cfg.env_id = f"{__name__}:{TOY_ID}"  # worker processes import this module to register it
     run = train(cfg, tmp_path / "run", progress=False)
     assert ck.read_progress(run)
+
+
+def test_bench_table_and_curves(tmp_path: Path) -> None:
+    pytest.importorskip("parawalk.envs.walk_env")
+    from parawalk.training.bench import BenchConfig, format_table, run_bench
+
+    base = TrainConfig(num_envs=2, n_steps=16, hidden=(16,), checkpoint_every=1, norm_episodes=1)
+    base.warm = WarmStartConfig(episodes=2, bc_epochs=2, critic_epochs=2)
+    cfg = BenchConfig(
+        steps=32, actuations=("simplified",), inits=("warm",), eval_seeds=1, base=base
+    )
+    result = run_bench(cfg, tmp_path)
+    (row,) = result["rows"]
+    assert row["actuation"] == "simplified" and row["init"] == "warm"
+    assert 0.0 <= row["success_rate_complete"] <= 1.0
+    for name in ("bench_rl.json", "bench_rl.md", "learning_curves.png"):
+        assert (tmp_path / name).is_file()
+    assert "| simplified | warm | 0 |" in format_table(result)

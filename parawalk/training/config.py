@@ -32,7 +32,7 @@ class WarmStartConfig:
         lr: Adam learning rate of both regressions.
     """
 
-    episodes: int = 8
+    episodes: int = 32
     action_noise: float = 0.1
     bc_epochs: int = 60
     critic_epochs: int = 60
@@ -110,7 +110,7 @@ class TrainConfig:
     env_id: str = "parawalk/Walk-v0"
     reference: str | None = None
     env_kwargs: dict[str, Any] = field(default_factory=dict)
-    norm_episodes: int = 4
+    norm_episodes: int = 32
     warm: WarmStartConfig = field(default_factory=WarmStartConfig)
 
     def __post_init__(self) -> None:
