@@ -5,9 +5,10 @@ Run: ``python benchmarks/bench_env.py [--steps 2000] [--closure-steps 10000] [--
 
 For each actuation it reports, in the same process and on the same model:
 
-- raw ``mj_step`` throughput (physics steps/s, ``mj_step(model, data, nstep)`` in C);
 - one environment with random actions: env steps/s and physics steps/s;
-- the Python overhead: wall time per physics step in the env over raw ``mj_step``'s;
+- raw ``mj_step`` throughput on the same trajectory (same controls and resets, one
+  ``mj_step(model, data, nstep=frame_skip)`` call per policy step);
+- the Python overhead: env wall time over raw ``mj_step`` wall time on that trajectory;
 - two environments in an ``AsyncVectorEnv`` (one process each, two cores): env steps/s;
 - (complete model) the largest weld violation over ``--closure-steps`` random-action steps.
 """
@@ -26,30 +27,53 @@ from parawalk.envs.vector import make_vector_env
 from parawalk.envs.walk_env import WalkEnv
 
 
-def raw_mj_step(env: WalkEnv, steps: int) -> float:
-    """Physics steps/s of ``mj_step`` alone, holding the reset controls."""
-    env.reset(seed=0)
-    start = time.perf_counter()
-    mujoco.mj_step(env.model, env.data, nstep=steps)
-    return steps / (time.perf_counter() - start)
-
-
-def env_steps(env: WalkEnv, steps: int, seed: int = 0) -> tuple[float, float, float, int]:
-    """Env steps/s with random actions; largest closure violation (m, rad); NaN count."""
+def env_steps(env: WalkEnv, steps: int, seed: int = 0) -> dict:
+    """Env steps/s with random actions, the largest closure violation (m, rad), the number of
+    non-finite steps, and what the physics did (controls, states after resets) for a replay."""
     env.reset(seed=seed)
     env.action_space.seed(seed)
     actions = [env.action_space.sample() for _ in range(steps)]
+    start_state = (env.data.qpos.copy(), env.data.qvel.copy(), env.data.ctrl.copy())
+    ctrls, resets = [], {}
     worst_pos = worst_rot = 0.0
     bad = 0
     start = time.perf_counter()
-    for action in actions:
+    for i, action in enumerate(actions):
         obs, _, terminated, truncated, info = env.step(action)
+        ctrls.append(env.data.ctrl.copy())
         worst_pos = max(worst_pos, info["closure_pos"])
         worst_rot = max(worst_rot, info["closure_rot"])
         bad += int(not np.all(np.isfinite(obs)) or info["unstable"])
         if terminated or truncated:
             env.reset()
-    return steps / (time.perf_counter() - start), worst_pos, worst_rot, bad
+            resets[i] = (env.data.qpos.copy(), env.data.qvel.copy())
+    elapsed = time.perf_counter() - start
+    return {
+        "rate": steps / elapsed,
+        "closure_pos": worst_pos,
+        "closure_rot": worst_rot,
+        "bad": bad,
+        "replay": (start_state, ctrls, resets),
+    }
+
+
+def raw_mj_step(env: WalkEnv, replay: tuple) -> float:
+    """Physics steps/s of ``mj_step`` alone on the same trajectory as :func:`env_steps` (same
+    controls, same resets), one ``mj_step(model, data, nstep=frame_skip)`` per policy step."""
+    (qpos, qvel, ctrl), ctrls, resets = replay
+    m, d = env.model, env.data
+    mujoco.mj_resetData(m, d)
+    d.qpos[:], d.qvel[:], d.ctrl[:] = qpos, qvel, ctrl
+    mujoco.mj_forward(m, d)
+    start = time.perf_counter()
+    for i, c in enumerate(ctrls):
+        d.ctrl[:] = c
+        mujoco.mj_step(m, d, nstep=env.frame_skip)
+        if i in resets:
+            mujoco.mj_resetData(m, d)
+            d.qpos[:], d.qvel[:] = resets[i]
+            mujoco.mj_forward(m, d)
+    return len(ctrls) * env.frame_skip / (time.perf_counter() - start)
 
 
 def vector_steps(actuation: str, steps: int, num_envs: int = 2) -> float:
@@ -77,8 +101,9 @@ def main() -> None:
     results = {}
     for actuation in ("complete", "simplified"):
         env = WalkEnv(actuation=actuation)
-        raw = raw_mj_step(env, args.steps * env.frame_skip)
-        rate, *_ = env_steps(env, args.steps)
+        run = env_steps(env, args.steps)
+        rate = run["rate"]
+        raw = raw_mj_step(env, run["replay"])
         vec = vector_steps(actuation, args.steps // 2)
         row = {
             "timestep_s": env.model.opt.timestep,
@@ -90,12 +115,12 @@ def main() -> None:
             "async_2_env_steps_per_s": vec,
         }
         if actuation == "complete":
-            _, pos, rot, bad = env_steps(env, args.closure_steps, seed=1)
+            run = env_steps(env, args.closure_steps, seed=1)
             row.update(
                 closure_steps=args.closure_steps,
-                closure_pos_max_m=pos,
-                closure_rot_max_rad=rot,
-                non_finite_steps=bad,
+                closure_pos_max_m=run["closure_pos"],
+                closure_rot_max_rad=run["closure_rot"],
+                non_finite_steps=run["bad"],
             )
         results[actuation] = row
         print(f"{actuation}:")

@@ -46,14 +46,17 @@ class RewardConfig:
 class SimConfig:
     """Physics settings; the robot file fixes the integrator (``implicitfast``) and actuators."""
 
-    #: physics time step (s); 1 kHz: at 500 Hz (solref 0.004) random actions open the loops by
-    #: up to 4 mm (1 mm median), at 1 kHz (solref 0.002) by at most 0.9 mm (0.1 mm median)
+    #: physics time step (s); 1 kHz: over random-action rollouts the loops open by up to 4 mm
+    #: at 500 Hz (solref 0.004 1), 0.95 mm at 1 kHz (0.002 1) and 0.49 mm at 1 kHz (0.002 0.5)
     timestep: float = 0.001
     #: physics steps per policy step; 20 gives a 50 Hz policy
     frame_skip: int = 20
-    #: time constant and damping ratio of the six loop-closure welds (MuJoCo ``solref``); two
-    #: time steps, the stiffest MuJoCo keeps stable
-    closure_solref: tuple[float, float] = (0.002, 1.0)
+    #: time constant and damping ratio of the six loop-closure welds (MuJoCo ``solref``). The
+    #: time constant is two time steps, the smallest MuJoCo accepts; the damping ratio 0.5 makes
+    #: the weld 4x stiffer at the same damping (MuJoCo drops the centripetal term of the
+    #: constraint acceleration, so the steady violation is that term over the stiffness);
+    #: 0.3 diverged (tried at 500 Hz)
+    closure_solref: tuple[float, float] = (0.002, 0.5)
     #: impedance of the welds (MuJoCo ``solimp``: dmin, dmax, width)
     closure_solimp: tuple[float, float, float] = (0.99, 0.999, 1e-4)
     #: sliding friction of the floor (the feet boxes have 1.0 and priority, see randomization)
