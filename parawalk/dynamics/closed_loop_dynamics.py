@@ -8,11 +8,16 @@ Given the state ``(q, v)`` and the joint torques ``tau``, :class:`ClosedLoopDyna
 for the accelerations ``ddq`` and the constraint forces ``lambda`` (stacked in constraint
 order), with ``J`` the constraint Jacobian and ``a_0`` the acceleration drift of every
 constraint (see :mod:`parawalk.dynamics.constraints` for the conventions). The system is solved
-by Pinocchio's proximal algorithm (``pinocchio.constraintDynamics``), which iterates on the
-regularised system with ``mu`` until the fixed point: it gives the exact solution when the
-constraint rows are independent and the least-squares one when they are redundant (a planar
-four-bar closed by a 6D weld), where a plain KKT solve returns NaN. The fixed point does not
-depend on ``mu``; ``mu`` only trades conditioning for iterations.
+by proximal iterations on the system regularised by ``mu`` until the fixed point: it gives the
+exact solution when the constraint rows are independent and the least-squares one when they are
+redundant (a planar four-bar closed by a 6D weld), where a plain KKT solve returns NaN. The
+fixed point does not depend on ``mu``; ``mu`` only trades conditioning for iterations.
+
+Models whose loops are all 6D are solved by Pinocchio (``pinocchio.constraintDynamics``).
+A model with a 3D closure between two moving joints is solved by
+:meth:`ClosedLoopDynamics.kkt_solve` with the rows of :func:`constraint_rows`: Pinocchio 4.0
+solves such a model correctly but differentiates it wrongly (docs/dynamics.md), so the forward
+solve and the analytical derivatives share one definition of the constraint, this module's.
 
 Example::
 
@@ -28,12 +33,14 @@ from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg import lapack
 
 from parawalk.dynamics.constraints import KinematicConstraint, as_constraint
 
 DEFAULT_ACCURACY = 1e-12
 DEFAULT_MU = 1e-6
 DEFAULT_MAX_ITER = 50
+LOCAL = pin.ReferenceFrame.LOCAL
 
 
 def require_finite(name: str, value: np.ndarray) -> None:
@@ -47,6 +54,70 @@ def require_size(name: str, value: np.ndarray, size: int) -> None:
     """Raise ValueError when the vector ``value`` does not have ``size`` entries."""
     if np.shape(value) != (size,):
         raise ValueError(f"{name} must be a vector of size {size}, got shape {np.shape(value)}")
+
+
+def proximal_solve(G: np.ndarray, rhs: np.ndarray, mu: float, accuracy: float,
+                   max_iter: int) -> np.ndarray:
+    """Solve ``G y = rhs`` (G symmetric positive semi-definite) by proximal iterations.
+
+    ``y <- y + (G + mu I)^{-1} (rhs - G y)`` from ``y = 0``: this converges to the exact solution
+    for an invertible ``G`` and to the minimum-norm one for a consistent singular ``G``, as
+    Pinocchio's proximal resolution does for the forward problem. ``(G + mu I)^{-1}`` is formed
+    once from its Cholesky factor, so that each iteration is two small matrix products.
+    """
+    n = G.shape[0]
+    factor, info = lapack.dpotrf(G + mu * np.eye(n))
+    if info:
+        raise np.linalg.LinAlgError(f"Cholesky factorisation of G + mu I failed (info = {info})")
+    inverse, _ = lapack.dpotrs(factor, np.eye(n))
+    y = inverse @ rhs
+    for _ in range(max_iter):
+        step = inverse @ (rhs - G @ y)
+        y += step
+        if np.abs(step).max() <= accuracy * max(1.0, np.abs(y).max()):
+            break
+    return y
+
+
+def classical_acceleration(nu: pin.Motion, a: pin.Motion) -> np.ndarray:
+    """Acceleration of a frame origin, ``a_lin + w x v_lin``, from its spatial velocity and
+    acceleration in that frame (the linear part of a spatial acceleration lacks ``w x v``)."""
+    return a.linear + np.cross(nu.angular, nu.linear)
+
+
+def constraint_rows(model: pin.Model, kin: pin.Data, c: KinematicConstraint
+                    ) -> tuple[np.ndarray, np.ndarray, pin.SE3]:
+    """Jacobian ``J``, drift ``a_0`` (Baumgarte terms included) and ``1M2`` of constraint ``c``.
+
+    ``kin`` must hold the placements, the frame velocities, the accelerations at ``ddq = 0`` and
+    the joint Jacobians of the current state (``computeAllTerms``). A world contact is the case
+    ``joint2 = 0``, whose frame has zero velocity, acceleration and Jacobian.
+
+    * 6D (eqs. 8-9): ``J = 1J_1 - 1X2 2J_2``,
+      ``a_0 = 1a_1 - 1X2 2a_2 + [1nu_1]x 1nu_2 + Kd nu_c - Kp log6(1M2)``.
+    * 3D: the gap ``d = o_p1 - o_p2`` between the two origins, expressed in F1:
+      ``J = 1J_1,lin - 1R2 2J_2,lin``, ``a_0 = A_1 - 1R2 A_2 + Kd (v_1 - 1R2 v_2) - Kp 1p2``
+      with ``A_i`` the classical acceleration of the origin of F_i in F_i. The constraint rows
+      are ``1R_o (d'' + Kd d' + Kp d) = 0``: the error dynamics in the world are exactly those
+      of a damped spring, and a constrained motion keeps the origins coincident.
+    """
+    o1 = kin.oMi[c.joint1] * c.placement1
+    m12 = o1.actInv(kin.oMi[c.joint2] * c.placement2)
+    j1 = pin.getFrameJacobian(model, kin, c.joint1, c.placement1, LOCAL)
+    j2 = pin.getFrameJacobian(model, kin, c.joint2, c.placement2, LOCAL)
+    nu1, a1 = c.placement1.actInv(kin.v[c.joint1]), c.placement1.actInv(kin.a[c.joint1])
+    nu2, a2 = c.placement2.actInv(kin.v[c.joint2]), c.placement2.actInv(kin.a[c.joint2])
+    if c.size == 6:
+        nu2_1 = m12.act(nu2)
+        jac = j1 - m12.action @ j2
+        drift = (a1 - m12.act(a2) + nu1.cross(nu2_1)).vector
+        drift += c.kd * (nu1 - nu2_1).vector - c.kp * pin.log6(m12).vector
+        return jac, drift, m12
+    r12 = m12.rotation
+    jac = j1[:3] - r12 @ j2[:3]
+    drift = classical_acceleration(nu1, a1) - r12 @ classical_acceleration(nu2, a2)
+    drift += c.kd * (nu1.linear - r12 @ nu2.linear) - c.kp * m12.translation
+    return jac, drift, m12
 
 
 def _check_depth_first(model: pin.Model) -> None:
@@ -72,7 +143,8 @@ class ClosedLoopDynamicsData:
         kinematics: Pinocchio data used by the analytical derivative back-end.
         fext: per-joint constraint forces, workspace of the analytical back-end.
         constraint_datas: Pinocchio constraint datas, one per constraint.
-        settings: proximal settings; after a solve, ``settings.iter`` is the iteration count.
+        settings: proximal settings; after a Pinocchio solve, ``settings.iter`` is the
+            iteration count.
         ddq: accelerations of the last solve.
         lambda_c: stacked constraint forces of the last solve.
     """
@@ -119,10 +191,7 @@ class ClosedLoopDynamics:
         duplicates = sorted({n for n in names if names.count(n) > 1})
         if duplicates:
             raise ValueError(f"constraint names must be unique, repeated: {duplicates}")
-        for c in self.constraints:
-            if c.kind == "3D" and not c.is_contact:
-                raise ValueError(f"constraint {c.name!r}: 3D closures between two moving joints "
-                                 "are not supported; close the loop with a 6D constraint")
+        self.has_3d_closures = any(c.size == 3 and not c.is_contact for c in self.constraints)
         self.accuracy = accuracy
         self.mu = mu
         self.max_iter = max_iter
@@ -151,11 +220,45 @@ class ClosedLoopDynamics:
 
     def solve(self, data: ClosedLoopDynamicsData, q: np.ndarray, v: np.ndarray,
               tau: np.ndarray) -> np.ndarray:
-        """Solve the constrained dynamics without input checks (hot path of the OCP)."""
+        """Solve the constrained dynamics without input checks (hot path of the OCP).
+
+        Pinocchio solves models whose loops are all 6D; a 3D loop selects :meth:`kkt_solve`.
+        """
+        if self.has_3d_closures:
+            return self.kkt_solve(data, q, v, tau)
         data.ddq[:] = pin.constraintDynamics(self.model, data.pinocchio, q, v, tau,
                                              self.rigid_models, data.constraint_datas,
                                              data.settings)
         data.lambda_c[:] = data.pinocchio.lambda_c
+        return data.ddq
+
+    def kkt_solve(self, data: ClosedLoopDynamicsData, q: np.ndarray, v: np.ndarray,
+                  tau: np.ndarray) -> np.ndarray:
+        """Solve eq. 4 with the rows of :func:`constraint_rows`, without input checks.
+
+        Elimination through the Delassus matrix: with ``X = M^{-1} J^T`` and the free
+        acceleration ``ddq_f = M^{-1} (tau - b)``, ``G lambda = -(a_0 + J ddq_f)`` with
+        ``G = J X`` is solved by the same proximal iterations as Pinocchio's (``mu``,
+        ``accuracy``, ``max_iter`` of this model), then ``ddq = ddq_f + X lambda``. The relative
+        placements ``1M2`` are left in ``data.constraint_datas[k].c1Mc2`` for the analytical
+        derivatives.
+        """
+        model, kin = self.model, data.pinocchio
+        pin.computeAllTerms(model, kin, q, v)
+        jac = np.empty((self.nc, model.nv))
+        drift = np.empty(self.nc)
+        for c, cdata in zip(self.constraints, data.constraint_datas, strict=True):
+            rows = self.slices[c.name]
+            jac[rows], drift[rows], cdata.c1Mc2 = constraint_rows(model, kin, c)
+        factor, info = lapack.dpotrf(kin.M)  # upper triangle, as computeAllTerms fills it
+        if info:
+            raise np.linalg.LinAlgError(f"Cholesky factorisation of M failed (info = {info})")
+        free, _ = lapack.dpotrs(factor, tau - kin.nle)
+        x, _ = lapack.dpotrs(factor, jac.T)
+        lam = proximal_solve(jac @ x, -(drift + jac @ free), self.mu, self.accuracy,
+                             self.max_iter)
+        data.lambda_c[:] = lam
+        data.ddq[:] = free + x @ lam
         return data.ddq
 
     def force(self, data: ClosedLoopDynamicsData, name: str) -> np.ndarray:

@@ -4,23 +4,29 @@ A :class:`KinematicConstraint` ties a frame ``F1`` rigidly attached to ``joint1`
 ``placement1`` in that joint's frame) to a frame ``F2`` attached to ``joint2`` (at
 ``placement2``). ``joint2 = 0`` is the world: the constraint is then a contact of ``F1`` with
 the environment, with ``placement2`` its reference placement in the world. A 6D constraint
-enforces ``Log(1M2) = 0`` (paper eq. 7); a 3D one only the coincidence of the two origins.
+enforces ``Log(1M2) = 0`` (paper eq. 7); a 3D one only the coincidence of the two origins,
+rotation free: between two moving joints it is a spherical joint closed by a constraint.
 
 The constraint is enforced in acceleration with an optional Baumgarte correction,
 
-    a_c + Kd * nu_c + Kp * e = 0,    e = -Log(1M2) (6D)  or  e = -1p2 (3D),
+    a_c + Kd * nu_c + Kp * e = 0,    e = -Log(1M2) (6D)  or  e = -1p2 (3D).
 
-where ``nu_c = 1nu_1 - 1X_2 2nu_2`` is the relative spatial velocity expressed in ``F1``
-(eq. 8) and ``a_c`` its time derivative (eq. 9). These are Pinocchio's conventions for
-``RigidConstraintModel(..., ReferenceFrame.LOCAL)`` and Crocoddyl's for ``ContactModel6D`` /
-``ContactModel3D`` with ``LOCAL`` frames: the force ``lambda`` of a constraint is the wrench
-applied by the constraint on the body of ``joint1``, expressed in ``F1``; its opposite acts on
-the body of ``joint2``.
+For a 6D constraint ``nu_c = 1nu_1 - 1X_2 2nu_2`` is the relative spatial velocity expressed in
+``F1`` (eq. 8) and ``a_c`` its time derivative (eq. 9). For a 3D one ``nu_c = v_1 - 1R2 v_2`` is
+the velocity of the origin of F1 minus that of F2 and ``a_c = A_1 - 1R2 A_2`` the difference of
+their classical accelerations ``A_i = a_i,lin + w_i x v_i``, all in ``F1``: the rows are the
+world-frame gap ``o_p1 - o_p2`` and its derivatives rotated into ``F1``. These are Pinocchio's
+conventions for ``RigidConstraintModel(..., ReferenceFrame.LOCAL)`` and Crocoddyl's for
+``ContactModel6D`` / ``ContactModel3D`` with ``LOCAL`` frames: the force ``lambda`` of a
+constraint is the wrench (3D: the force at the origin of F1) applied by the constraint on the
+body of ``joint1``, expressed in ``F1``; its opposite acts on the body of ``joint2`` (3D: at the
+origin of F2).
 
 Example::
 
     feet = [KinematicConstraint.contact(model, "left_sole", q=q0, kd=100.0)]
     knee = KinematicConstraint.closure(model, "rod_lock_a", "rod_lock_b")
+    ball = KinematicConstraint.closure(model, "crank_tip", "rod_tip", kind="3D")
 """
 
 from __future__ import annotations
@@ -141,9 +147,10 @@ class KinematicConstraint:
                 kd: float = 0.0, name: str | None = None) -> KinematicConstraint:
         """A loop closure welding model frame ``frame1`` to model frame ``frame2``.
 
-        By default the loop is closed when the two frames coincide. With ``closed_at`` the
-        closure is instead defined at the relative placement the two frames have at that
-        configuration, so that ``closed_at`` lies on the constraint manifold.
+        By default the loop is closed when the two frames coincide (their origins, for
+        ``kind="3D"``). With ``closed_at`` the closure is instead defined at the relative
+        placement the two frames have at that configuration, so that ``closed_at`` lies on the
+        constraint manifold.
         """
         f1, f2 = (model.frames[_frame_id(model, f)] for f in (frame1, frame2))
         if f1.parentJoint == f2.parentJoint:

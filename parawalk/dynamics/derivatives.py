@@ -24,7 +24,14 @@ Two back-ends, both called right after :meth:`ClosedLoopDynamics.forward` at the
   solve so that it iterates to the same fixed point. (With its default settings, ``mu = 0`` and
   a single iteration, it differentiates the system regularised by the ``mu`` of the forward
   pass instead, an error of about ``mu / sigma_min(G)``: 1e-5 relative was measured on the
-  random humanoid with ``mu = 1e-6``.)
+  random humanoid with ``mu = 1e-6``.) It rejects models with a 3D closure between two moving
+  joints: Pinocchio 4.0 gets their configuration derivatives wrong (relative error about 2
+  against finite differences, at rest and in motion, see docs/dynamics.md).
+
+A 3D closure keeps the origins of F1 and F2 together, rotation free (a spherical joint closed by
+a constraint); its rows are those of
+:func:`parawalk.dynamics.closed_loop_dynamics.constraint_rows` and their derivatives are in
+:func:`_point_constraint_terms`.
 
 Example::
 
@@ -41,13 +48,17 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg import lapack
 
-from parawalk.dynamics.closed_loop_dynamics import ClosedLoopDynamics, ClosedLoopDynamicsData
+from parawalk.dynamics.closed_loop_dynamics import (
+    LOCAL,
+    ClosedLoopDynamics,
+    ClosedLoopDynamicsData,
+    classical_acceleration,
+    proximal_solve,
+)
 from parawalk.dynamics.constraints import KinematicConstraint
 
 BACKENDS = ("analytical", "pinocchio")
-LOCAL = pin.ReferenceFrame.LOCAL
 # Proximal parameter of the derivative solve, relative to the largest diagonal entry of G: small
 # enough for 2 to 4 iterations to reach 1e-12 even when G is ill-conditioned (the forward mu is
 # absolute and may need ten), large enough for a stable Cholesky factorisation of G + mu I.
@@ -79,29 +90,6 @@ def force_cross_matrix(f: np.ndarray) -> np.ndarray:
     return out
 
 
-def proximal_solve(G: np.ndarray, rhs: np.ndarray, mu: float, accuracy: float,
-                   max_iter: int) -> np.ndarray:
-    """Solve ``G y = rhs`` (G symmetric positive semi-definite) by proximal iterations.
-
-    ``y <- y + (G + mu I)^{-1} (rhs - G y)`` from ``y = 0``: this converges to the exact solution
-    for an invertible ``G`` and to the minimum-norm one for a consistent singular ``G``, as
-    Pinocchio's proximal resolution does for the forward problem. ``(G + mu I)^{-1}`` is formed
-    once from its Cholesky factor, so that each iteration is two small matrix products.
-    """
-    n = G.shape[0]
-    factor, info = lapack.dpotrf(G + mu * np.eye(n))
-    if info:
-        raise np.linalg.LinAlgError(f"Cholesky factorisation of G + mu I failed (info = {info})")
-    inverse, _ = lapack.dpotrs(factor, np.eye(n))
-    y = inverse @ rhs
-    for _ in range(max_iter):
-        step = inverse @ (rhs - G @ y)
-        y += step
-        if np.abs(step).max() <= accuracy * max(1.0, np.abs(y).max()):
-            break
-    return y
-
-
 def constrained_dynamics_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamicsData,
                                      q: np.ndarray, v: np.ndarray,
                                      backend: str = "pinocchio") -> ConstrainedDynamicsDerivatives:
@@ -110,16 +98,28 @@ def constrained_dynamics_derivatives(dynamics: ClosedLoopDynamics, data: ClosedL
     "pinocchio" is the default: its C++ implementation is faster (1.4 to 2 times on the biped's
     calcDiff) and matches the analytical back-end to 1e-12 (docs/dynamics.md).
     """
+    require_backend(dynamics, backend)
     if backend == "analytical":
         return analytical_derivatives(dynamics, data, q, v)
-    if backend == "pinocchio":
-        return pinocchio_derivatives(dynamics, data)
-    raise ValueError(f"unknown derivative back-end {backend!r}; choose one of {BACKENDS}")
+    return pinocchio_derivatives(dynamics, data)
+
+
+def require_backend(dynamics: ClosedLoopDynamics, backend: str) -> None:
+    """Raise ValueError unless ``backend`` exists and differentiates ``dynamics`` correctly."""
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown derivative back-end {backend!r}; choose one of {BACKENDS}")
+    if backend == "pinocchio" and dynamics.has_3d_closures:
+        names = [c.name for c in dynamics.constraints if c.size == 3 and not c.is_contact]
+        raise ValueError(
+            f"the 'pinocchio' derivative back-end does not support 3D closures between two "
+            f"moving joints ({names}): Pinocchio's computeConstraintDynamicsDerivatives gets "
+            "their configuration derivatives wrong; use backend='analytical'")
 
 
 def pinocchio_derivatives(dynamics: ClosedLoopDynamics,
                           data: ClosedLoopDynamicsData) -> ConstrainedDynamicsDerivatives:
     """Back-end (b): Pinocchio's ``computeConstraintDynamicsDerivatives``."""
+    require_backend(dynamics, "pinocchio")
     out = pin.computeConstraintDynamicsDerivatives(dynamics.model, data.pinocchio,
                                                    dynamics.rigid_models, data.constraint_datas,
                                                    data.settings)
@@ -131,17 +131,25 @@ def _constraint_forces_on_joints(dynamics: ClosedLoopDynamics,
     """External forces of the constraints on the joints, in the joint frames (eq. 18).
 
     Constraint ``k`` applies ``lambda_k`` (expressed in F1) on joint1 and its opposite on
-    joint2: ``phi_1 = j1X*c1 lambda`` and ``phi_2 = -j2X*c2 c2X*c1(q) lambda``.
+    joint2: ``phi_1 = j1X*c1 lambda`` and ``phi_2 = -j2X*c2 c2X*c1(q) lambda``. A 3D constraint
+    applies a pure force at each origin, the reaction ``-2R1 lambda`` at the origin of F2, as
+    its Jacobian ``1J_1,lin - 1R2 2J_2,lin`` prescribes.
     """
     fext = data.fext
     for joint in dynamics.constrained_joints:
         fext[joint] = pin.Force.Zero()
+    zero = np.zeros(3)
     for c, cdata in zip(dynamics.constraints, data.constraint_datas, strict=True):
         lam = data.lambda_c[dynamics.slices[c.name]]
-        f = pin.Force(lam) if c.size == 6 else pin.Force(lam, np.zeros(3))
-        fext[c.joint1] += c.placement1.act(f)
+        if c.size == 6:
+            f = pin.Force(lam)
+            fext[c.joint1] += c.placement1.act(f)
+            if not c.is_contact:
+                fext[c.joint2] -= (c.placement2 * cdata.c1Mc2.inverse()).act(f)
+            continue
+        fext[c.joint1] += c.placement1.act(pin.Force(lam, zero))
         if not c.is_contact:
-            fext[c.joint2] -= (c.placement2 * cdata.c1Mc2.inverse()).act(f)
+            fext[c.joint2] -= c.placement2.act(pin.Force(cdata.c1Mc2.rotation.T @ lam, zero))
     return fext
 
 
@@ -171,7 +179,8 @@ def analytical_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamic
         nu1 = c.placement1.actInv(kin.v[c.joint1])
         m12 = cdata.c1Mc2
         if c.size == 3:
-            _contact_3d_terms(c, m12, nu1, v1_dq, a1_dq, a1_dv, j1, jac[rows], da_dx[rows])
+            _point_constraint_terms(dynamics, kin, c, m12, data.lambda_c[rows], nu1,
+                                    (v1_dq, a1_dq, a1_dv, j1), jac[rows], da_dx[rows], d_id)
             continue
         jc, da_dq, da_dv = jac[rows], da_dx[rows, :nv], da_dx[rows, nv:]
         jc[:] = j1
@@ -208,24 +217,58 @@ def analytical_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamic
     return _solve_kkt_derivatives(dynamics, minv, jac, da_dx, d_id)
 
 
-def _contact_3d_terms(c: KinematicConstraint, m12: pin.SE3, nu1: pin.Motion,
-                      v1_dq: np.ndarray, a1_dq: np.ndarray, a1_dv: np.ndarray, j1: np.ndarray,
-                      jac: np.ndarray, da_dx: np.ndarray) -> None:
-    """Fill the Jacobian and acceleration derivative rows of a 3D point contact with the world.
+def _classical_acceleration_derivatives(nu: pin.Motion, v_dq: np.ndarray, a_dq: np.ndarray,
+                                        a_dv: np.ndarray, jac: np.ndarray
+                                        ) -> tuple[np.ndarray, np.ndarray]:
+    """d/dq and d/dv of ``a_lin + w x v_lin``, from a frame's LOCAL velocity/acceleration
+    derivatives (``d(w x v) = w x dv - v x dw``)."""
+    w, vl = pin.skew(nu.angular), pin.skew(nu.linear)
+    return (a_dq[:3] + w @ v_dq[:3] - vl @ v_dq[3:],
+            a_dv[:3] + w @ jac[:3] - vl @ jac[3:])
 
-    The constraint acceleration is the classical acceleration of the point,
-    ``a_lin + w x v_lin`` in F1, plus ``Kd v_lin + Kp e`` with ``e = -1p2``.
+
+def _point_constraint_terms(dynamics: ClosedLoopDynamics, kin: pin.Data, c: KinematicConstraint,
+                            m12: pin.SE3, lam: np.ndarray, nu1: pin.Motion,
+                            frame1: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+                            jac: np.ndarray, da_dx: np.ndarray, d_id: np.ndarray) -> None:
+    """Jacobian and acceleration derivative rows of a 3D constraint; its share of dID/dq.
+
+    The constraint acceleration is ``a = A_1 - 1R2 A_2 + Kd (v_1 - 1R2 v_2) + Kp e`` with
+    ``A_i`` the classical acceleration of the origin of F_i in F_i and ``e = -1p2`` (frame-2
+    terms vanish for a world contact). With ``1J_i,ang`` the angular LOCAL Jacobian of F_i, a
+    vector ``x`` fixed in F2 varies in F1 as
+
+        d(1R2 x)/dq = 1R2 dx/dq - 1R2 [x]x 2J_2,ang + [1R2 x]x 1J_1,ang,
+
+    ``de/dq = J - [1p2]x 1J_1,ang``, and the reaction ``-2R1 lambda`` on the second joint adds
+    ``-2J_2,lin^T (2R1 [lambda]x 1J_1,ang - [2R1 lambda]x 2J_2,ang)`` to dID/dq (the
+    counterpart of eq. 19).
     """
-    nv = j1.shape[1]
-    w, vl = pin.skew(nu1.angular), pin.skew(nu1.linear)
+    model = dynamics.model
+    nv = model.nv
+    v1_dq, a1_dq, a1_dv, j1 = frame1
+    da_dq, da_dv = da_dx[:, :nv], da_dx[:, nv:]
     jac[:] = j1[:3]
-    da_dx[:, :nv] = a1_dq[:3] + w @ v1_dq[:3] - vl @ v1_dq[3:]
-    da_dx[:, nv:] = a1_dv[:3] + w @ j1[:3] - vl @ j1[3:]
+    da_dq[:], da_dv[:] = _classical_acceleration_derivatives(nu1, v1_dq, a1_dq, a1_dv, j1)
+    dvel_dq = v1_dq[:3].copy()
+    if not c.is_contact:
+        v2_dq, a2_dq, a2_dv, j2 = pin.getFrameAccelerationDerivatives(
+            model, kin, c.joint2, c.placement2, LOCAL)
+        nu2 = c.placement2.actInv(kin.v[c.joint2])
+        acc2 = classical_acceleration(nu2, c.placement2.actInv(kin.a[c.joint2]))
+        acc2_dq, acc2_dv = _classical_acceleration_derivatives(nu2, v2_dq, a2_dq, a2_dv, j2)
+        r12, w1, w2 = m12.rotation, j1[3:], j2[3:]
+        jac -= r12 @ j2[:3]
+        da_dq -= r12 @ (acc2_dq - pin.skew(acc2) @ w2) + pin.skew(r12 @ acc2) @ w1
+        da_dv -= r12 @ acc2_dv
+        dvel_dq -= (r12 @ (v2_dq[:3] - pin.skew(nu2.linear) @ w2)
+                    + pin.skew(r12 @ nu2.linear) @ w1)
+        d_id[:, :nv] -= j2[:3].T @ (r12.T @ pin.skew(lam) @ w1 - pin.skew(r12.T @ lam) @ w2)
     if c.kd:
-        da_dx[:, :nv] += c.kd * v1_dq[:3]
-        da_dx[:, nv:] += c.kd * j1[:3]
+        da_dq += c.kd * dvel_dq
+        da_dv += c.kd * jac
     if c.kp:
-        da_dx[:, :nv] += c.kp * (j1[:3] + pin.skew(-m12.translation) @ j1[3:])
+        da_dq += c.kp * (jac - pin.skew(m12.translation) @ j1[3:])
 
 
 def _solve_kkt_derivatives(dynamics: ClosedLoopDynamics, minv: np.ndarray, jac: np.ndarray,

@@ -3,10 +3,11 @@
 :class:`DifferentialActionModelClosedLoopFwdDynamics` is the counterpart, for robots with
 kinematic loops, of Crocoddyl's ``DifferentialActionModelContactFwdDynamics``: its dynamics is
 the KKT system of :class:`parawalk.dynamics.ClosedLoopDynamics` (paper eq. 4) with foot contacts
-and 6D loop closures, and its derivatives come from either back-end of
+and 6D or 3D loop closures, and its derivatives come from either back-end of
 :mod:`parawalk.dynamics.derivatives`: "pinocchio" (the default, 1.4 to 2 times faster on the
 biped, see docs/dynamics.md) or "analytical" (the paper's derivation written out); they agree to
-1e-12.
+1e-12. A model with a 3D loop needs ``backend="analytical"``: Pinocchio differentiates such
+loops wrongly, and the constructor says so.
 
 Its data is a ``crocoddyl.DataCollectorJointActMultibodyInContact`` (which is a
 ``DataCollectorMultibodyInContact``) whose contact data are those of Crocoddyl
@@ -63,6 +64,7 @@ from parawalk.dynamics.closed_loop_dynamics import (
     require_finite,
     require_size,
 )
+from parawalk.dynamics.derivatives import require_backend
 
 
 class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionModelAbstract):
@@ -75,7 +77,8 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
             ``RigidConstraintModel``). Contacts whose ``frame1`` names a model frame are also
             exposed to Crocoddyl as contact data named after the constraint.
         costs: the cost sum, built for ``actuation.nu`` controls.
-        backend: "pinocchio" (default) or "analytical", the derivative back-end.
+        backend: "pinocchio" (default) or "analytical", the derivative back-end; 3D loops
+            between two moving joints need "analytical".
         accuracy, mu, max_iter: proximal settings of the constrained solve.
     """
 
@@ -95,6 +98,7 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
         self.costs = costs
         self.backend = backend
         self.dynamics = ClosedLoopDynamics(state.pinocchio, constraints, accuracy, mu, max_iter)
+        require_backend(self.dynamics, backend)
         self.contacts = crocoddyl.ContactModelMultiple(state, actuation.nu)
         self._exposed: list[tuple[str, slice]] = []
         for c in self.dynamics.constraints:
