@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import gymnasium as gym
@@ -129,14 +132,28 @@ def test_train_checkpoint_resume(algo: str, tmp_path: Path) -> None:
 
 
 def test_resume_after_kill_loses_at_most_one_interval(tmp_path: Path) -> None:
-    cfg = tiny("rsl-rl", steps=64 * 6)
-    run = train(cfg, tmp_path / "run", progress=False)
-    # A kill mid-write leaves a temporary file and the previous complete checkpoint.
-    (run / ".checkpoint.pt.partial.tmp").write_bytes(b"\0" * 10)
+    """SIGKILL a training process, then resume from what it left on disk."""
+    run = tmp_path / "run"
+    script = (
+        "import sys; sys.path.insert(0, sys.argv[1]); import test_training as t; "
+        "t.train(t.tiny('rsl-rl', steps=64 * 10_000), sys.argv[2], progress=False)"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", script, str(Path(__file__).parent), str(run)])
+    try:
+        deadline = time.monotonic() + 120
+        while len(ck.read_progress(run)) < 3:
+            assert proc.poll() is None and time.monotonic() < deadline
+            time.sleep(0.2)
+    finally:
+        proc.kill()
+        proc.wait()
     state = ck.load_checkpoint(run)
-    assert state["iterations"] == 6
-    train(run_dir=run, resume=True, steps=64 * 8, progress=False)
-    assert ck.load_checkpoint(run)["iterations"] == 8
+    done = int(state["iterations"])
+    assert done >= 3
+    train(run_dir=run, resume=True, steps=64 * (done + 2), progress=False)
+    assert ck.load_checkpoint(run)["iterations"] == done + 2
+    curve = ck.read_progress(run)
+    assert np.all(np.diff([p["env_steps"] for p in curve]) > 0)
 
 
 def test_warm_start_clones_expert(tmp_path: Path) -> None:

@@ -27,7 +27,10 @@ def _train(args: argparse.Namespace) -> int:
     if args.resume:
         if args.run_dir is None:
             raise ValueError("--resume needs --run-dir")
-        run = train(run_dir=args.run_dir, resume=True, steps=args.steps)
+        try:
+            run = train(run_dir=args.run_dir, resume=True, steps=args.steps)
+        except KeyboardInterrupt:
+            return 130
     else:
         options = json.loads(Path(args.config).read_text()) if args.config else {}
         for key in ("algo", "actuation", "init", "steps", "seed", "num_envs", "n_steps", "lr"):
@@ -38,7 +41,10 @@ def _train(args: argparse.Namespace) -> int:
                 options[key] = getattr(args, key)
         cfg = TrainConfig.from_dict(options)
         run_dir = args.run_dir or f"runs/{cfg.algo}-{cfg.actuation}-{cfg.init}-s{cfg.seed}"
-        run = train(cfg, run_dir)
+        try:
+            run = train(cfg, run_dir)
+        except KeyboardInterrupt:
+            return 130
     print(f"run directory: {run} (TensorBoard: tensorboard --logdir {Path(run) / 'tb'})")
     return 0
 

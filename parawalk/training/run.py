@@ -86,7 +86,7 @@ def _prepare(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         actor, bc_loss = ws.behaviour_clone(rollouts, actor_norm, cfg)
         # Stable-Baselines3's critic reads the actor's observation; rsl-rl's the privileged one.
         privileged = cfg.algo == "rsl-rl" and critic_norm is not None
-        critic_in = critic_norm if privileged and critic_norm is not None else actor_norm
+        critic_in = critic_norm if privileged and critic_norm else actor_norm
         critic, critic_loss = ws.pretrain_critic(rollouts, critic_in, cfg, privileged)
         info |= {"bc_mse": bc_loss, "critic_mse": critic_loss}
         with ck.atomic_open(run_dir / WARM_START, "wb") as f:
