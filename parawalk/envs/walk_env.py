@@ -70,21 +70,35 @@ def build_model(robot: Robot, cfg: EnvConfig) -> mujoco.MjModel:
     return spec.compile()
 
 
+def _quat_to_mat(quat: np.ndarray) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) of unit quaternions (n, 4), MuJoCo order (w, x, y, z)."""
+    w, x, y, z = quat.T
+    return np.stack(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    ).transpose(2, 0, 1)
+
+
 def closure_violation(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, float]:
     """Largest position (m) and rotation (rad) error of the weld closures at the current
     kinematics (``data.xpos``, ``data.xmat``)."""
-    pos, rot = 0.0, 0.0
-    for i in np.flatnonzero(model.eq_type == mujoco.mjtEq.mjEQ_WELD):
-        b1, b2 = model.eq_obj1id[i], model.eq_obj2id[i]
-        R1, R2 = data.xmat[b1].reshape(3, 3), data.xmat[b2].reshape(3, 3)
-        p1 = data.xpos[b1] + R1 @ model.eq_data[i, 3:6]
-        p2 = data.xpos[b2] + R2 @ model.eq_data[i, 0:3]
-        rel = np.zeros(9)
-        mujoco.mju_quat2Mat(rel, model.eq_data[i, 6:10])
-        cos = (np.trace((R1 @ rel.reshape(3, 3)).T @ R2) - 1.0) / 2.0
-        pos = max(pos, float(np.linalg.norm(p1 - p2)))
-        rot = max(rot, float(np.arccos(np.clip(cos, -1.0, 1.0))))
-    return pos, rot
+    welds = np.flatnonzero(model.eq_type == mujoco.mjtEq.mjEQ_WELD)
+    if welds.size == 0:
+        return 0.0, 0.0
+    b1, b2 = model.eq_obj1id[welds], model.eq_obj2id[welds]
+    R1, R2 = data.xmat[b1].reshape(-1, 3, 3), data.xmat[b2].reshape(-1, 3, 3)
+    eq = model.eq_data[welds]
+    p1 = data.xpos[b1] + np.einsum("nij,nj->ni", R1, eq[:, 3:6])
+    p2 = data.xpos[b2] + np.einsum("nij,nj->ni", R2, eq[:, 0:3])
+    err = np.einsum("nji,njk->nik", R1 @ _quat_to_mat(eq[:, 6:10]), R2)
+    cos = (np.trace(err, axis1=1, axis2=2) - 1.0) / 2.0
+    return (
+        float(np.max(np.linalg.norm(p1 - p2, axis=1))),
+        float(np.max(np.arccos(np.clip(cos, -1.0, 1.0)))),
+    )
 
 
 class WalkEnv(gym.Env):
