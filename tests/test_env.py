@@ -182,6 +182,39 @@ def test_standing_reference_is_held() -> None:
     assert abs(info["base_height"] - env.reference.qpos[0, 2]) < 0.01
 
 
+def _standing_gait(robot, nodes: int = 20):
+    from parawalk.gaits.reference_gait import ReferenceGait
+
+    ref = standing(robot, duration=nodes * 0.015)
+    feet = np.concatenate([ref.feet, np.tile([0.0, 0.0, 0.0, 1.0], (nodes + 1, 2, 1))], axis=2)
+    serial = robot.q0[robot.q_index(robot.serial_joints)]
+    return ReferenceGait(
+        t=ref.t,
+        q=np.tile(robot.q0, (nodes + 1, 1)),
+        v=np.zeros((nodes + 1, robot.model.nv)),
+        tau=ref.tau,
+        forces=np.zeros((nodes, 2, 6)),
+        contacts=ref.contacts,
+        feet=feet,
+        com=ref.com,
+        serial_q=np.tile(serial, (nodes + 1, 1)),
+        serial_v=np.zeros((nodes + 1, 12)),
+        metadata={"robot": "battobot", "variant": robot.variant, "speed": 0.0, "dt": 0.015},
+    )
+
+
+@pytest.mark.parametrize("actuation", ACTUATIONS)
+def test_gait_file_round_trip(actuation: str, tmp_path) -> None:
+    robot = WalkEnv(actuation=actuation, gait="standing").robot
+    path = _standing_gait(robot).save(tmp_path / f"{actuation}.npz")
+    env = WalkEnv(actuation=actuation, gait=path)
+    assert env.reference.duration == pytest.approx(20 * 0.015)
+    assert np.allclose(env.reference.qpos[0], robot.q_to_qpos(robot.q0))
+    obs, _ = env.reset(seed=0)
+    obs, reward, *_ = env.step(np.zeros(12))
+    assert np.all(np.isfinite(obs)) and reward > 0.5
+
+
 def test_gait_of_another_variant_is_refused() -> None:
     path = default_gait_path("simplified")
     if not path.is_file():
