@@ -267,3 +267,19 @@ def test_replay_command(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["replay", str(path)]) == 0
     out = capsys.readouterr().out
     assert "closures: max violation" in out and "peak |tau|" in out
+
+
+def test_play_command_writes_an_mp4(tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
+    import os
+
+    from parawalk.cli import main
+
+    if not os.environ.get("MUJOCO_GL"):
+        pytest.skip("set MUJOCO_GL=egl or osmesa for offscreen rendering")
+    robot = WalkEnv(actuation="complete", gait="standing").robot
+    gait = _standing_gait(robot).save(tmp_path / "stand.npz")
+    out = tmp_path / "stand.mp4"
+    args = ["play", "--gait", str(gait), "-o", str(out), "--width", "64", "--height", "48"]
+    assert main(args) == 0
+    assert out.stat().st_size > 0
+    assert "stayed up" in capsys.readouterr().out
