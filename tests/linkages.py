@@ -176,3 +176,43 @@ def project(model: pin.Model, constraints: list[KinematicConstraint], q: np.ndar
                                for e in np.eye(model.nv)])
         q = pin.integrate(model, q, -np.linalg.lstsq(jac, r, rcond=1e-10)[0])
     raise RuntimeError("projection onto the constraint manifold did not converge")
+
+
+def spatial_four_bar_3d() -> Linkage:
+    """The R-S-U-R of :func:`spatial_four_bar` with its spherical joint replaced by a 3D closure.
+
+    The crank carries the frame ``crank_tip`` at the centre of the former spherical joint; the
+    rod is one body hung from the lever's universal joint (the two halves of
+    :func:`spatial_four_bar` welded together, same masses and inertias) with the frame
+    ``rod_tip`` at its free end. The 3D closure ``ball`` keeps the two origins together: 4 dofs,
+    3 independent rows, mobility 1. ``q0`` (neutral) is the pose of :func:`spatial_four_bar`'s
+    neutral configuration.
+    """
+    model = pin.Model()
+    model.name = "spatial_four_bar_3d"
+    crank_len, lever_len = 0.05, 0.07
+    lever_placement = pin.SE3(pin.utils.rotate("x", 0.3) @ _rot_z(0.4),
+                              np.array([0.0, 0.04, -0.18]))
+    p_s = np.array([crank_len, 0.0, 0.0])
+    p_u = lever_placement.act(np.array([lever_len, 0.0, 0.0]))
+    rod = p_u - p_s
+    half = np.linalg.norm(rod) / 2
+    r_rod = _frame_along_x(rod)
+    crank = _body(model, 0, pin.JointModelRY(), pin.SE3.Identity(), "crank", 0.2, crank_len)
+    lever = _body(model, 0, pin.JointModelRY(), lever_placement, "lever", 0.3, lever_len)
+    u1 = model.addJoint(lever, pin.JointModelRZ(),
+                        pin.SE3(lever_placement.rotation.T @ r_rod @ _rot_z(np.pi),
+                                np.array([lever_len, 0.0, 0.0])), "u_joint_z")
+    rod_b = _body(model, u1, pin.JointModelRY(), pin.SE3.Identity(), "rod", 0.05, half)
+    # the crank-side half, placed where the 6D weld of spatial_four_bar holds it
+    b_m_a = (pin.SE3(_rot_z(np.pi), np.array([half, 0.0, 0.0]))
+             * pin.SE3(np.eye(3), np.array([half, 0.0, 0.0])).inverse())
+    half_a = pin.Inertia(0.05, np.array([half / 2, 0.0, 0.0]),
+                         np.diag([1e-4 + 0.05e-3, 1e-4 + 0.05 * half**2 / 12,
+                                  1e-4 + 0.05 * half**2 / 12]))
+    model.appendBodyToJoint(rod_b, b_m_a.act(half_a), pin.SE3.Identity())
+    model.addFrame(pin.Frame("crank_tip", crank, pin.SE3(r_rod, p_s), pin.FrameType.OP_FRAME))
+    model.addFrame(pin.Frame("rod_tip", rod_b, pin.SE3(np.eye(3), np.array([2 * half, 0, 0])),
+                             pin.FrameType.OP_FRAME))
+    ball = KinematicConstraint.closure(model, "crank_tip", "rod_tip", kind="3D", name="ball")
+    return Linkage(model, [ball], pin.neutral(model), [model.joints[crank].idx_v])
