@@ -251,7 +251,7 @@ class ModelOptions:
 
     contact_kd: float = 100.0
     armature: float = 1e-3
-    backend: str = "pinocchio"
+    backend: str = "analytical"
 
 
 class WalkingProblem:
@@ -443,10 +443,43 @@ class WalkingProblem:
         return crocoddyl.IntegratedActionModelEuler(self._dam((True, True), costs), 0.0)
 
     # ----- guesses ----------------------------------------------------------------------------
+    def quasi_static_controls(self, contacts: tuple[bool, bool], q: np.ndarray | None = None
+                              ) -> np.ndarray:
+        """Controls that best hold configuration ``q`` (default ``x0``) at rest with the given
+        feet on the ground: the least-squares solution of ``g(q) = B u + J^T lambda`` over the
+        controls and the contact and closure forces (exact in double support)."""
+        model = self.model
+        q = self.x0[:model.nq] if q is None else q
+        data = model.createData()
+        pin.framesForwardKinematics(model, data, q)
+        rigid = pin.StdVec_RigidConstraintModel()
+        for i, on in enumerate(contacts):
+            if on:
+                frame = model.frames[self.feet_ids[i]]
+                rigid.append(pin.RigidConstraintModel(
+                    pin.ContactType.CONTACT_6D, model, frame.parentJoint, frame.placement, 0,
+                    data.oMf[self.feet_ids[i]], pin.ReferenceFrame.LOCAL))
+        for closure in self.robot.closures:
+            rigid.append(closure)
+        datas = pin.StdVec_RigidConstraintData()
+        for r in rigid:
+            datas.append(r.createData())
+        pin.computeJointJacobians(model, data, q)
+        jac = pin.getConstraintsJacobian(model, data, rigid, datas)
+        gravity = pin.computeGeneralizedGravity(model, data, q)
+        system = np.hstack([self.robot.actuation_matrix, jac.T])
+        solution = np.linalg.lstsq(system, gravity, rcond=1e-10)[0]
+        return solution[:self.nu].copy()
+
     def initial_guess(self) -> tuple[list[np.ndarray], list[np.ndarray]]:
-        """The quasi-static guess: x0 at every node, the controls that hold it."""
+        """The quasi-static guess: x0 at every node, the controls that hold it there with the
+        feet of that node on the ground."""
         xs = [self.x0.copy() for _ in range(self.schedule.n_nodes + 1)]
-        return xs, list(self.problem.quasiStatic(xs[:-1]))
+        held = {c: self.quasi_static_controls(c) for c in {(True, True), (True, False),
+                                                           (False, True)}}
+        us = [held[tuple(bool(c) for c in self.schedule.contacts[k])]
+              for k in range(self.schedule.n_nodes)]
+        return xs, [u.copy() for u in us]
 
     # ----- evaluation -------------------------------------------------------------------------
     def trajectory(self, xs: np.ndarray, us: np.ndarray) -> dict[str, np.ndarray]:

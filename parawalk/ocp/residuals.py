@@ -6,14 +6,19 @@
   velocity of a swing foot weighted by an exponential of its altitude: it is cheap to move the
   foot forward only once it is lifted, which makes the foot lift without an altitude target.
 
-Both keep their own Pinocchio data: they need the kinematic derivatives
+Both compute on a private Pinocchio data: they need the kinematic derivatives
 (``computeForwardKinematicsDerivatives``), which neither Crocoddyl's contact dynamics nor the
 closed-loop action model leave in the shared data, and computing them privately keeps the
-shared data untouched for the other costs. They work under any differential action model whose
-data collector is a ``DataCollectorMultibody``.
+shared data untouched for the other costs. That data is a scratch space, one per model and per
+thread (Crocoddyl evaluates the nodes on several threads), not one per node: a Pinocchio data
+of the complete biped takes about 6 MB, and the reference walk has 242 nodes. Each ``calc`` /
+``calcDiff`` recomputes what it reads from it. They work under any differential action model
+whose data collector is a ``DataCollectorMultibody``.
 """
 
 from __future__ import annotations
+
+import threading
 
 import crocoddyl
 import numpy as np
@@ -22,6 +27,18 @@ import pinocchio as pin
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 LOCAL = pin.ReferenceFrame.LOCAL
 MAX_EXPONENT = 30.0
+_SCRATCH = threading.local()
+
+
+def scratch_data(model: pin.Model) -> pin.Data:
+    """A Pinocchio data of ``model`` private to the calling thread (created on first use)."""
+    datas = getattr(_SCRATCH, "datas", None)
+    if datas is None:
+        datas = _SCRATCH.datas = {}
+    entry = datas.get(id(model))
+    if entry is None or entry[0] is not model:
+        entry = datas[id(model)] = (model, model.createData())
+    return entry[1]
 
 
 class ResidualModelCoMVelocity(crocoddyl.ResidualModelAbstract):
@@ -57,13 +74,18 @@ class ResidualModelCoMVelocity(crocoddyl.ResidualModelAbstract):
 
 
 class ResidualDataCoMVelocity(crocoddyl.ResidualDataAbstract):
-    """Data of :class:`ResidualModelCoMVelocity` (a private Pinocchio data)."""
+    """Data of :class:`ResidualModelCoMVelocity`."""
 
     def __init__(self, model: ResidualModelCoMVelocity,
                  collector: crocoddyl.DataCollectorAbstract) -> None:
         crocoddyl.ResidualDataAbstract.__init__(self, model, collector)
-        self.pinocchio = model.state.pinocchio.createData()
+        self.model_pinocchio = model.state.pinocchio
         self.zero_a = np.zeros(model.state.nv)
+
+    @property
+    def pinocchio(self) -> pin.Data:
+        """The calling thread's scratch data of the model."""
+        return scratch_data(self.model_pinocchio)
 
 
 class ResidualModelFlyHigh(crocoddyl.ResidualModelAbstract):
@@ -119,12 +141,18 @@ class ResidualModelFlyHigh(crocoddyl.ResidualModelAbstract):
 
 
 class ResidualDataFlyHigh(crocoddyl.ResidualDataAbstract):
-    """Data of :class:`ResidualModelFlyHigh` (a private Pinocchio data, weight and velocity)."""
+    """Data of :class:`ResidualModelFlyHigh`: the altitude weight and the horizontal velocity
+    of the last ``calc``."""
 
     def __init__(self, model: ResidualModelFlyHigh,
                  collector: crocoddyl.DataCollectorAbstract) -> None:
         crocoddyl.ResidualDataAbstract.__init__(self, model, collector)
-        self.pinocchio = model.state.pinocchio.createData()
+        self.model_pinocchio = model.state.pinocchio
         self.zero_a = np.zeros(model.state.nv)
         self.weight = 1.0
         self.vxy = np.zeros(2)
+
+    @property
+    def pinocchio(self) -> pin.Data:
+        """The calling thread's scratch data of the model."""
+        return scratch_data(self.model_pinocchio)

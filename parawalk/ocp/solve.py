@@ -20,6 +20,36 @@ import numpy as np
 TH_STOP = 1e-3
 MAX_ITER = 200
 REG_MIN = 1e-6
+_BLAS_SETTERS = ("scipy_openblas_set_num_threads64_", "scipy_openblas_set_num_threads",
+                 "openblas_set_num_threads64_", "openblas_set_num_threads")
+
+
+def limit_blas_threads(n: int = 1) -> int:
+    """Limit every OpenBLAS loaded in this process (NumPy's and SciPy's) to ``n`` threads.
+
+    The closed-loop derivatives are many products of matrices of a few dozen rows: threaded
+    BLAS only adds synchronisation to them, and on a shared machine it made one node's
+    derivatives 5x slower (17 ms vs 3.4 ms). Returns the number of libraries changed; does
+    nothing where ``/proc/self/maps`` does not exist.
+    """
+    import ctypes
+
+    try:
+        with open("/proc/self/maps") as maps:
+            libraries = {line.split()[-1] for line in maps if "openblas" in line.lower()}
+    except OSError:
+        return 0
+    changed = 0
+    for path in sorted(libraries):
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError:
+            continue
+        setter = next((getattr(lib, n) for n in _BLAS_SETTERS if hasattr(lib, n)), None)
+        if setter is not None:
+            setter(int(n))
+            changed += 1
+    return changed
 
 
 class ProgressCallback(crocoddyl.CallbackAbstract):
@@ -92,12 +122,16 @@ def solve(problem: crocoddyl.ShootingProblem,
 
     Args:
         problem: the shooting problem.
-        init: (xs, us) warm start (a previous solution); default the quasi-static guess
+        init: (xs, us) warm start (a previous solution, or
+            :meth:`WalkingProblem.initial_guess`); default Crocoddyl's quasi-static guess
             (x0 everywhere and the controls that hold it).
         max_iter, th_stop, reg_min: solver settings (reference values by default).
         verbose: print one line per iteration (to ``stream``, default stdout).
         label: prefix of the printed lines.
+
+    OpenBLAS is limited to one thread first (see :func:`limit_blas_threads`).
     """
+    limit_blas_threads(1)
     if init is None:
         xs = [np.array(problem.x0) for _ in range(problem.T + 1)]
         us = list(problem.quasiStatic(xs[:-1]))
@@ -203,7 +237,8 @@ def solve_gait(robot, gait, weights=None, max_iter: int = MAX_ITER, verbose: boo
     from parawalk.ocp.problem import WalkingProblem
 
     wp = WalkingProblem(robot, gait, weights)
-    result = solve(wp.problem, init, max_iter=max_iter, verbose=verbose, label=robot.variant)
+    result = solve(wp.problem, init or wp.initial_guess(), max_iter=max_iter, verbose=verbose,
+                   label=robot.variant)
     traj = wp.trajectory(result.xs, result.us)
     costs = traj.pop("costs")
     metrics = gait_metrics(robot, traj, wp.weights.friction_mu, wp.weights.cop_half_size)

@@ -1,0 +1,118 @@
+"""Reference gait files: round trip, checks on load, conversions, the shipped gaits and the CLI."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from parawalk.cli import main
+from parawalk.gaits import FORMAT_VERSION, GaitFileError, ReferenceGait, default_gait_path
+from parawalk.gaits.reference_gait import ARRAY_KEYS
+from parawalk.robots import load
+
+
+def _gait(n: int = 6, nq: int = 19, nv: int = 18) -> ReferenceGait:
+    rng = np.random.default_rng(0)
+    q = np.tile(load("battobot", "simplified").q0, (n + 1, 1))
+    q[:, 0] = np.linspace(0.0, 0.1, n + 1)
+    contacts = np.ones((n + 1, 2), dtype=bool)
+    contacts[2:4, 1] = False
+    return ReferenceGait(
+        t=np.arange(n + 1) * 0.015, q=q, v=rng.normal(size=(n + 1, nv)),
+        tau=rng.normal(size=(n, 12)), forces=rng.normal(size=(n, 2, 6)), contacts=contacts,
+        feet=rng.normal(size=(n + 1, 2, 7)), com=rng.normal(size=(n + 1, 3)),
+        serial_q=rng.normal(size=(n + 1, 12)), serial_v=rng.normal(size=(n + 1, 12)),
+        metadata={"robot": "battobot", "variant": "simplified", "speed": 0.5,
+                  "gait": {"dt": 0.015, "initial_nodes": 1, "single_support_nodes": 2,
+                           "double_support_nodes": 1, "n_steps": 2}})
+
+
+def test_round_trip(tmp_path: Path) -> None:
+    gait = _gait()
+    path = gait.save(tmp_path / "walk.npz")
+    assert [p.name for p in tmp_path.iterdir()] == ["walk.npz"]  # no temporary left behind
+    back = ReferenceGait.load(path)
+    for key in ARRAY_KEYS:
+        np.testing.assert_array_equal(getattr(back, key), getattr(gait, key))
+    assert back.metadata["format_version"] == FORMAT_VERSION
+    assert back.variant == "simplified" and back.robot == "battobot"
+    with np.load(path, allow_pickle=False) as npz:  # plain arrays only
+        assert set(npz.files) == {*ARRAY_KEYS, "metadata"}
+
+
+def test_time_helpers() -> None:
+    gait = _gait()
+    assert gait.duration == pytest.approx(0.09)
+    assert gait.node(0.0) == 0 and gait.node(0.031) == 2 and gait.node(9.0) == 6
+    assert gait.phase(0.0) == 0.0
+    assert gait.phase(0.015 + 0.0225) == pytest.approx(0.25)
+    assert gait.phase(0.015 + 0.045) == pytest.approx(0.5)  # one step after lift-off
+
+
+def test_to_mujoco() -> None:
+    robot = load("battobot", "simplified")
+    gait = _gait()
+    qpos, qvel = gait.to_mujoco(robot)
+    assert qpos.shape == (7, 19) and qvel.shape == (7, 18)
+    np.testing.assert_allclose(qpos[0, 3:7], robot.q0[[6, 3, 4, 5]])  # quaternion wxyz
+    with pytest.raises(ValueError, match="does not match"):
+        gait.to_mujoco(load("battobot", "complete"))
+
+
+def test_bad_files(tmp_path: Path) -> None:
+    with pytest.raises(FileNotFoundError, match="gait file not found"):
+        ReferenceGait.load(tmp_path / "none.npz")
+    (tmp_path / "junk.npz").write_bytes(b"not a zip")
+    with pytest.raises(GaitFileError, match="junk.npz"):
+        ReferenceGait.load(tmp_path / "junk.npz")
+    path = _gait().save(tmp_path / "walk.npz")
+    with np.load(path) as npz:
+        content = dict(npz)
+    meta = json.loads(str(content["metadata"]))
+    meta["format_version"] = 99
+    np.savez(tmp_path / "old.npz", **{**content, "metadata": np.array(json.dumps(meta))})
+    with pytest.raises(GaitFileError, match="version 99"):
+        ReferenceGait.load(tmp_path / "old.npz")
+    np.savez(tmp_path / "short.npz", **{k: v for k, v in content.items() if k != "tau"})
+    with pytest.raises(GaitFileError, match=r"missing arrays \['tau'\]"):
+        ReferenceGait.load(tmp_path / "short.npz")
+    np.savez(tmp_path / "shape.npz", **{**content, "tau": content["tau"][:, :6]})
+    with pytest.raises(GaitFileError, match=r"shape.npz: array 'tau' has shape \(6, 6\)"):
+        ReferenceGait.load(tmp_path / "shape.npz")
+
+
+@pytest.mark.parametrize("variant", ["simplified", "complete"])
+def test_shipped_gaits(variant: str) -> None:
+    path = default_gait_path(variant)
+    if not path.is_file():
+        pytest.skip(f"{path.name} not generated yet")
+    assert path.stat().st_size < 2_000_000
+    gait = ReferenceGait.load(path)
+    robot = load("battobot", variant)
+    assert gait.variant == variant and gait.q.shape[1] == robot.model.nq
+    assert gait.metadata["speed"] == 0.5
+    assert gait.com[-1, 0] - gait.com[0, 0] > 1.0  # it walked
+    assert not gait.forces[~gait.contacts[:-1]].any()
+
+
+def test_cli_gait(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    out = tmp_path / "g.npz"
+    code = main(["gait", "--variant", "simplified", "--speed", "0.3", "--steps", "2",
+                 "--quiet", "-o", str(out)])
+    text = capsys.readouterr().out
+    assert code == 0, text
+    assert "converged" in text and f"wrote {out}" in text
+    gait = ReferenceGait.load(out)
+    assert gait.metadata["solver"]["converged"] and gait.metadata["speed"] == 0.3
+    assert gait.metadata["command"].startswith("parawalk gait")
+
+
+def test_cli_gait_errors(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    assert main(["gait", "--variant", "reduced", "-o", str(tmp_path / "g.npz")]) == 2
+    assert "unknown variant" in capsys.readouterr().err
+    assert main(["gait", "--variant", "simplified", "--speed", "9", "-o",
+                 str(tmp_path / "g.npz")]) == 2
+    assert "speed" in capsys.readouterr().err

@@ -1,0 +1,76 @@
+"""Lifting a simplified-model trajectory onto the complete model (paper eq. 21)."""
+
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+import pytest
+
+from parawalk.ocp.lifting import complete_state, knee_ratio, lift
+from parawalk.ocp.problem import Gait, WalkingProblem
+from parawalk.ocp.solve import solve
+from parawalk.robots import ClosureError, load
+
+TINY = {"n_steps": 2, "single_support_nodes": 10, "double_support_nodes": 1,
+        "initial_nodes": 5, "final_nodes": 5}
+
+
+@cache
+def _robot(variant: str):
+    return load("battobot", variant=variant)
+
+
+@cache
+def _simplified_walk() -> dict:
+    wp = WalkingProblem(_robot("simplified"), Gait(speed=0.4, **TINY))
+    result = solve(wp.problem, wp.initial_guess())
+    assert result.converged
+    return wp.trajectory(result.xs, result.us)
+
+
+def test_lifting_reproduces_serial_motion() -> None:
+    robot = _robot("complete")
+    traj = _simplified_walk()
+    lifted = lift(robot, traj)
+    assert lifted.lifted_nodes == traj["tau"].shape[0]
+    assert not lifted.unreachable and not lifted.solver_failures
+    iq = robot.q_index(robot.serial_joints)
+    np.testing.assert_allclose(lifted.xs[:, iq], traj["serial_q"], atol=1e-6)
+    np.testing.assert_allclose(lifted.xs[:, :3], traj["q"][:, :3], atol=1e-6)
+    # The loops have no Baumgarte correction (as in the reference OCP): explicit Euler lets
+    # them drift open slowly, by about 1e-3 over half a second.
+    drift = max(np.abs(robot.closure_residual(x[:robot.model.nq])).max() for x in lifted.xs)
+    assert drift < 5e-3
+    assert lifted.feasible, lifted.report()
+    assert np.nanmin(lifted.knee_ratio) > 1.2 and np.nanmax(lifted.knee_ratio) < 3.0
+    assert "feasible" in lifted.report()
+
+
+def test_unreachable_configuration_is_reported() -> None:
+    robot = _robot("complete")
+    traj = {k: np.array(v, copy=True) for k, v in _simplified_walk().items() if k != "costs"}
+    traj["serial_q"][8:, 3] = -0.3  # left knee hyper-extended past the linkage's range
+    lifted = lift(robot, traj)
+    assert lifted.unreachable and lifted.unreachable[0][0] == 8
+    assert lifted.lifted_nodes == 7 and not lifted.feasible
+    assert "unreachable, first at node 8" in lifted.report()
+
+
+def test_complete_state_and_ratio() -> None:
+    robot = _robot("complete")
+    serial = robot.q0[robot.q_index(robot.serial_joints)]
+    x = complete_state(robot, serial, np.full(12, 0.1), robot.q0[:7], np.zeros(6))
+    nq = robot.model.nq
+    np.testing.assert_allclose(x[:nq], robot.q0, atol=1e-8)
+    np.testing.assert_allclose(x[nq + robot.serial_v], 0.1)
+    np.testing.assert_allclose(knee_ratio(robot, robot.q0), 1.46, atol=0.05)
+    bad = serial.copy()
+    bad[3] = -0.3
+    with pytest.raises(ClosureError):
+        complete_state(robot, bad, np.zeros(12), robot.q0[:7], np.zeros(6))
+
+
+def test_lifting_needs_complete_model() -> None:
+    with pytest.raises(ValueError, match="complete model"):
+        lift(_robot("simplified"), _simplified_walk())

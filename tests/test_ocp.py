@@ -1,0 +1,108 @@
+"""The walking OCP: gait expansion, problem construction, convergence on both variants."""
+
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+import pytest
+
+from parawalk.ocp.problem import CostWeights, Gait, WalkingProblem
+from parawalk.ocp.solve import gait_metrics, solve
+from parawalk.robots import load
+
+# A short walk (2 steps, 32 nodes) that keeps the tests fast.
+TINY = {"n_steps": 2, "single_support_nodes": 10, "double_support_nodes": 1,
+        "initial_nodes": 5, "final_nodes": 5}
+
+
+@cache
+def _robot(variant: str):
+    return load("battobot", variant=variant)
+
+
+def test_reference_schedule() -> None:
+    gait = Gait(speed=0.5, n_steps=8)
+    sched = gait.schedule()
+    assert gait.n_nodes == 242 and sched.n_nodes == 242
+    assert abs(gait.duration - 3.63) < 1e-9
+    c = sched.contacts
+    assert c.shape == (243, 2) and c[:13].all() and c[-14:].all()
+    assert c[13:39, 0].all() and not c[13:39, 1].any()  # right foot swings first
+    assert c[39].all() and not c[40:66, 0].any()
+    assert [t[1] for t in sched.touchdowns] == [1, 0] * 4
+    assert sched.touchdowns[0][0] == 39
+
+
+def test_stairs_heights() -> None:
+    gait = Gait.stairs(0.05, n_steps=4)
+    np.testing.assert_allclose(gait.step_heights, [0.05, 0.10, 0.15, 0.15])
+    assert gait.single_support_nodes == 33 and abs(gait.final_height - 0.15) < 1e-12
+    sched = gait.schedule()
+    assert [round(h, 3) for _, _, h in sched.touchdowns] == [0.05, 0.1, 0.15, 0.15]
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"speed": 5.0}, "speed"),
+    ({"speed": -0.1}, "speed"),
+    ({"n_steps": -1}, "n_steps"),
+    ({"dt": 0.0}, "dt"),
+    ({"first_swing": "middle"}, "first_swing"),
+    ({"n_steps": 2, "step_heights": (0.1,)}, "step_heights"),
+])
+def test_bad_gaits(kwargs: dict, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        Gait(**kwargs)
+
+
+def test_unknown_variant() -> None:
+    with pytest.raises(ValueError, match="unknown variant"):
+        load("battobot", variant="reduced")
+
+
+def test_state_weights_zero_on_loops() -> None:
+    robot = _robot("complete")
+    wp = WalkingProblem(robot, Gait(**TINY))
+    w = wp.state_weights()
+    nv = robot.model.nv
+    loop = np.setdiff1d(np.arange(6, nv), robot.serial_v)
+    assert loop.size == 36
+    assert not w[loop].any() and not w[nv + loop].any()
+    assert w[robot.serial_v[3]] == 16.0  # knee importance 4, squared
+
+
+def test_quasi_static_holds_double_support() -> None:
+    for variant in ("simplified", "complete"):
+        wp = WalkingProblem(_robot(variant), Gait(**TINY))
+        xs, us = wp.initial_guess()
+        model, data = wp.running_models[0], wp.running_models[0].createData()
+        model.calc(data, xs[0], us[0])
+        # In double support the held pose does not move.
+        assert np.abs(data.xnext[wp.model.nq:]).max() < 1e-6, variant
+
+
+@pytest.mark.parametrize("variant", ["simplified", "complete"])
+def test_short_walk_converges(variant: str) -> None:
+    robot = _robot(variant)
+    wp = WalkingProblem(robot, Gait(speed=0.4, **TINY), CostWeights(com_height=500.0))
+    result = solve(wp.problem, wp.initial_guess())
+    assert result.converged, result.status()
+    assert result.stop <= 1e-3 and result.iterations < 200
+    traj = wp.trajectory(result.xs, result.us)
+    metrics = gait_metrics(robot, traj)
+    assert metrics["distance"] > 0.05  # it walks forward
+    assert metrics["stance_slip"] < 5e-3
+    assert metrics["touchdown_tilt"] < np.radians(2.0)
+    assert metrics["torque_ratio"] < 1.0
+    # Swing feet carry no force; the feet in contact push up.
+    assert not traj["forces"][~traj["contacts"][:-1]].any()
+    assert (traj["forces"][traj["contacts"][:-1]][:, 2] > 0).all()
+
+
+def test_warm_start_from_solution() -> None:
+    wp = WalkingProblem(_robot("simplified"), Gait(**TINY))
+    first = solve(wp.problem, wp.initial_guess())
+    again = solve(wp.problem, (first.xs, first.us))
+    assert again.converged and again.iterations <= 2
+    with pytest.raises(ValueError, match="warm start"):
+        solve(wp.problem, (first.xs[:-2], first.us))
