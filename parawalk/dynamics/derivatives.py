@@ -25,8 +25,9 @@ Two back-ends, both called right after :meth:`ClosedLoopDynamics.forward` at the
   a single iteration, it differentiates the system regularised by the ``mu`` of the forward
   pass instead, an error of about ``mu / sigma_min(G)``: 1e-5 relative was measured on the
   random humanoid with ``mu = 1e-6``.) It rejects models with a 3D closure between two moving
-  joints: Pinocchio 4.0 gets their configuration derivatives wrong (relative error about 2
-  against finite differences, at rest and in motion, see docs/dynamics.md).
+  joints: Pinocchio 4.0 gets their configuration derivatives wrong on fixed-base four-bars
+  (relative error 1 to 4 against finite differences, at rest and in motion) while right on a
+  floating base, a failure that cannot be told from the model (docs/dynamics.md).
 
 A 3D closure keeps the origins of F1 and F2 together, rotation free (a spherical joint closed by
 a constraint); its rows are those of
