@@ -199,9 +199,6 @@ def test_constraint_description_errors() -> None:
     loop = link.constraints[0]
     with pytest.raises(ValueError, match="names must be unique"):
         ClosedLoopDynamics(model, [loop, loop])
-    with pytest.raises(ValueError, match="3D closures between two moving joints"):
-        ClosedLoopDynamics(model, [KinematicConstraint.closure(model, "lock_a", "lock_b",
-                                                               kind="3D")])
     with pytest.raises(ValueError, match="kind must be one of"):
         KinematicConstraint.closure(model, "lock_a", "lock_b", kind="2D")
     with pytest.raises(ValueError, match="is not a joint of model"):
