@@ -1,6 +1,6 @@
 """Constrained dynamics of closed kinematic chains and their analytical derivatives.
 
-* :mod:`~parawalk.dynamics.constraints`: :class:`KinematicConstraint`, foot contacts and 6D loop
+* :mod:`~parawalk.dynamics.constraints`: :class:`KinematicConstraint`, foot contacts and loop
   closures (6D, ``Log(1M2) = 0``, paper eq. 7, or 3D point closures) with Baumgarte gains.
 * :mod:`~parawalk.dynamics.closed_loop_dynamics`: :class:`ClosedLoopDynamics`, the KKT forward
   dynamics (eq. 4) by proximal resolution.
