@@ -29,7 +29,7 @@ import numpy as np
 COM_WEIGHTS = (0.0, 10.0, 100.0, 250.0, 500.0, 1000.0, 2500.0, 5000.0, 10000.0)
 SPEEDS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7)
 STAIR_HEIGHTS = (0.02, 0.05, 0.08, 0.11)
-QUICK_COM_WEIGHTS = (0.0, 1000.0, 10000.0)
+QUICK_COM_WEIGHTS = (0.0, 10000.0)
 QUICK_SPEEDS = (0.3, 0.7)
 QUICK_STAIR_HEIGHTS = (0.05,)
 SPEED_STUDY_WEIGHT = 500.0
@@ -69,7 +69,7 @@ class Case:
 def cases(quick: bool = False) -> list[Case]:
     """All cases of the comparison, the two reference walks first."""
     n_steps = 4 if quick else 8
-    max_iter = 100 if quick else 200
+    max_iter = 40 if quick else 200
     weights = QUICK_COM_WEIGHTS if quick else COM_WEIGHTS
     speeds = QUICK_SPEEDS if quick else SPEEDS
     stairs = QUICK_STAIR_HEIGHTS if quick else STAIR_HEIGHTS
