@@ -5,8 +5,10 @@ the complete robot (a simplified-model policy through closed-loop inverse kinema
 would be deployed). The table reports, per cell:
 
 * environment steps and wall time until the mean training-episode return first reaches
-  ``threshold`` (the imitation reward is at most 1 per step, so 60 is about 1.2 s of good
-  tracking per episode on average); wall time includes the warm start's preparation;
+  ``threshold`` (the imitation reward is at most 1 per step at 50 Hz; tracking the shipped
+  reference with a zero residual earns about 34 on the complete robot and 27 on the simplified
+  one, so the default 45 asks for clearly better than the reference's open loop); wall time
+  includes the warm start's preparation;
 * the mean return at the end of the budget;
 * the success rate (full reference walked without falling) and the peak motor torque over its
   limit, on the complete robot.
@@ -38,7 +40,7 @@ class BenchConfig:
     seeds: int = 1
     actuations: tuple[str, ...] = ("simplified", "complete")
     inits: tuple[str, ...] = ("scratch", "warm")
-    threshold: float = 60.0
+    threshold: float = 45.0
     eval_seeds: int = 3
     base: TrainConfig = dataclasses.field(
         default_factory=lambda: TrainConfig(num_envs=16, n_steps=64, checkpoint_every=5)
@@ -92,9 +94,12 @@ def format_table(result: dict[str, Any]) -> str:
     )
     lines = [head, "|" + "---|" * 10]
     for r in result["rows"]:
+        reached = not math.isnan(r["steps_to_threshold"])
+        steps = f"{r['steps_to_threshold']:.0f}" if reached else "not reached"
+        wall = f"{r['wall_s_to_threshold']:.0f}" if reached else "-"
         lines.append(
-            f"| {r['actuation']} | {r['init']} | {r['seed']} | {r['steps_to_threshold']:.0f} "
-            f"| {r['wall_s_to_threshold']:.0f} | {r['final_mean_return']:.1f} | {r['wall_s']:.0f} "
+            f"| {r['actuation']} | {r['init']} | {r['seed']} | {steps} "
+            f"| {wall} | {r['final_mean_return']:.1f} | {r['wall_s']:.0f} "
             f"| {100 * r['success_rate_complete']:.0f} % | {r['duration_s_complete']:.2f} "
             f"| {r['peak_motor_torque_ratio']:.2f} |"
         )

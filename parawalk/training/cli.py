@@ -131,7 +131,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--seeds", type=int, default=1)
     p.add_argument("--actuations", nargs="+", choices=ACTUATIONS, default=list(ACTUATIONS))
     p.add_argument("--inits", nargs="+", choices=INITS, default=list(INITS))
-    p.add_argument("--threshold", type=float, default=60.0, help="tracking-return threshold")
+    p.add_argument("--threshold", type=float, default=45.0, help="tracking-return threshold")
     p.add_argument("--eval-seeds", type=int, default=3)
     p.add_argument("--out", default="results/bench_rl")
     p.set_defaults(func=_bench)
