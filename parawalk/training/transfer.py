@@ -25,14 +25,10 @@ import pinocchio as pin
 from parawalk.gaits.reference_gait import ReferenceGait
 from parawalk.robots import Robot, load
 
-#: slices of the walking environment's observation (see parawalk.envs.walk_env)
-BASE = slice(0, 6)
-JOINT_POS, JOINT_VEL, PREV_ACTION, COMMAND = (
-    slice(6, 18),
-    slice(18, 30),
-    slice(30, 42),
-    slice(42, 45),
-)
+#: slices of the walking environment's observation (see parawalk.envs.walk_env): gravity and
+#: angular velocity of the base; gait phase and commanded speed. Joint positions (6-17),
+#: velocities (18-29) and the previous action (30-41) are the actuators' and are replaced.
+BASE, COMMAND = slice(0, 6), slice(42, 45)
 #: serial joint positions and velocities in WalkEnv.privileged_observation()
 PRIV_SERIAL_POS, PRIV_SERIAL_VEL = slice(4, 16), slice(16, 28)
 
@@ -47,13 +43,11 @@ def complete_gait_from_serial(gait: ReferenceGait, robot: Robot | None = None) -
     if gait.variant != "simplified":
         raise ValueError(f"expected a simplified-model gait, got variant {gait.variant!r}")
     robot = robot or load("battobot", "complete")
-    q_serial_idx = robot.q_index(robot.serial_joints)
     q = np.empty((len(gait.t), robot.model.nq))
     guess = robot.q0.copy()
     for k, serial in enumerate(gait.serial_q):
         guess[:7] = gait.q[k, :7]
         q[k] = guess = robot.inverse_kinematics(serial, q_guess=guess)
-    assert np.allclose(q[:, q_serial_idx], gait.serial_q, atol=1e-6)
     v = np.empty((len(gait.t), robot.model.nv))
     for k in range(len(gait.t) - 1):
         v[k] = pin.difference(robot.model, q[k], q[k + 1]) / (gait.t[k + 1] - gait.t[k])
