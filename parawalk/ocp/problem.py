@@ -247,11 +247,16 @@ class ModelOptions:
         contact_kd: Baumgarte velocity gain of the foot contacts (Kp is 0).
         armature: rotor inertia added on the actuated joints.
         backend: derivative back-end of the closed-loop model ("analytical" or "pinocchio").
+        closure_kp, closure_kd: Baumgarte gains of the loop closures. The reference OCP has
+            none (0, 0); explicit Euler then lets the loops drift open, by about 0.1 (log6
+            norm) over the 3.6 s reference walk. Gains such as (100, 20) keep them closed.
     """
 
     contact_kd: float = 100.0
     armature: float = 1e-3
     backend: str = "analytical"
+    closure_kp: float = 0.0
+    closure_kd: float = 0.0
 
 
 class WalkingProblem:
@@ -349,7 +354,10 @@ class WalkingProblem:
             KinematicConstraint.contact(self.model, self.robot.feet_frames[i],
                                         reference=self.feet0[i], kd=kd)
             for i, on in enumerate(contacts) if on]
-        constraints += list(self.robot.closures)
+        constraints += [
+            dataclasses.replace(KinematicConstraint.from_rigid_constraint_model(self.model, c),
+                                kp=self.options.closure_kp, kd=self.options.closure_kd)
+            for c in self.robot.closures]
         return DifferentialActionModelClosedLoopFwdDynamics(
             self.state, actuation, constraints, costs, backend=self.options.backend)
 

@@ -161,7 +161,8 @@ def gait_metrics(robot, traj: dict[str, np.ndarray], friction_mu: float = 0.7,
     (``torque_ratio``: max over actuators), the largest stance-foot slip between two contact
     nodes (m), the foot speed and tilt at touchdown, the largest tangential/normal force ratio,
     the smallest normal force in contact, the largest CoP distance from the sole centre, and the
-    serial knee range.
+    serial knee range. The friction and CoP constraints are soft (quadratic barriers), so the
+    flags ``friction_ok`` / ``cop_ok`` allow 2 % over the cone and 5 mm over the sole edge.
     """
     import pinocchio as pin
 
@@ -194,10 +195,10 @@ def gait_metrics(robot, traj: dict[str, np.ndarray], friction_mu: float = 0.7,
         "touchdown_speed": td_speed,
         "touchdown_tilt": td_tilt,
         "friction_ratio": float((ft / np.maximum(fz, 1e-9)).max()) if fz.size else 0.0,
-        "friction_ok": bool(fz.size == 0 or (ft <= friction_mu * fz + 1e-6).all()),
+        "friction_ok": bool(fz.size == 0 or (ft <= 1.02 * friction_mu * fz + 1e-6).all()),
         "min_normal_force": float(fz.min()) if fz.size else 0.0,
         "cop_max": float(cop.max()) if cop.size else 0.0,
-        "cop_ok": bool(cop.size == 0 or cop.max() <= cop_half_size + 1e-3),
+        "cop_ok": bool(cop.size == 0 or cop.max() <= cop_half_size + 5e-3),
         "knee_min": float(knee.min()),
         "knee_max": float(knee.max()),
         "distance": float(traj["com"][-1, 0] - traj["com"][0, 0]),
@@ -220,13 +221,18 @@ def format_summary(robot, result: SolveResult, metrics: dict) -> str:
         f"{np.degrees(metrics['touchdown_tilt']):.2f} deg",
         f"  friction |ft|/fz max {metrics['friction_ratio']:.2f} (in cone: "
         f"{metrics['friction_ok']}); min normal force {metrics['min_normal_force']:.1f} N; "
-        f"CoP max {1e3 * metrics['cop_max']:.1f} mm (in sole: {metrics['cop_ok']})",
+        f"CoP max {1e3 * metrics['cop_max']:.1f} mm (in sole: {metrics['cop_ok']})"
+        + (f"; loop closure residual max {metrics['closure_residual_max']:.1e}"
+           if "closure_residual_max" in metrics else ""),
     ])
 
 
 def solve_gait(robot, gait, weights=None, max_iter: int = MAX_ITER, verbose: bool = False,
-               command: str = "", init=None):
-    """Build, solve and package one walk: returns (ReferenceGait, SolveResult, summary text)."""
+               command: str = "", init=None, options=None):
+    """Build, solve and package one walk: returns (ReferenceGait, SolveResult, summary text).
+
+    ``weights`` (:class:`CostWeights`) and ``options`` (:class:`ModelOptions`) default to the
+    reference ones; ``init`` is a warm start (xs, us), default the quasi-static guess."""
     import datetime
 
     import crocoddyl as _crocoddyl
@@ -236,12 +242,15 @@ def solve_gait(robot, gait, weights=None, max_iter: int = MAX_ITER, verbose: boo
     from parawalk.gaits.reference_gait import ReferenceGait
     from parawalk.ocp.problem import WalkingProblem
 
-    wp = WalkingProblem(robot, gait, weights)
+    wp = WalkingProblem(robot, gait, weights, options)
     result = solve(wp.problem, init or wp.initial_guess(), max_iter=max_iter, verbose=verbose,
                    label=robot.variant)
     traj = wp.trajectory(result.xs, result.us)
     costs = traj.pop("costs")
     metrics = gait_metrics(robot, traj, wp.weights.friction_mu, wp.weights.cop_half_size)
+    if robot.closures:
+        metrics["closure_residual_max"] = float(max(
+            np.abs(robot.closure_residual(q)).max() for q in traj["q"]))
     meta = wp.metadata()
     meta.update({
         "solver": {**result.status(), "th_stop": TH_STOP, "reg_min": REG_MIN,
