@@ -1,9 +1,11 @@
 """Throughput of the walking environment beside raw MuJoCo, and closure violation under random
 actions.
 
-Run: ``python benchmarks/bench_env.py [--steps 2000] [--closure-steps 10000] [--json out.json]``
+Run: ``python benchmarks/bench_env.py [--steps 1000] [--repeat 3] [--closure-steps 10000]
+[--json out.json]``
 
-For each actuation it reports, in the same process and on the same model:
+For each actuation it reports, in the same process and on the same model (throughputs: best of
+``--repeat`` interleaved runs, against the load of a shared machine):
 
 - one environment with random actions: env steps/s and physics steps/s;
 - raw ``mj_step`` throughput on the same trajectory (same controls and resets, one
@@ -93,7 +95,10 @@ def vector_steps(actuation: str, steps: int, num_envs: int = 2) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=2000, help="env steps per throughput run")
+    parser.add_argument("--steps", type=int, default=1000, help="env steps per throughput run")
+    parser.add_argument(
+        "--repeat", type=int, default=3, help="throughput runs; the best of each is kept"
+    )
     parser.add_argument("--closure-steps", type=int, default=10_000)
     parser.add_argument("--json", type=Path, help="also write the numbers here")
     args = parser.parse_args()
@@ -101,10 +106,12 @@ def main() -> None:
     results = {}
     for actuation in ("complete", "simplified"):
         env = WalkEnv(actuation=actuation)
-        run = env_steps(env, args.steps)
-        rate = run["rate"]
-        raw = raw_mj_step(env, run["replay"])
-        vec = vector_steps(actuation, args.steps // 2)
+        rate = raw = vec = 0.0
+        for _ in range(args.repeat):  # interleaved, so both see the same machine load
+            run = env_steps(env, args.steps)
+            rate = max(rate, run["rate"])
+            raw = max(raw, raw_mj_step(env, run["replay"]))
+            vec = max(vec, vector_steps(actuation, args.steps // 2))
         row = {
             "timestep_s": env.model.opt.timestep,
             "frame_skip": env.frame_skip,

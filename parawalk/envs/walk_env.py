@@ -110,7 +110,7 @@ class WalkEnv(gym.Env):
     torque limits): on the 12 motors for ``actuation="complete"``, on the 12 serial joints (hip
     yaw/roll/pitch, knee, ankle pitch/roll) for ``"simplified"``. Physics runs at 1 kHz, the
     policy at 50 Hz (``frame_skip`` 20, ``dt`` = 0.02 s): at 500 Hz random actions open the
-    loops by up to 4 mm, at 1 kHz by at most 0.5 mm (see ``docs/env.md``).
+    loops by up to 4 mm, at 1 kHz by less than 0.75 mm (see ``docs/env.md``).
 
     **Reference.** An OCP gait of the same model (:mod:`parawalk.envs.reference`): by default the
     shipped ``battobot_<actuation>_walk.npz``, else a standing reference at the nominal pose with
