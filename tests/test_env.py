@@ -173,6 +173,12 @@ def test_domain_randomisation_changes_the_model() -> None:
     assert nominal.model.geom_friction[nominal.model.geom("floor").id, 0] == 1.0
 
 
+def test_latency_longer_than_a_policy_step_is_refused() -> None:
+    cfg = EnvConfig(randomization=RandomizationConfig(enabled=True, max_latency_steps=20))
+    with pytest.raises(ValueError, match="max_latency_steps"):
+        WalkEnv(config=cfg)
+
+
 def test_standing_reference_is_held() -> None:
     env = WalkEnv(actuation="complete", gait=standing(WalkEnv().robot, duration=2.0))
     env.reset(seed=0, options={"time": 0.0})

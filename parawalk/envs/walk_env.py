@@ -200,6 +200,11 @@ class WalkEnv(gym.Env):
             cfg.randomization = dataclasses.replace(cfg.randomization, enabled=randomize)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
+        if not 0 <= cfg.randomization.max_latency_steps < cfg.sim.frame_skip:
+            raise ValueError(
+                f"max_latency_steps must be in [0, frame_skip={cfg.sim.frame_skip}), not "
+                f"{cfg.randomization.max_latency_steps}"
+            )
         self.cfg = cfg
         self.render_mode = render_mode
         self.width, self.height = width, height
