@@ -171,6 +171,9 @@ def test_domain_randomisation_changes_the_model() -> None:
     lo, hi = cfg.randomization.friction_range
     assert lo <= env.model.geom_friction[env.model.geom("floor").id, 0] <= hi
     assert nominal.model.geom_friction[nominal.model.geom("floor").id, 0] == 1.0
+    assert 0 <= env._latency <= 4
+    obs, *_ = env.step(np.zeros(12))
+    assert np.all(np.isfinite(obs))
 
 
 def test_latency_longer_than_a_policy_step_is_refused() -> None:
