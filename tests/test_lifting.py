@@ -53,7 +53,8 @@ def test_unreachable_configuration_is_reported() -> None:
     traj["serial_q"][8:, 3] = -0.3  # left knee hyper-extended past the linkage's range
     lifted = lift(robot, traj)
     assert lifted.unreachable and lifted.unreachable[0][0] == 8
-    assert lifted.lifted_nodes == 7 and not lifted.feasible
+    assert lifted.lifted_nodes == 7 and lifted.n_intervals == 32 and not lifted.feasible
+    assert "7/32 intervals lifted" in lifted.report()
     assert "unreachable, first at node 8" in lifted.report()
 
 

@@ -51,6 +51,7 @@ class LiftingResult:
         xs: (N+1, nx) complete-model states (up to the last lifted node).
         us: (N, 12) motor torques.
         lifted_nodes: number of intervals lifted (N if the whole trajectory was).
+        n_intervals: N, the number of intervals of the simplified trajectory.
         serial_q_error, serial_v_error: (N+1,) max abs error of the serial joints (rad, rad/s).
         unreachable: nodes whose simplified serial configuration has no closed configuration
             of the linkages, with the message of the failure.
@@ -65,6 +66,7 @@ class LiftingResult:
     xs: np.ndarray
     us: np.ndarray
     lifted_nodes: int
+    n_intervals: int
     serial_q_error: np.ndarray
     serial_v_error: np.ndarray
     unreachable: list[tuple[int, str]]
@@ -87,7 +89,7 @@ class LiftingResult:
     def feasible(self) -> bool:
         """Every node reachable, tracked within tolerance, torques and motor ranges within
         limits, away from the singularity."""
-        return (not self.unreachable and self.lifted_nodes == self.us.shape[0]
+        return (not self.unreachable and self.lifted_nodes == self.n_intervals
                 and self.max_tracking_error <= self.tolerance
                 and float(self.torque_ratio.max(initial=0.0)) <= 1.0
                 and self.motor_position_excess <= 0.0 and not self.near_singular)
@@ -111,7 +113,7 @@ class LiftingResult:
     def report(self) -> str:
         """What failed, where and by how much."""
         s = self.status()
-        n = self.us.shape[0]
+        n = self.n_intervals
         lines = [f"lifting: {'feasible' if s['feasible'] else 'NOT feasible'}; "
                  f"{s['lifted_nodes']}/{n} intervals lifted in {self.solve_time:.1f} s; serial "
                  f"tracking error max {s['max_serial_q_error']:.2e} rad, "
@@ -326,7 +328,7 @@ def lift(robot: Robot, trajectory: dict, velocity_weight: float = VELOCITY_WEIGH
     motors = xs[:lifted + 1][:, robot.q_index(robot.actuated_joints)]
     excess = float(max(0.0, (lo - motors).max(initial=0.0), (motors - hi).max(initial=0.0)))
     return LiftingResult(
-        xs=xs[:lifted + 1], us=us[:lifted], lifted_nodes=lifted,
+        xs=xs[:lifted + 1], us=us[:lifted], lifted_nodes=lifted, n_intervals=n,
         serial_q_error=q_err, serial_v_error=v_err, unreachable=unreachable,
         knee_ratio=ratio, torque_ratio=torque_ratio, motor_position_excess=excess,
         solver_failures=failures, solve_time=time.perf_counter() - start, tolerance=tolerance)
