@@ -24,9 +24,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="climb stairs of this height (m); 0 is flat ground")
     p.add_argument("--com-height-weight", type=float, default=None,
                    help="weight of the CoM-height cost (default: the reference 1000)")
-    p.add_argument("--closure-gains", type=float, nargs=2, default=(0.0, 0.0),
+    p.add_argument("--closure-gains", type=float, nargs=2, default=(100.0, 20.0),
                    metavar=("KP", "KD"), help="Baumgarte gains of the loop closures (complete "
-                   "model; the reference OCP has none)")
+                   "model; default 100 20; the reference OCP has none: 0 0)")
     p.add_argument("--max-iter", type=int, default=200)
     p.add_argument("--quiet", action="store_true", help="no per-iteration progress")
     p.add_argument("-o", "--output", required=True, help="output .npz file")
@@ -62,8 +62,7 @@ def _gait(args: argparse.Namespace) -> int:
                f"{args.speed} --steps {args.steps} --stair-height {args.stair_height}"
                + (f" --com-height-weight {args.com_height_weight}"
                   if args.com_height_weight is not None else "")
-               + (f" --closure-gains {args.closure_gains[0]} {args.closure_gains[1]}"
-                  if any(args.closure_gains) else "")
+               + f" --closure-gains {args.closure_gains[0]} {args.closure_gains[1]}"
                + f" -o {args.output}")
     options = ModelOptions(closure_kp=args.closure_gains[0], closure_kd=args.closure_gains[1])
     gait_file, result, summary = solve_gait(robot, gait, weights, max_iter=args.max_iter,

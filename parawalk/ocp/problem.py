@@ -247,16 +247,18 @@ class ModelOptions:
         contact_kd: Baumgarte velocity gain of the foot contacts (Kp is 0).
         armature: rotor inertia added on the actuated joints.
         backend: derivative back-end of the closed-loop model ("analytical" or "pinocchio").
-        closure_kp, closure_kd: Baumgarte gains of the loop closures. The reference OCP has
-            none (0, 0); explicit Euler then lets the loops drift open, by about 0.1 (log6
-            norm) over the 3.6 s reference walk. Gains such as (100, 20) keep them closed.
+        closure_kp, closure_kd: Baumgarte gains of the loop closures, default (100, 20). The
+            reference OCP has none (0, 0); explicit Euler then lets the loops drift open, by
+            about 0.1 (log6 norm) over the 3.6 s reference walk, and FDDP stalls (stop 0.1
+            after 200 iterations on the 8-step walk); with the gains the drift stays below 1e-3
+            and the same walk converges in 45 iterations.
     """
 
     contact_kd: float = 100.0
     armature: float = 1e-3
     backend: str = "analytical"
-    closure_kp: float = 0.0
-    closure_kd: float = 0.0
+    closure_kp: float = 100.0
+    closure_kd: float = 20.0
 
 
 class WalkingProblem:
