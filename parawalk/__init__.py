@@ -9,3 +9,7 @@ Crocoddyl) -> ``gaits`` (reference gait files) -> ``envs`` (Gymnasium/MuJoCo env
 """
 
 __version__ = "0.1.0"
+
+from parawalk.envs import register_envs  # noqa: E402  (registers parawalk/Walk-v0 with Gymnasium)
+
+register_envs()

@@ -141,11 +141,15 @@ def test_reference_state_initialisation() -> None:
     _, info = env.reset(seed=0, options={"time": 0.5})
     assert info["time"] == 0.5
     ref = env.reference.state(0.5, env._quat_adr)
-    assert np.allclose(env.data.qpos, ref.qpos)
+    # The interpolated reference is put back on the closure manifold: close to it, and closed.
+    assert np.allclose(env.data.qpos, ref.qpos, atol=2e-3)
+    q = env.robot.qpos_to_q(env.data.qpos)
+    assert np.max(np.abs(env.robot.closure_residual(q))) < 1e-9
 
 
 def test_privileged_observation_layout() -> None:
-    env = WalkEnv(actuation="complete", privileged=True)
+    # Standing still, the feet carry the robot's weight (a walking reference has impacts).
+    env = WalkEnv(actuation="complete", privileged=True, gait="standing")
     obs, info = env.reset(seed=0)
     assert obs.shape == (POLICY_OBS + PRIVILEGED_OBS,)
     assert np.allclose(obs, info["critic_obs"])
@@ -155,7 +159,7 @@ def test_privileged_observation_layout() -> None:
     for _ in range(5):
         obs, *_ = env.step(np.zeros(12))
     weight = env.robot.mass * 9.81
-    assert obs[73:79].reshape(2, 3)[:, 2].sum() == pytest.approx(weight, rel=0.3)
+    assert obs[73:79].reshape(2, 3)[:, 2].sum() == pytest.approx(weight, rel=0.05)
 
 
 def test_domain_randomisation_changes_the_model() -> None:

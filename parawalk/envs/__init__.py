@@ -1,13 +1,14 @@
 """Gymnasium environments: the parallel biped in MuJoCo imitating OCP gaits.
 
-Importing this package registers ``parawalk/Walk-v0``::
+Importing ``parawalk`` registers ``parawalk/Walk-v0``::
 
     import gymnasium as gym
-    import parawalk.envs  # noqa: F401  (registers the environments)
+    import parawalk  # noqa: F401  (registers the environments)
 
     env = gym.make("parawalk/Walk-v0", actuation="complete")
 
-or, without the import, ``gym.make("parawalk.envs:parawalk/Walk-v0", ...)``. See
+or, with no import at all, ``gym.make("parawalk:parawalk/Walk-v0", ...)`` (Gymnasium imports the
+module named before the colon; Gymnasium 1.x no longer loads plugins from entry points). See
 :class:`parawalk.envs.walk_env.WalkEnv` for the spaces, rewards and arguments,
 :mod:`parawalk.envs.vector` for the rsl-rl adapter.
 """

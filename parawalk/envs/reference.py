@@ -7,8 +7,8 @@ its ``.npz`` file) with :func:`load_reference`, or as a standing reference with 
 The actuated joints of the simulation (the 12 motors of the complete model, the 12 serial joints
 of the simplified one) are joints of the reference configuration too, so their targets are read
 from the reference ``qpos``; the feed-forward torques are the OCP's actuator torques, in actuator
-order. A reference of the complete model is closed (it satisfies the loop closures), so resetting
-the simulation onto it puts the state on the closure manifold.
+order. A reference of the complete model is put on the closure manifold node by node (keeping
+its base and serial-joint motion), so resetting the simulation onto it closes the loops.
 """
 
 from __future__ import annotations
@@ -102,7 +102,11 @@ def from_gait(gait: ReferenceGait, robot: Robot) -> ReferenceMotion:
             f"the gait was computed for the {variant!r} model, the environment simulates the "
             f"{robot.variant!r} one: use actuation={variant!r} or a {robot.variant} gait"
         )
-    qpos, qvel = gait.to_mujoco(robot)
+    q, v = np.asarray(gait.q, float), np.asarray(gait.v, float)
+    if robot.closures:
+        q, v = close_trajectory(robot, q, v)
+    qpos = np.array([robot.q_to_qpos(qk) for qk in q])
+    qvel = np.array([robot.v_to_qvel(qk, vk) for qk, vk in zip(q, v, strict=True)])
     tau = np.asarray(gait.tau, float)
     if tau.shape[1] != len(robot.actuated_joints):
         raise ValueError(f"gait torques have {tau.shape[1]} columns, expected 12 actuators")
@@ -119,6 +123,22 @@ def from_gait(gait: ReferenceGait, robot: Robot) -> ReferenceMotion:
         phase_of=lambda time: gait.phase(time + t0),
         variant=robot.variant,
     )
+
+
+def close_trajectory(robot: Robot, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Put every node of a complete-model trajectory on the closure manifold, keeping its base
+    and serial-joint motion (the motion the environment imitates): an optimal-control solution
+    integrated without closure stabilisation drifts off the manifold."""
+    q_closed, v_closed = np.empty_like(q), np.empty_like(v)
+    guess = q[0]
+    for k, (qk, vk) in enumerate(zip(q, v, strict=True)):
+        start = guess.copy()
+        start[:7] = qk[:7]
+        serial = robot.q_index(robot.serial_joints)
+        start[serial] = qk[serial]
+        q_closed[k] = guess = robot.project(start, hold="serial")
+        v_closed[k] = robot.project_velocity(guess, vk, hold="serial")
+    return q_closed, v_closed
 
 
 def standing_torques(robot: Robot, q: np.ndarray) -> np.ndarray:

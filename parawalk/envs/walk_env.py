@@ -23,12 +23,10 @@ PRIVILEGED_OBS = 34
 def build_model(robot: Robot, cfg: EnvConfig) -> mujoco.MjModel:
     """The robot's MJCF plus a floor and a light, with the simulation settings of ``cfg``.
 
-    The loop-closure welds are re-anchored from the ``home`` keyframe: the weld point on body1 is
-    set to where body2's anchor lies at the closed nominal pose (expressed in body1), and the
-    relative orientation to the one at that pose, so the welds hold exactly on the configurations
-    that Pinocchio's closures accept. Actuator control ranges are lifted (the joint ranges still
-    apply) so that a feed-forward torque can be sent as a target offset; the force range stays the
-    motors' torque limits.
+    The loop-closure welds get the stiffness of ``cfg.sim`` (their weld points come from the robot
+    file, the same closures as Pinocchio's). Actuator control ranges are lifted (the joint ranges
+    still apply) so that a feed-forward torque can be sent as a target offset; the force range
+    stays the motors' torque limits.
     """
     spec = mujoco.MjSpec.from_file(str(robot.mjcf_path))
     spec.option.timestep = cfg.sim.timestep
@@ -50,21 +48,9 @@ def build_model(robot: Robot, cfg: EnvConfig) -> mujoco.MjModel:
     )
     for act in spec.actuators:
         act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
-    nominal = robot.mj_model
-    d0 = mujoco.MjData(nominal)
-    mujoco.mj_resetDataKeyframe(nominal, d0, nominal.key("home").id)
-    mujoco.mj_kinematics(nominal, d0)
     for eq in spec.equalities:
         if eq.type != mujoco.mjtEq.mjEQ_WELD:
             continue
-        b1, b2 = nominal.body(eq.name1).id, nominal.body(eq.name2).id
-        R1, R2 = d0.xmat[b1].reshape(3, 3), d0.xmat[b2].reshape(3, 3)
-        data = np.array(eq.data)
-        data[3:6] = R1.T @ (d0.xpos[b2] + R2 @ data[0:3] - d0.xpos[b1])
-        rel = np.zeros(4)
-        mujoco.mju_mat2Quat(rel, (R1.T @ R2).ravel())
-        data[6:10] = rel
-        eq.data = data
         eq.solref = list(cfg.sim.closure_solref)
         eq.solimp = [*cfg.sim.closure_solimp, 0.5, 2.0]
     return spec.compile()
@@ -272,9 +258,11 @@ class WalkEnv(gym.Env):
             d.qpos[self._act_q] += self.np_random.uniform(
                 -self.cfg.reset_noise_scale, self.cfg.reset_noise_scale, m.nu
             )
-            if self.robot.closures:
-                q = self.robot.project(self.robot.qpos_to_q(d.qpos), hold="motors")
-                d.qpos[:] = self.robot.q_to_qpos(q)
+        if self.robot.closures:  # interpolated or perturbed: close the loops on the motors
+            q = self.robot.project(self.robot.qpos_to_q(d.qpos), hold="motors")
+            v = self.robot.project_velocity(q, self.robot.qvel_to_v(d.qpos, d.qvel))
+            d.qpos[:] = self.robot.q_to_qpos(q)
+            d.qvel[:] = self.robot.v_to_qvel(q, v)
         self._action = np.zeros(m.nu)
         d.ctrl[:] = self._targets(ref, self._action)
         mujoco.mj_forward(m, d)

@@ -127,6 +127,21 @@ class Robot:
             self.model, self.closures, q, np.concatenate([self.base_v, fixed[hold]]), **kwargs
         )[0]
 
+    def project_velocity(self, q: np.ndarray, v: np.ndarray, hold: str = "motors") -> np.ndarray:
+        """Velocity tangent to the closure manifold at a closed ``q``: the base and the held
+        (``"motors"`` or ``"serial"``) velocities are kept, the others follow the closures."""
+        fixed = {"motors": self.motor_v, "serial": self.serial_v}
+        if hold not in fixed:
+            raise ValueError(f"hold must be 'motors' or 'serial', not {hold!r}")
+        v = np.array(v, dtype=float)
+        if not self.closures:
+            return v
+        _, J = clk.closure_jacobian(self.model, self.model.createData(), self.closures, q)
+        held = np.concatenate([self.base_v, fixed[hold]])
+        free = np.setdiff1d(np.arange(self.model.nv), held)
+        v[free] = -np.linalg.lstsq(J[:, free], J[:, held] @ v[held], rcond=None)[0]
+        return v
+
     def forward_kinematics(self, motor_positions: np.ndarray, q_guess=None) -> np.ndarray:
         """Closed configuration for given motor positions (the serial joints follow)."""
         q = np.array(self.q0 if q_guess is None else q_guess, dtype=float)
