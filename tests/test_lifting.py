@@ -38,10 +38,9 @@ def test_lifting_reproduces_serial_motion() -> None:
     iq = robot.q_index(robot.serial_joints)
     np.testing.assert_allclose(lifted.xs[:, iq], traj["serial_q"], atol=1e-6)
     np.testing.assert_allclose(lifted.xs[:, :3], traj["q"][:, :3], atol=1e-6)
-    # The loops have no Baumgarte correction (as in the reference OCP): explicit Euler lets
-    # them drift open slowly, by about 1e-3 over half a second.
+    # Explicit Euler lets the loops drift; their Baumgarte gains keep it small.
     drift = max(np.abs(robot.closure_residual(x[:robot.model.nq])).max() for x in lifted.xs)
-    assert drift < 5e-3
+    assert drift < 2e-3
     assert lifted.feasible, lifted.report()
     assert np.nanmin(lifted.knee_ratio) > 1.2 and np.nanmax(lifted.knee_ratio) < 3.0
     assert "feasible" in lifted.report()

@@ -178,7 +178,9 @@ class _OneStep:
     """The 1-step lifting OCP for one contact set, whose targets change every step."""
 
     def __init__(self, robot: Robot, contacts: tuple[bool, bool], dt: float, weights: dict,
-                 kd: float, armature: float) -> None:
+                 kd: float, armature: float, closure_gains: tuple[float, float]) -> None:
+        import dataclasses
+
         from parawalk.dynamics import KinematicConstraint
         from parawalk.ocp.action_model import DifferentialActionModelClosedLoopFwdDynamics
         from parawalk.ocp.actuation import ActuationModelJointSelection
@@ -193,7 +195,9 @@ class _OneStep:
         constraints: list = [KinematicConstraint.contact(
             model, robot.feet_frames[i], reference=pin.SE3(data.oMf[model.getFrameId(f)]), kd=kd)
             for i, (on, f) in enumerate(zip(contacts, robot.feet_frames, strict=True)) if on]
-        constraints += list(robot.closures)
+        constraints += [dataclasses.replace(
+            KinematicConstraint.from_rigid_constraint_model(model, c), kp=closure_gains[0],
+            kd=closure_gains[1]) for c in robot.closures]
 
         running = crocoddyl.CostModelSum(state, nu)
         self.force_residuals: dict[int, crocoddyl.ResidualModelContactForce] = {}
@@ -230,7 +234,8 @@ class _OneStep:
 def lift(robot: Robot, trajectory: dict, velocity_weight: float = VELOCITY_WEIGHT,
          position_weight: float = POSITION_WEIGHT, force_weight: float = FORCE_WEIGHT,
          kd: float = 100.0, armature: float = 1e-3, tolerance: float = 1e-3,
-         max_iter: int = LIFT_MAX_ITER) -> LiftingResult:
+         max_iter: int = LIFT_MAX_ITER, closure_gains: tuple[float, float] = (100.0, 20.0)
+         ) -> LiftingResult:
     """Lift a simplified-model trajectory onto the complete model ``robot``.
 
     Args:
@@ -240,7 +245,8 @@ def lift(robot: Robot, trajectory: dict, velocity_weight: float = VELOCITY_WEIGH
             :class:`~parawalk.gaits.ReferenceGait`.
         velocity_weight, position_weight: weights of the serial velocity / position targets.
         force_weight: regularisation of the contact forces toward the simplified ones.
-        kd, armature: contact gain and motor armature, as in the walking OCP.
+        kd, armature, closure_gains: contact gain, motor armature and loop Baumgarte gains
+            (Kp, Kd), as in the walking OCP.
         tolerance: serial tracking error (rad) above which the lifted motion is not counted
             as reproducing the simplified one.
         max_iter: FDDP iterations per step.
@@ -292,7 +298,7 @@ def lift(robot: Robot, trajectory: dict, velocity_weight: float = VELOCITY_WEIGH
         for k in range(min(n, first_bad - 1)):
             key = (bool(contacts[k, 0]), bool(contacts[k, 1]))
             if key not in steps:
-                steps[key] = _OneStep(robot, key, dt, weights, kd, armature)
+                steps[key] = _OneStep(robot, key, dt, weights, kd, armature, closure_gains)
             step = steps[key]
             for i, res in step.force_residuals.items():
                 res.reference = pin.Force(forces[k, i])

@@ -250,7 +250,7 @@ class ModelOptions:
         closure_kp, closure_kd: Baumgarte gains of the loop closures, default (100, 20). The
             reference OCP has none (0, 0); explicit Euler then lets the loops drift open, by
             about 0.1 (log6 norm) over the 3.6 s reference walk, and FDDP stalls (stop 0.1
-            after 200 iterations on the 8-step walk); with the gains the drift stays below 1e-3
+            after 200 iterations on the 8-step walk); with the gains the drift stays below 6e-3
             and the same walk converges in 45 iterations.
     """
 
