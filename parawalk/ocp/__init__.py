@@ -33,3 +33,7 @@ __all__ += [
     "solve",
     "solve_gait",
 ]
+
+from parawalk.ocp.lifting import LiftingResult, lift
+
+__all__ += ["LiftingResult", "lift"]
