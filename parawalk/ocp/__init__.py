@@ -17,6 +17,7 @@ __all__ = [
     "DifferentialActionModelClosedLoopFwdDynamics",
 ]
 
+from parawalk.ocp.lifting import LiftingResult, lift
 from parawalk.ocp.problem import ContactSchedule, CostWeights, Gait, ModelOptions, WalkingProblem
 from parawalk.ocp.residuals import ResidualModelCoMVelocity, ResidualModelFlyHigh
 from parawalk.ocp.solve import SolveResult, solve, solve_gait
@@ -25,15 +26,13 @@ __all__ += [
     "ContactSchedule",
     "CostWeights",
     "Gait",
+    "LiftingResult",
     "ModelOptions",
     "ResidualModelCoMVelocity",
     "ResidualModelFlyHigh",
     "SolveResult",
     "WalkingProblem",
+    "lift",
     "solve",
     "solve_gait",
 ]
-
-from parawalk.ocp.lifting import LiftingResult, lift
-
-__all__ += ["LiftingResult", "lift"]
