@@ -35,7 +35,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("compare", help="complete vs simplified model: the paper's studies",
                               description="Reference walk, CoM-height-weight sweep, speed sweep "
                               "and stairs on both models, with lifting; figures and a summary.")
-    p.add_argument("--quick", action="store_true", help="a reduced set (a few minutes)")
+    p.add_argument("--quick", action="store_true",
+                   help="a reduced set: 4-step walks, 12 cases (about 25 min on 2 busy cores)")
     p.add_argument("-o", "--output", default="results/compare", help="output folder")
     p.add_argument("--jobs", type=int, default=None, help="parallel processes (default: cores)")
     p.set_defaults(func=_compare)
