@@ -275,7 +275,8 @@ def test_pinocchio_backend_rejects_3d_loops() -> None:
     actuation = ActuationModelJointSelection(state, linkage("four_bar_3d").actuated)
     with pytest.raises(ValueError, match="use backend='analytical'"):
         DifferentialActionModelClosedLoopFwdDynamics(
-            state, actuation, dyn.constraints, crocoddyl.CostModelSum(state, actuation.nu))
+            state, actuation, dyn.constraints, crocoddyl.CostModelSum(state, actuation.nu),
+            backend="pinocchio")
 
 
 # ----- action model ------------------------------------------------------------------------------

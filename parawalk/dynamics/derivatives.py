@@ -93,11 +93,12 @@ def force_cross_matrix(f: np.ndarray) -> np.ndarray:
 
 def constrained_dynamics_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamicsData,
                                      q: np.ndarray, v: np.ndarray,
-                                     backend: str = "pinocchio") -> ConstrainedDynamicsDerivatives:
+                                     backend: str = "analytical") -> ConstrainedDynamicsDerivatives:
     """Derivatives at the last solved state, with the back-end ``backend``.
 
-    "pinocchio" is the default: its C++ implementation is faster (1.4 to 2 times on the biped's
-    calcDiff) and matches the analytical back-end to 1e-12 (docs/dynamics.md).
+    "analytical" is the default: it matches Pinocchio's to 1e-12 and its cost is steady (1 to
+    3.4 ms per biped node), where ``computeConstraintDynamicsDerivatives`` took from 0.6 ms to
+    170 ms per node on the same model (docs/dynamics.md).
     """
     require_backend(dynamics, backend)
     if backend == "analytical":

@@ -4,10 +4,10 @@
 kinematic loops, of Crocoddyl's ``DifferentialActionModelContactFwdDynamics``: its dynamics is
 the KKT system of :class:`parawalk.dynamics.ClosedLoopDynamics` (paper eq. 4) with foot contacts
 and 6D or 3D loop closures, and its derivatives come from either back-end of
-:mod:`parawalk.dynamics.derivatives`: "pinocchio" (the default, 1.4 to 2 times faster on the
-biped, see docs/dynamics.md) or "analytical" (the paper's derivation written out); they agree to
-1e-12. A model with a 3D loop needs ``backend="analytical"``: Pinocchio differentiates such
-loops wrongly, and the constructor says so.
+:mod:`parawalk.dynamics.derivatives`: "analytical" (the default: the paper's derivation written
+out, steady in time and the only one for 3D loops) or "pinocchio"
+(``computeConstraintDynamicsDerivatives``); they agree to 1e-12 (see docs/dynamics.md). With a
+3D loop the "pinocchio" back-end is refused: Pinocchio differentiates such loops wrongly.
 
 Its data is a ``crocoddyl.DataCollectorJointActMultibodyInContact`` (which is a
 ``DataCollectorMultibodyInContact``) whose contact data are those of Crocoddyl
@@ -77,7 +77,7 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
             ``RigidConstraintModel``). Contacts whose ``frame1`` names a model frame are also
             exposed to Crocoddyl as contact data named after the constraint.
         costs: the cost sum, built for ``actuation.nu`` controls.
-        backend: "pinocchio" (default) or "analytical", the derivative back-end; 3D loops
+        backend: "analytical" (default) or "pinocchio", the derivative back-end; 3D loops
             between two moving joints need "analytical".
         accuracy, mu, max_iter: proximal settings of the constrained solve.
     """
@@ -85,7 +85,7 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
     def __init__(self, state: crocoddyl.StateMultibody,
                  actuation: crocoddyl.ActuationModelAbstract,
                  constraints: Sequence[KinematicConstraint | pin.RigidConstraintModel],
-                 costs: crocoddyl.CostModelSum, backend: str = "pinocchio",
+                 costs: crocoddyl.CostModelSum, backend: str = "analytical",
                  accuracy: float = DEFAULT_ACCURACY, mu: float = DEFAULT_MU,
                  max_iter: int = DEFAULT_MAX_ITER) -> None:
         if backend not in BACKENDS:

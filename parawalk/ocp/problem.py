@@ -287,8 +287,6 @@ class WalkingProblem:
         self.options = options or ModelOptions()
         self.model = pin.Model(robot.model)
         self.model.armature[robot.actuated_v] = self.options.armature
-        # Crocoddyl's floating-base actuation finds the free-flyer by the name "root_joint".
-        self.model.names[1] = "root_joint"
         self.state = crocoddyl.StateMultibody(self.model)
         self.nu = len(robot.actuated_joints)
         self.feet_ids = [self.model.getFrameId(f) for f in robot.feet_frames]

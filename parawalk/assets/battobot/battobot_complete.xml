@@ -15,7 +15,7 @@
   <worldbody>
     <body name="pelvis" pos="0 0 0">
       <inertial pos="0 0 0.05" mass="8.163" diaginertia="0.0745554 0.0307473 0.0786369" />
-      <freejoint name="root" />
+      <freejoint name="root_joint" />
       <geom name="pelvis_geom" type="box" size="0.07 0.16 0.06" rgba="0.75 0.75 0.78 1" pos="0 0 0.04" />
       <body name="left_hip_yaw_link" pos="0 0.125 -0.051">
         <inertial pos="0 0 -0.03" mass="2.641" diaginertia="0.002200833333 0.002200833333 0.002817066667" />

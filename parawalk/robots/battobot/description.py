@@ -399,7 +399,7 @@ def build_robot(g: LegGeometry | None = None) -> tuple[Body, list[Weld], list[Ac
         "pelvis",
         (0.0, 0.0, 0.0),
         Inertial.box(g.pelvis_mass, (0.16, 0.30, 0.14), com=(0.0, 0.0, 0.05)),
-        joint=Joint("root", "free", "base"),
+        joint=Joint("root_joint", "free", "base"),
         geoms=[_box("pelvis_geom", (0.14, 0.32, 0.12), (0.0, 0.0, 0.04))],
         children=[leg[0] for leg in legs],
     )
