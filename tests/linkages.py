@@ -216,3 +216,28 @@ def spatial_four_bar_3d() -> Linkage:
                              pin.FrameType.OP_FRAME))
     ball = KinematicConstraint.closure(model, "crank_tip", "rod_tip", kind="3D", name="ball")
     return Linkage(model, [ball], pin.neutral(model), [model.joints[crank].idx_v])
+
+
+H_Q = 1e-5  # ddq is nonlinear in q: step balancing truncation and solver round-off
+H_VTAU = 1e-2  # ddq is exactly quadratic in v and linear in tau: central differences are exact
+
+
+def finite_differences(dyn, data, q: np.ndarray, v: np.ndarray, tau: np.ndarray):
+    """Central differences of (ddq, lambda) in q (on the manifold, through pin.integrate), v and
+    tau; ``data`` is left solved at (q, v, tau)."""
+    model = dyn.model
+
+    def solve(q_: np.ndarray, v_: np.ndarray, tau_: np.ndarray) -> np.ndarray:
+        dyn.forward(data, q_, v_, tau_)
+        return np.concatenate([data.ddq, data.lambda_c])
+
+    eye = np.eye(model.nv)
+    fd_q = np.column_stack([(solve(pin.integrate(model, q, H_Q * e), v, tau)
+                             - solve(pin.integrate(model, q, -H_Q * e), v, tau)) / (2 * H_Q)
+                            for e in eye])
+    fd_v = np.column_stack([(solve(q, v + H_VTAU * e, tau) - solve(q, v - H_VTAU * e, tau))
+                            / (2 * H_VTAU) for e in eye])
+    fd_tau = np.column_stack([(solve(q, v, tau + H_VTAU * e) - solve(q, v, tau - H_VTAU * e))
+                              / (2 * H_VTAU) for e in eye])
+    dyn.forward(data, q, v, tau)
+    return fd_q, fd_v, fd_tau

@@ -19,6 +19,7 @@ import pinocchio as pin
 import pytest
 from linkages import (
     Linkage,
+    finite_differences,
     humanoid,
     planar_four_bar,
     project,
@@ -30,8 +31,6 @@ from parawalk.dynamics import ClosedLoopDynamics, constrained_dynamics_derivativ
 from parawalk.dynamics.closed_loop_dynamics import constraint_rows
 from parawalk.ocp import ActuationModelJointSelection, DifferentialActionModelClosedLoopFwdDynamics
 
-H_Q = 1e-5  # as in test_dynamics_derivatives: ddq is nonlinear in q
-H_VTAU = 1e-2  # ddq is quadratic in v and linear in tau: central differences are exact
 COMMON_JOINTS = ("crank", "lever", "u_joint_z")  # rod (3D model) = rod_b (spherical model)
 
 
@@ -82,20 +81,7 @@ def problem(case: str, state: str):
     dyn = ClosedLoopDynamics(model, link.constraints)
     data = dyn.createData()
 
-    def solve(q_: np.ndarray, v_: np.ndarray, tau_: np.ndarray) -> np.ndarray:
-        dyn.forward(data, q_, v_, tau_)
-        return np.concatenate([data.ddq, data.lambda_c])
-
-    eye = np.eye(model.nv)
-    fd_q = np.column_stack([(solve(pin.integrate(model, q, H_Q * e), v, tau)
-                             - solve(pin.integrate(model, q, -H_Q * e), v, tau)) / (2 * H_Q)
-                            for e in eye])
-    fd_v = np.column_stack([(solve(q, v + H_VTAU * e, tau) - solve(q, v - H_VTAU * e, tau))
-                            / (2 * H_VTAU) for e in eye])
-    fd_tau = np.column_stack([(solve(q, v, tau + H_VTAU * e) - solve(q, v, tau - H_VTAU * e))
-                              / (2 * H_VTAU) for e in eye])
-    dyn.forward(data, q, v, tau)
-    return dyn, data, q, v, tau, (fd_q, fd_v, fd_tau)
+    return dyn, data, q, v, tau, finite_differences(dyn, data, q, v, tau)
 
 
 # ----- forward dynamics --------------------------------------------------------------------------

@@ -13,7 +13,14 @@ from functools import cache
 import numpy as np
 import pinocchio as pin
 import pytest
-from linkages import Linkage, humanoid, planar_four_bar, project, spatial_four_bar
+from linkages import (
+    Linkage,
+    finite_differences,
+    humanoid,
+    planar_four_bar,
+    project,
+    spatial_four_bar,
+)
 
 from parawalk.dynamics import (
     BACKENDS,
@@ -44,8 +51,6 @@ CASES = {
     "biped_flight": (lambda: _biped("flight"), True),
 }
 STATES = ("on_manifold", "off_manifold")
-H_Q = 1e-5  # ddq is nonlinear in q: step balancing truncation and solver round-off
-H_VTAU = 1e-2  # ddq is exactly quadratic in v and linear in tau: central differences are exact
 
 
 def rel_err(a: np.ndarray, b: np.ndarray) -> float:
@@ -76,19 +81,7 @@ def problem(case: str, state: str):
     dyn = ClosedLoopDynamics(model, link.constraints)
     data = dyn.createData()
 
-    def solve(q_: np.ndarray, v_: np.ndarray, tau_: np.ndarray) -> np.ndarray:
-        dyn.forward(data, q_, v_, tau_)
-        return np.concatenate([data.ddq, data.lambda_c])
-
-    eye = np.eye(model.nv)
-    fd_q = np.column_stack([(solve(pin.integrate(model, q, H_Q * e), v, tau)
-                             - solve(pin.integrate(model, q, -H_Q * e), v, tau)) / (2 * H_Q)
-                            for e in eye])
-    fd_v = np.column_stack([(solve(q, v + H_VTAU * e, tau) - solve(q, v - H_VTAU * e, tau))
-                            / (2 * H_VTAU) for e in eye])
-    fd_tau = np.column_stack([(solve(q, v, tau + H_VTAU * e) - solve(q, v, tau - H_VTAU * e))
-                              / (2 * H_VTAU) for e in eye])
-    return dyn, data, q, v, tau, (fd_q, fd_v, fd_tau)
+    return dyn, data, q, v, tau, finite_differences(dyn, data, q, v, tau)
 
 
 def derivatives(case: str, state: str, backend: str):
