@@ -49,7 +49,7 @@ def test_sb3_vec_env_and_ppo_step() -> None:
 def test_rsl_rl_adapter_contract() -> None:
     from rsl_rl.env import VecEnv
 
-    env = RslRlVecEnv(3, seed=0, gait="standing", config=SHORT)
+    env = RslRlVecEnv.walking(3, seed=0, gait="standing", config=SHORT)
     assert isinstance(env, VecEnv)
     assert env.num_envs == 3 and env.num_actions == 12 and env.max_episode_length == 5
     assert env.device == torch.device("cpu") and env.cfg is not None

@@ -3,11 +3,12 @@
 * :func:`make_vector_env`: ``SyncVectorEnv`` or ``AsyncVectorEnv`` (one process per env) with
   same-step auto-reset, so the observation returned with ``terminated | truncated`` is already the
   first one of the next episode (the final one is in ``info["final_obs"]``).
-* :class:`RslRlVecEnv`: rsl-rl's ``VecEnv`` contract over :class:`~parawalk.envs.walk_env.WalkEnv`
-  instances stepped in this process. Observations are a ``TensorDict`` with groups ``policy``
-  (45) and ``critic`` (79: policy + privileged); each env resets itself in the step that ends its
-  episode; ``extras["time_outs"]`` flags truncations, ``extras["log"]`` holds the mean reward
-  terms of the step and the episode statistics of the episodes that ended.
+* :class:`RslRlVecEnv`: rsl-rl's ``VecEnv`` contract over any such vector env (wrapped walking
+  environments included, in this process or one process each). Observations are a
+  ``TensorDict`` with groups ``policy`` and, when the environments put it in
+  ``info["critic_obs"]``, ``critic`` (79: policy + privileged); an env that ends is reset in the
+  same step; ``extras["time_outs"]`` flags truncations, ``extras["log"]`` holds the mean reward
+  terms of the step, the largest closure violation and the statistics of the episodes that ended.
 """
 
 from __future__ import annotations
@@ -36,84 +37,106 @@ def make_vector_env(
     return envs
 
 
+CRITIC_KEY = "critic_obs"
+"""Key of the privileged critic observation in the environments' ``info``."""
+
+
 class RslRlVecEnv(VecEnv):
-    """rsl-rl adapter over ``num_envs`` :class:`WalkEnv` (same keyword arguments).
+    """rsl-rl adapter over a Gymnasium vector env with ``AutoresetMode.SAME_STEP``.
+
+    Actions are clipped to the action space (as Stable-Baselines3 does, so both learners act
+    alike). Build one with :meth:`walking` for plain walking environments.
 
     Attributes:
         num_envs, num_actions: batch size and action dimension (12).
-        max_episode_length: policy steps of ``max_episode_s``.
+        max_episode_length: policy steps of an episode (given, else the spec's
+            ``max_episode_steps``, else 1000).
         episode_length_buf: steps into the current episode of each env (int64 tensor).
         device: torch device of the returned tensors.
-        cfg: the :class:`~parawalk.envs.config.EnvConfig` of the environments.
+        cfg: the :class:`~parawalk.envs.config.EnvConfig` of the environments, when given.
     """
 
     def __init__(
-        self, num_envs: int, seed: int = 0, device: str | torch.device = "cpu", **env_kwargs: Any
+        self,
+        envs: gym.vector.VectorEnv,
+        seed: int = 0,
+        device: str | torch.device = "cpu",
+        cfg: Any = None,
+        max_episode_length: int | None = None,
     ) -> None:
-        env_kwargs = {k: v for k, v in env_kwargs.items() if k != "privileged"}
-        self.envs = [WalkEnv(**env_kwargs) for _ in range(num_envs)]
-        first = self.envs[0]
-        self.num_envs = num_envs
-        self.num_actions = int(first.action_space.shape[0])
-        self.max_episode_length = int(round(first.cfg.termination.max_episode_s / first.dt))
+        self.envs = envs
+        self.num_envs = envs.num_envs
+        space = envs.single_action_space
+        self.num_actions = int(np.prod(space.shape))
+        self._low, self._high = space.low, space.high
         self.device = torch.device(device)
-        self.cfg = first.cfg
-        self.episode_length_buf = torch.zeros(num_envs, dtype=torch.long, device=self.device)
-        self._returns = np.zeros(num_envs)
-        resets = [env.reset(seed=seed + i) for i, env in enumerate(self.envs)]
-        self._obs = np.array([obs for obs, _ in resets], np.float32)
-        self._critic = np.array([info["critic_obs"] for _, info in resets], np.float32)
+        self.cfg = cfg
+        steps = max_episode_length or (envs.spec.max_episode_steps if envs.spec else None)
+        self.max_episode_length = int(steps) if steps else 1000
+        self.episode_length_buf = torch.zeros(self.num_envs, dtype=torch.long, device=self.device)
+        self._returns = np.zeros(self.num_envs)
+        obs, info = envs.reset(seed=[seed + i for i in range(self.num_envs)])
+        self._obs = self._pack(obs, info)
 
-    def _pack(self) -> TensorDict:
-        return TensorDict(
-            {
-                "policy": torch.as_tensor(self._obs, device=self.device).clone(),
-                "critic": torch.as_tensor(self._critic, device=self.device).clone(),
-            },
-            batch_size=[self.num_envs],
-            device=self.device,
-        )
+    @classmethod
+    def walking(
+        cls, num_envs: int, seed: int = 0, device: str | torch.device = "cpu", **env_kwargs: Any
+    ) -> RslRlVecEnv:
+        """``num_envs`` :class:`WalkEnv` (same keyword arguments) stepped in this process."""
+        envs = make_vector_env(num_envs, **env_kwargs)
+        cfg, dt = envs.get_attr("cfg")[0], envs.get_attr("dt")[0]
+        steps = round(cfg.termination.max_episode_s / dt)
+        return cls(envs, seed=seed, device=device, cfg=cfg, max_episode_length=steps)
+
+    def _pack(self, obs: np.ndarray, info: dict[str, Any]) -> TensorDict:
+        groups = {"policy": torch.as_tensor(obs, dtype=torch.float32, device=self.device)}
+        if CRITIC_KEY in info:
+            critic = np.asarray(info[CRITIC_KEY], dtype=np.float32)
+            groups["critic"] = torch.as_tensor(critic, device=self.device)
+        return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
 
     def get_observations(self) -> TensorDict:
-        return self._pack()
+        return self._obs
 
     def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
-        acts = actions.detach().cpu().numpy().astype(float)
-        rewards = np.zeros(self.num_envs, np.float32)
-        dones = np.zeros(self.num_envs, bool)
-        time_outs = np.zeros(self.num_envs, bool)
-        terms: dict[str, float] = {}
-        ended_returns, ended_lengths = [], []
-        closure = 0.0
-        for i, env in enumerate(self.envs):
-            obs, rew, term, trunc, info = env.step(acts[i])
-            rewards[i] = rew
-            self._returns[i] += rew
-            for k, val in info["reward_terms"].items():
-                terms[k] = terms.get(k, 0.0) + val / self.num_envs
-            closure = max(closure, info["closure_pos"])
-            self.episode_length_buf[i] += 1
-            if term or trunc:
-                dones[i], time_outs[i] = True, trunc and not term
-                ended_returns.append(self._returns[i])
-                ended_lengths.append(int(self.episode_length_buf[i]))
-                self._returns[i] = 0.0
-                self.episode_length_buf[i] = 0
-                obs, info = env.reset()
-            self._obs[i], self._critic[i] = obs, info["critic_obs"]
-        log: dict[str, Any] = {f"/reward/{k}": v for k, v in terms.items()}
-        log["/closure/max_position_m"] = closure
-        if ended_returns:
-            log["/episode/return"] = float(np.mean(ended_returns))
-            log["/episode/length"] = float(np.mean(ended_lengths))
-        extras = {"time_outs": torch.as_tensor(time_outs, device=self.device), "log": log}
-        return (
-            self._pack(),
-            torch.as_tensor(rewards, device=self.device),
-            torch.as_tensor(dones, device=self.device),
-            extras,
-        )
+        acts = np.clip(actions.detach().cpu().numpy(), self._low, self._high)
+        obs, rewards, terminated, truncated, info = self.envs.step(acts)
+        ended = terminated | truncated
+        self._returns += rewards
+        self.episode_length_buf += 1
+        log = self._log(info)
+        if ended.any():
+            lengths = self.episode_length_buf.cpu().numpy()[ended]
+            log["/episode/return"] = float(np.mean(self._returns[ended]))
+            log["/episode/length"] = float(np.mean(lengths))
+        self._returns[ended] = 0.0
+        self.episode_length_buf[torch.as_tensor(ended)] = 0
+        self._obs = self._pack(obs, info)
+        extras = {
+            "time_outs": torch.as_tensor(truncated & ~terminated, device=self.device),
+            "log": log,
+        }
+        rewards_t = torch.as_tensor(rewards, dtype=torch.float32, device=self.device)
+        return self._obs, rewards_t, torch.as_tensor(ended, device=self.device).long(), extras
+
+    def _log(self, info: dict[str, Any]) -> dict[str, Any]:
+        """Mean reward terms and largest closure violation of this step, over the running
+        episodes (``info``) and those that just ended (``info["final_info"]``)."""
+        terms: dict[str, list[float]] = {}
+        closure: list[float] = []
+        for src in (info, info.get("final_info", {})):
+            reward_terms = src.get("reward_terms", {})
+            for k, values in reward_terms.items():
+                if not k.startswith("_"):
+                    mask = reward_terms.get(f"_{k}", np.ones(len(values), bool))
+                    terms.setdefault(k, []).extend(np.asarray(values)[mask])
+            if "closure_pos" in src:
+                mask = src.get("_closure_pos", np.ones(self.num_envs, bool))
+                closure.extend(np.asarray(src["closure_pos"])[mask])
+        log: dict[str, Any] = {f"/reward/{k}": float(np.mean(v)) for k, v in terms.items() if v}
+        if closure:
+            log["/closure/max_position_m"] = float(np.max(closure))
+        return log
 
     def close(self) -> None:
-        for env in self.envs:
-            env.close()
+        self.envs.close()

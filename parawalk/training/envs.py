@@ -6,10 +6,9 @@
   learning, and then never change: cloning, critic pretraining and PPO all see the same inputs
   (running statistics that drift during PPO are a known way to wreck a warm start), and the
   deployed policy embeds the same numbers.
-* :func:`make_vector_env` and :class:`RslVecEnv`: the rsl-rl ``VecEnv`` contract over a
-  Gymnasium vector environment (in one process, or one process per environment) with same-step
-  resets, exposing the privileged critic observation as the ``critic`` group when the
-  environment provides one.
+* :func:`make_vector_env`: the normalised environments as a Gymnasium vector environment (in one
+  process, or one process per environment) with same-step resets, which rsl-rl drives through
+  :class:`parawalk.envs.vector.RslRlVecEnv`.
 """
 
 from __future__ import annotations
@@ -21,11 +20,9 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from parawalk.envs.vector import CRITIC_KEY
 from parawalk.policies.networks import OBS_CLIP
 from parawalk.training.config import TrainConfig
-
-CRITIC_KEY = "critic_obs"
-"""Key of the privileged critic observation in the environments' ``info``."""
 
 
 def make_env(cfg: TrainConfig, render_mode: str | None = None, **overrides: Any) -> gym.Env:
@@ -123,60 +120,3 @@ def make_vector_env(
     fns = [lambda: NormalizeObservation(make_env(cfg), actor, critic)] * cfg.num_envs
     cls = gym.vector.AsyncVectorEnv if cfg.vector_env == "async" else gym.vector.SyncVectorEnv
     return cls(fns, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP)
-
-
-class RslVecEnv:
-    """rsl-rl ``VecEnv`` over a Gymnasium vector environment with same-step resets.
-
-    Observations come as a TensorDict with the group ``policy`` and, when the environments put a
-    privileged observation in ``info["critic_obs"]``, the group ``critic``. An environment that
-    ends is reset in the same step (rsl-rl expects the new episode's observation at once), and
-    truncations are reported in ``extras["time_outs"]`` so that PPO bootstraps them. Actions are
-    clipped to the action space, as Stable-Baselines3 does, so both learners act alike.
-    """
-
-    def __init__(self, envs: gym.vector.VectorEnv, seed: int, device: str = "cpu") -> None:
-        import torch
-
-        self.envs = envs
-        self.num_envs = envs.num_envs
-        self.device = device
-        self.cfg: dict[str, Any] = {}
-        space = envs.single_action_space
-        self.num_actions = int(np.prod(space.shape))
-        self._low, self._high = space.low, space.high
-        spec = envs.spec
-        steps = spec.max_episode_steps if spec is not None else None
-        self.max_episode_length = int(steps) if steps else 1000
-        self.episode_length_buf = torch.zeros(self.num_envs, dtype=torch.long, device=device)
-        obs, info = envs.reset(seed=[seed + i for i in range(self.num_envs)])
-        self._obs = self._pack(obs, info)
-
-    def _pack(self, obs: np.ndarray, info: dict[str, Any]) -> Any:
-        import torch
-        from tensordict import TensorDict
-
-        groups = {"policy": torch.as_tensor(obs, dtype=torch.float32, device=self.device)}
-        if CRITIC_KEY in info:
-            critic = np.asarray(info[CRITIC_KEY], dtype=np.float32)
-            groups["critic"] = torch.as_tensor(critic, device=self.device)
-        return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
-
-    def get_observations(self) -> Any:
-        return self._obs
-
-    def step(self, actions: Any) -> tuple[Any, Any, Any, dict[str, Any]]:
-        import torch
-
-        acts = np.clip(actions.detach().cpu().numpy(), self._low, self._high)
-        obs, rewards, terminated, truncated, info = self.envs.step(acts)
-        dones = torch.as_tensor(terminated | truncated, device=self.device)
-        self.episode_length_buf += 1
-        self.episode_length_buf[dones] = 0
-        self._obs = self._pack(obs, info)
-        time_outs = torch.as_tensor(truncated & ~terminated, device=self.device)
-        rewards_t = torch.as_tensor(rewards, dtype=torch.float32, device=self.device)
-        return self._obs, rewards_t, dones.long(), {"time_outs": time_outs, "log": {}}
-
-    def close(self) -> None:
-        self.envs.close()

@@ -22,9 +22,10 @@ from typing import Any
 
 import torch
 
+from parawalk.envs.vector import RslRlVecEnv
 from parawalk.policies.networks import copy_linear_weights, linear_layers, mlp
 from parawalk.training.config import TrainConfig
-from parawalk.training.envs import ObsNormalizer, RslVecEnv, make_vector_env
+from parawalk.training.envs import ObsNormalizer, make_vector_env
 
 
 def rsl_rl_config(cfg: TrainConfig, privileged_critic: bool) -> dict[str, Any]:
@@ -85,7 +86,7 @@ class RslRlRunner:
         self.cfg, self.run_dir = cfg, run_dir
         envs = make_vector_env(cfg, actor_norm, critic_norm)
         self.action_space = envs.single_action_space
-        self.env = RslVecEnv(envs, seed=cfg.seed, device=cfg.device)
+        self.env = RslRlVecEnv(envs, seed=cfg.seed, device=cfg.device)
         privileged = "critic" in self.env.get_observations()
         learner = self
 
