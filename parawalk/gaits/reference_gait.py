@@ -37,12 +37,12 @@ Example::
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from parawalk.utils.io import atomic_open
 
 FORMAT_VERSION = 1
 ARRAY_KEYS = ("t", "q", "v", "tau", "forces", "contacts", "feet", "com", "serial_q", "serial_v")
@@ -113,8 +113,9 @@ class ReferenceGait:
         timing = self.metadata.get("gait", {})
         dt = float(timing.get("dt", self.dt))
         start = timing.get("initial_nodes", 0) * dt
-        period = 2 * (timing.get("single_support_nodes", 0)
-                      + timing.get("double_support_nodes", 0)) * dt
+        period = (
+            2 * (timing.get("single_support_nodes", 0) + timing.get("double_support_nodes", 0)) * dt
+        )
         if period <= 0.0:
             return 0.0
         walking = timing.get("n_steps", 0) * period / 2
@@ -126,20 +127,31 @@ class ReferenceGait:
         """Raise :class:`GaitFileError` naming ``source`` when shapes are inconsistent."""
         n1 = self.t.shape[0] if self.t.ndim == 1 else -1
         if n1 < 2:
-            raise GaitFileError(f"{source}: 't' must be a vector of at least 2 times, got shape "
-                                f"{self.t.shape}")
+            raise GaitFileError(
+                f"{source}: 't' must be a vector of at least 2 times, got shape {self.t.shape}"
+            )
         n = n1 - 1
         nq = self.q.shape[1] if self.q.ndim == 2 else -1
         nv = self.v.shape[1] if self.v.ndim == 2 else -1
-        expected = {"q": (n1, nq), "v": (n1, nv), "tau": (n, N_ACTUATORS), "forces": (n, 2, 6),
-                    "contacts": (n1, 2), "feet": (n1, 2, 7), "com": (n1, 3),
-                    "serial_q": (n1, N_SERIAL), "serial_v": (n1, N_SERIAL)}
+        expected = {
+            "q": (n1, nq),
+            "v": (n1, nv),
+            "tau": (n, N_ACTUATORS),
+            "forces": (n, 2, 6),
+            "contacts": (n1, 2),
+            "feet": (n1, 2, 7),
+            "com": (n1, 3),
+            "serial_q": (n1, N_SERIAL),
+            "serial_v": (n1, N_SERIAL),
+        }
         for key, shape in expected.items():
             value = getattr(self, key)
             if value.shape != shape or -1 in shape:
-                raise GaitFileError(f"{source}: array {key!r} has shape {value.shape}, expected "
-                                    f"{tuple('nq' if s == -1 else s for s in shape)} for "
-                                    f"{n1} nodes")
+                raise GaitFileError(
+                    f"{source}: array {key!r} has shape {value.shape}, expected "
+                    f"{tuple('nq' if s == -1 else s for s in shape)} for "
+                    f"{n1} nodes"
+                )
         if self.contacts.dtype != bool:
             raise GaitFileError(f"{source}: 'contacts' must be boolean, got {self.contacts.dtype}")
         for key in ARRAY_KEYS:
@@ -161,17 +173,8 @@ class ReferenceGait:
         meta["format_version"] = FORMAT_VERSION
         arrays = {k: np.ascontiguousarray(getattr(self, k)) for k in ARRAY_KEYS}
         arrays["metadata"] = np.array(json.dumps(meta, sort_keys=True))
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".npz", dir=path.parent)
-        try:
-            with os.fdopen(fd, "wb") as f:
-                np.savez_compressed(f, **arrays)
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        with atomic_open(path, "wb") as f:
+            np.savez_compressed(f, **arrays)
         return path
 
     @classmethod
@@ -200,8 +203,10 @@ class ReferenceGait:
             raise GaitFileError(f"{path}: 'metadata' is not valid JSON ({exc})") from exc
         version = meta.get("format_version")
         if version != FORMAT_VERSION:
-            raise GaitFileError(f"{path}: gait format version {version!r}, this package reads "
-                                f"version {FORMAT_VERSION}")
+            raise GaitFileError(
+                f"{path}: gait format version {version!r}, this package reads "
+                f"version {FORMAT_VERSION}"
+            )
         arrays = {k: np.asarray(content[k]) for k in ARRAY_KEYS}
         try:
             return cls(**arrays, metadata=meta)
@@ -213,8 +218,10 @@ class ReferenceGait:
         """MuJoCo ``qpos`` (N+1, nq) and ``qvel`` (N+1, nv) of the trajectory for ``robot``
         (a :class:`parawalk.robots.Robot` of the gait's variant)."""
         if robot.model.nq != self.q.shape[1] or robot.model.nv != self.v.shape[1]:
-            raise ValueError(f"gait of variant {self.variant!r} (nq {self.q.shape[1]}) does not "
-                             f"match robot {robot.name}/{robot.variant} (nq {robot.model.nq})")
+            raise ValueError(
+                f"gait of variant {self.variant!r} (nq {self.q.shape[1]}) does not "
+                f"match robot {robot.name}/{robot.variant} (nq {robot.model.nq})"
+            )
         qpos = np.array([robot.q_to_qpos(q) for q in self.q])
         qvel = np.array([robot.v_to_qvel(q, v) for q, v in zip(self.q, self.v, strict=True)])
         return qpos, qvel

@@ -19,68 +19,18 @@ interval. Checkpoints hold only tensors, numbers and strings and are read with
 
 from __future__ import annotations
 
-import contextlib
-import importlib.metadata
-import json
-import os
-import platform
-import tempfile
-from collections.abc import Iterator
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 from parawalk.training.config import TrainConfig
+from parawalk.utils.io import atomic_open, versions, write_json
+
+__all__ = ["atomic_open", "versions", "write_json"]  # re-exported for the training modules
 
 CHECKPOINT = "checkpoint.pt"
 CONFIG = "config.json"
 PROGRESS = "progress.csv"
 PROGRESS_HEADER = "env_steps,wall_time_s,mean_return,mean_length\n"
-VERSIONED = (
-    "parawalk",
-    "torch",
-    "stable-baselines3",
-    "rsl-rl-lib",
-    "gymnasium",
-    "mujoco",
-    "numpy",
-    "pin",
-)
-
-
-@contextlib.contextmanager
-def atomic_open(path: str | Path, mode: str = "w") -> Iterator[IO[Any]]:
-    """Open a temporary file next to ``path`` and rename it over ``path`` on success."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, mode) as f:
-            yield f
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-
-
-def write_json(path: str | Path, data: Any) -> None:
-    """Atomically write ``data`` as indented JSON."""
-    with atomic_open(path) as f:
-        json.dump(data, f, indent=2, sort_keys=True)
-        f.write("\n")
-
-
-def versions() -> dict[str, str]:
-    """Versions of Python and of the installed libraries that shape a run's result."""
-    out = {"python": platform.python_version(), "platform": platform.platform()}
-    for name in VERSIONED:
-        try:
-            out[name] = importlib.metadata.version(name)
-        except importlib.metadata.PackageNotFoundError:
-            out[name] = "not installed"
-    return out
 
 
 def init_run_dir(run_dir: str | Path, cfg: TrainConfig) -> Path:

@@ -1,1 +1,1 @@
-"""Small shared helpers (atomic file writes, provenance of result files)."""
+"""Small shared helpers: atomic file writes and the versions recorded in result files."""

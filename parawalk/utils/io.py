@@ -1,16 +1,17 @@
-"""Atomic writes and provenance, so that no result file is ever left half-written and every
-result records how it was made."""
+"""Atomic writes and the versions that result files record, so that no result file is ever left
+half-written and every one says what made it."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import platform
-import sys
 import tempfile
-from datetime import UTC, datetime
+from collections.abc import Iterator
 from importlib import metadata
 from pathlib import Path
+from typing import IO, Any
 
 TRACKED_PACKAGES = (
     "parawalk",
@@ -25,48 +26,46 @@ TRACKED_PACKAGES = (
 )
 
 
-def atomic_write_bytes(path: Path, payload: bytes) -> None:
-    """Write ``payload`` to ``path`` through a temporary file in the same folder + rename."""
+@contextlib.contextmanager
+def atomic_open(path: str | Path, mode: str = "w") -> Iterator[IO[Any]]:
+    """Open a temporary file next to ``path`` and rename it over ``path`` on success: a reader
+    never sees a half-written file, and a crash leaves the previous version."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(payload)
+        with os.fdopen(fd, mode) as f:
+            yield f
             f.flush()
             os.fsync(f.fileno())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes the file private; give it the usual mode
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
 
 
-def atomic_write_text(path: Path, text: str) -> None:
-    """Text version of :func:`atomic_write_bytes` (UTF-8)."""
-    atomic_write_bytes(path, text.encode())
+def atomic_write_bytes(path: str | Path, payload: bytes) -> None:
+    """Write ``payload`` to ``path`` atomically."""
+    with atomic_open(path, "wb") as f:
+        f.write(payload)
 
 
-def atomic_write_json(path: Path, obj) -> None:
+def write_json(path: str | Path, obj: Any) -> None:
     """Write ``obj`` as indented JSON, atomically."""
-    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True, default=str) + "\n")
+    with atomic_open(path) as f:
+        json.dump(obj, f, indent=2, sort_keys=True, default=str)
+        f.write("\n")
 
 
 def versions() -> dict[str, str]:
     """Versions of Python and of the packages that shape the results."""
-    out = {"python": sys.version.split()[0], "platform": platform.platform()}
+    out = {"python": platform.python_version(), "platform": platform.platform()}
     for name in TRACKED_PACKAGES:
         try:
             out[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
-            continue
+            out[name] = "not installed"
     return out
-
-
-def provenance(**parameters) -> dict:
-    """What a result file records: when, with which versions, from which command and parameters."""
-    return {
-        "created_at": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": " ".join(sys.argv),
-        "versions": versions(),
-        "parameters": parameters,
-    }
