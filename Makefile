@@ -22,7 +22,7 @@ demo: $(STAMP)
 
 test: $(STAMP) render-deps
 	$(VENV)/bin/ruff check .
-	MUJOCO_GL=$${MUJOCO_GL:-osmesa} $(PY) -m pytest -q
+	MUJOCO_GL=$${MUJOCO_GL:-$$(ldconfig -p 2>/dev/null | grep -q libOSMesa && echo osmesa || echo egl)} $(PY) -m pytest -q
 
 # Headless rendering (MUJOCO_GL=osmesa) needs Debian's libosmesa6: installed when missing and
 # root; otherwise a notice, never a failure (EGL or a display can render instead).

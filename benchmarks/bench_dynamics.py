@@ -63,61 +63,98 @@ def time_us(fn: Callable[[], None], calls: int) -> float:
 def models() -> dict[str, tuple[pin.Model, list, np.ndarray, list[int]]]:
     """Model name -> (model, constraints, q0, actuated velocity indices)."""
     link = humanoid()
-    out = {f"random humanoid, knee loop + 2 feet (nv={link.model.nv})":
-           (link.model, link.constraints, link.q0, link.actuated)}
+    out = {
+        f"random humanoid, knee loop + 2 feet (nv={link.model.nv})": (
+            link.model,
+            link.constraints,
+            link.q0,
+            link.actuated,
+        )
+    }
     robot = load("battobot", variant="complete")
     model = robot.model
     feet = [KinematicConstraint.contact(model, f, q=robot.q0, kd=100.0) for f in robot.feet_frames]
     motors = [model.joints[model.getJointId(n)].idx_v for n in robot.motor_joints]
     loops = list(robot.closures)
     out[f"biped, 6 loops, double support (nv={model.nv})"] = (model, feet + loops, robot.q0, motors)
-    out[f"biped, 6 loops, single support (nv={model.nv})"] = (model, feet[:1] + loops, robot.q0,
-                                                              motors)
+    out[f"biped, 6 loops, single support (nv={model.nv})"] = (
+        model,
+        feet[:1] + loops,
+        robot.q0,
+        motors,
+    )
     return out
 
 
-def bench_model(model: pin.Model, constraints: list, q0: np.ndarray, actuated: list[int],
-                calls: int) -> dict[str, tuple[float, float]]:
+def bench_model(
+    model: pin.Model, constraints: list, q0: np.ndarray, actuated: list[int], calls: int
+) -> dict[str, tuple[float, float]]:
     state = crocoddyl.StateMultibody(model)
     actuation = ActuationModelJointSelection(state, actuated)
     x0 = np.concatenate([q0, np.zeros(model.nv)])
     rng = np.random.default_rng(0)
-    x = np.concatenate([pin.integrate(model, q0, 0.01 * rng.standard_normal(model.nv)),
-                        rng.standard_normal(model.nv)])
+    x = np.concatenate(
+        [
+            pin.integrate(model, q0, 0.01 * rng.standard_normal(model.nv)),
+            rng.standard_normal(model.nv),
+        ]
+    )
     u = rng.standard_normal(actuation.nu)
 
     def costs() -> crocoddyl.CostModelSum:
         out = crocoddyl.CostModelSum(state, actuation.nu)
-        out.addCost("x", crocoddyl.CostModelResidual(
-            state, crocoddyl.ResidualModelState(state, x0, actuation.nu)), 1.0)
-        out.addCost("u", crocoddyl.CostModelResidual(
-            state, crocoddyl.ResidualModelControl(state, actuation.nu)), 1e-3)
+        out.addCost(
+            "x",
+            crocoddyl.CostModelResidual(
+                state, crocoddyl.ResidualModelState(state, x0, actuation.nu)
+            ),
+            1.0,
+        )
+        out.addCost(
+            "u",
+            crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelControl(state, actuation.nu)),
+            1e-3,
+        )
         return out
 
     rows: dict[str, tuple[float, float]] = {}
-    dams = {backend: DifferentialActionModelClosedLoopFwdDynamics(
-        state, actuation, constraints, costs(), backend=backend)
-        for backend in ("analytical", "pinocchio")}
+    dams = {
+        backend: DifferentialActionModelClosedLoopFwdDynamics(
+            state, actuation, constraints, costs(), backend=backend
+        )
+        for backend in ("analytical", "pinocchio")
+    }
     dams["numdiff"] = crocoddyl.DifferentialActionModelNumDiff(dams["analytical"], False)
     for name, dam in dams.items():
         data = dam.createData()
         dam.calc(data, x, u)
         diff_calls = 3 if name == "numdiff" else calls
-        rows[name] = (time_us(lambda dam=dam, data=data: dam.calc(data, x, u), calls),
-                      time_us(lambda dam=dam, data=data: dam.calcDiff(data, x, u), diff_calls))
+        rows[name] = (
+            time_us(lambda dam=dam, data=data: dam.calc(data, x, u), calls),
+            time_us(lambda dam=dam, data=data: dam.calcDiff(data, x, u), diff_calls),
+        )
     dyn = dams["analytical"].dynamics
     ddata = dyn.createData()
-    q, v = x[: model.nq], x[model.nq:]
+    q, v = x[: model.nq], x[model.nq :]
     tau = np.zeros(model.nv)
     tau[actuated] = u
 
     def bare_forward() -> None:
-        pin.constraintDynamics(model, ddata.pinocchio, q, v, tau, dyn.rigid_models,
-                               ddata.constraint_datas, ddata.settings)
+        pin.constraintDynamics(
+            model,
+            ddata.pinocchio,
+            q,
+            v,
+            tau,
+            dyn.rigid_models,
+            ddata.constraint_datas,
+            ddata.settings,
+        )
 
     def bare_derivatives() -> None:
-        pin.computeConstraintDynamicsDerivatives(model, ddata.pinocchio, dyn.rigid_models,
-                                                 ddata.constraint_datas, ddata.settings)
+        pin.computeConstraintDynamicsDerivatives(
+            model, ddata.pinocchio, dyn.rigid_models, ddata.constraint_datas, ddata.settings
+        )
 
     bare_forward()
     rows["bare pinocchio"] = (time_us(bare_forward, calls), time_us(bare_derivatives, calls))
@@ -126,8 +163,9 @@ def bench_model(model: pin.Model, constraints: list, q0: np.ndarray, actuated: l
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--calls", type=int, default=300,
-                        help="timed calls per entry (the median is reported)")
+    parser.add_argument(
+        "--calls", type=int, default=300, help="timed calls per entry (the median is reported)"
+    )
     args = parser.parse_args()
     print("| model | implementation | calc (us) | calcDiff (us) |")
     print("|---|---|---:|---:|")

@@ -29,8 +29,11 @@ def floor_per_node(robot, repeats: int = 20) -> tuple[float, float]:
     data = model.createData()
     rigid = pin.StdVec_RigidConstraintModel()
     for f in robot.feet_frames:
-        rigid.append(KinematicConstraint.contact(model, f, q=robot.q0, kd=100.0)
-                     .rigid_constraint_model(model))
+        rigid.append(
+            KinematicConstraint.contact(model, f, q=robot.q0, kd=100.0).rigid_constraint_model(
+                model
+            )
+        )
     for c in robot.closures:
         rigid.append(c)
     datas = pin.StdVec_RigidConstraintData()
@@ -75,21 +78,27 @@ def main() -> None:
     complete = load("battobot", "complete")
     forward, derivatives = floor_per_node(complete)
     print(f"walk: {n} running nodes, DT {gait.dt}")
-    print(f"floor (complete, Pinocchio): constraintDynamics {1e6 * forward:.0f} us + "
-          f"derivatives {1e6 * derivatives:.0f} us per node -> "
-          f"{1e3 * n * (forward + derivatives):.1f} ms per pass over {n} nodes")
+    print(
+        f"floor (complete, Pinocchio): constraintDynamics {1e6 * forward:.0f} us + "
+        f"derivatives {1e6 * derivatives:.0f} us per node -> "
+        f"{1e3 * n * (forward + derivatives):.1f} ms per pass over {n} nodes"
+    )
     for variant in ("simplified", "complete"):
         robot = complete if variant == "complete" else load("battobot", variant)
         start = time.perf_counter()
         wp = WalkingProblem(robot, gait)
         build = time.perf_counter() - start
         per_iter = iteration_time(wp, args.iterations)
-        line = (f"{variant:>10}: build {build:.2f} s, {1e3 * per_iter:.1f} ms per FDDP iteration "
-                f"({1e6 * per_iter / n:.0f} us per node)")
+        line = (
+            f"{variant:>10}: build {build:.2f} s, {1e3 * per_iter:.1f} ms per FDDP iteration "
+            f"({1e6 * per_iter / n:.0f} us per node)"
+        )
         if args.full:
             result = solve(wp.problem, wp.initial_guess())
-            line += (f"; solve {result.solve_time:.1f} s, {result.iterations} iterations, "
-                     f"stop {result.stop:.1e} ({'converged' if result.converged else 'not conv.'})")
+            line += (
+                f"; solve {result.solve_time:.1f} s, {result.iterations} iterations, "
+                f"stop {result.stop:.1e} ({'converged' if result.converged else 'not conv.'})"
+            )
         print(line, flush=True)
 
 

@@ -32,13 +32,23 @@ class Linkage:
     actuated: list[int]  # velocity indices of the motors
 
 
-def _body(model: pin.Model, parent: int, joint: pin.JointModel, placement: pin.SE3, name: str,
-          mass: float, length: float) -> int:
+def _body(
+    model: pin.Model,
+    parent: int,
+    joint: pin.JointModel,
+    placement: pin.SE3,
+    name: str,
+    mass: float,
+    length: float,
+) -> int:
     """Add a joint and a slender body of the given mass and length along its x axis."""
     jid = model.addJoint(parent, joint, placement, name)
     com = np.array([length / 2, 0.0, 0.0])
-    inertia = pin.Inertia(mass, com, np.diag([1e-4 + mass * 1e-3, 1e-4 + mass * length**2 / 12,
-                                              1e-4 + mass * length**2 / 12]))
+    inertia = pin.Inertia(
+        mass,
+        com,
+        np.diag([1e-4 + mass * 1e-3, 1e-4 + mass * length**2 / 12, 1e-4 + mass * length**2 / 12]),
+    )
     model.appendBodyToJoint(jid, inertia, pin.SE3.Identity())
     model.addFrame(pin.Frame(name + "_body", jid, pin.SE3.Identity(), pin.FrameType.BODY))
     return jid
@@ -67,8 +77,9 @@ def spatial_four_bar() -> Linkage:
     model.name = "spatial_four_bar"
     crank_len, lever_len = 0.05, 0.07
     # Joints are added depth first (each subtree contiguous), as Pinocchio's algorithms need.
-    lever_placement = pin.SE3(pin.utils.rotate("x", 0.3) @ _rot_z(0.4),
-                              np.array([0.0, 0.04, -0.18]))
+    lever_placement = pin.SE3(
+        pin.utils.rotate("x", 0.3) @ _rot_z(0.4), np.array([0.0, 0.04, -0.18])
+    )
     p_s = np.array([crank_len, 0.0, 0.0])
     p_u = lever_placement.act(np.array([lever_len, 0.0, 0.0]))
     rod = p_u - p_s
@@ -76,17 +87,25 @@ def spatial_four_bar() -> Linkage:
     r_rod = _frame_along_x(rod)
     r_rod_b = r_rod @ _rot_z(np.pi)
     crank = _body(model, 0, pin.JointModelRY(), pin.SE3.Identity(), "crank", 0.2, crank_len)
-    rod_a = _body(model, crank, pin.JointModelSpherical(), pin.SE3(r_rod, p_s), "rod_a", 0.05,
-                  half)
+    rod_a = _body(model, crank, pin.JointModelSpherical(), pin.SE3(r_rod, p_s), "rod_a", 0.05, half)
     lever = _body(model, 0, pin.JointModelRY(), lever_placement, "lever", 0.3, lever_len)
-    u1 = model.addJoint(lever, pin.JointModelRZ(),
-                        pin.SE3(lever_placement.rotation.T @ r_rod_b,
-                                np.array([lever_len, 0.0, 0.0])), "u_joint_z")
+    u1 = model.addJoint(
+        lever,
+        pin.JointModelRZ(),
+        pin.SE3(lever_placement.rotation.T @ r_rod_b, np.array([lever_len, 0.0, 0.0])),
+        "u_joint_z",
+    )
     rod_b = _body(model, u1, pin.JointModelRY(), pin.SE3.Identity(), "rod_b", 0.05, half)
-    model.addFrame(pin.Frame("lock_a", rod_a, pin.SE3(np.eye(3), np.array([half, 0, 0])),
-                             pin.FrameType.OP_FRAME))
-    model.addFrame(pin.Frame("lock_b", rod_b, pin.SE3(_rot_z(np.pi), np.array([half, 0, 0])),
-                             pin.FrameType.OP_FRAME))
+    model.addFrame(
+        pin.Frame(
+            "lock_a", rod_a, pin.SE3(np.eye(3), np.array([half, 0, 0])), pin.FrameType.OP_FRAME
+        )
+    )
+    model.addFrame(
+        pin.Frame(
+            "lock_b", rod_b, pin.SE3(_rot_z(np.pi), np.array([half, 0, 0])), pin.FrameType.OP_FRAME
+        )
+    )
     loop = KinematicConstraint.closure(model, "lock_a", "lock_b", name="rod_lock")
     return Linkage(model, [loop], pin.neutral(model), [model.joints[crank].idx_v])
 
@@ -104,16 +123,32 @@ def planar_four_bar() -> Linkage:
     half = np.linalg.norm(rod) / 2
     gamma = np.arctan2(-rod[2], rod[0])
     crank = _body(model, 0, pin.JointModelRY(), pin.SE3.Identity(), "crank", 0.3, crank_len)
-    coupler_a = _body(model, crank, pin.JointModelRY(), pin.SE3(_rot_y(gamma), p_c), "coupler_a",
-                      0.1, half)
+    coupler_a = _body(
+        model, crank, pin.JointModelRY(), pin.SE3(_rot_y(gamma), p_c), "coupler_a", 0.1, half
+    )
     lever = _body(model, 0, pin.JointModelRY(), lever_placement, "lever", 0.4, lever_len)
-    coupler_b = _body(model, lever, pin.JointModelRY(),
-                      pin.SE3(_rot_y(gamma + np.pi - beta), np.array([lever_len, 0.0, 0.0])),
-                      "coupler_b", 0.1, half)
-    model.addFrame(pin.Frame("lock_a", coupler_a, pin.SE3(np.eye(3), np.array([half, 0, 0])),
-                             pin.FrameType.OP_FRAME))
-    model.addFrame(pin.Frame("lock_b", coupler_b, pin.SE3(_rot_y(np.pi), np.array([half, 0, 0])),
-                             pin.FrameType.OP_FRAME))
+    coupler_b = _body(
+        model,
+        lever,
+        pin.JointModelRY(),
+        pin.SE3(_rot_y(gamma + np.pi - beta), np.array([lever_len, 0.0, 0.0])),
+        "coupler_b",
+        0.1,
+        half,
+    )
+    model.addFrame(
+        pin.Frame(
+            "lock_a", coupler_a, pin.SE3(np.eye(3), np.array([half, 0, 0])), pin.FrameType.OP_FRAME
+        )
+    )
+    model.addFrame(
+        pin.Frame(
+            "lock_b",
+            coupler_b,
+            pin.SE3(_rot_y(np.pi), np.array([half, 0, 0])),
+            pin.FrameType.OP_FRAME,
+        )
+    )
     loop = KinematicConstraint.closure(model, "lock_a", "lock_b", name="coupler_lock")
     return Linkage(model, [loop], pin.neutral(model), [model.joints[crank].idx_v])
 
@@ -126,29 +161,37 @@ def humanoid(feet: bool = True, gains: tuple[float, float] = (3.0, 5.0)) -> Link
     pin.seed(7)
     model = pin.buildSampleModelHumanoidRandom()
     model.name = "random_humanoid"
-    names = {"left_sole": ("lleg6_joint", pin.SE3(np.eye(3), np.array([0.01, 0.0, -0.05]))),
-             "right_sole": ("rleg6_joint", pin.SE3(np.eye(3), np.array([0.0, -0.01, -0.05]))),
-             "left_knee_lock": ("lleg4_joint",
-                                pin.SE3(pin.utils.rotate("x", 0.4), np.array([0.02, 0.03, -0.1]))),
-             "right_knee_lock": ("rleg4_joint", pin.SE3(np.eye(3), np.zeros(3)))}
+    names = {
+        "left_sole": ("lleg6_joint", pin.SE3(np.eye(3), np.array([0.01, 0.0, -0.05]))),
+        "right_sole": ("rleg6_joint", pin.SE3(np.eye(3), np.array([0.0, -0.01, -0.05]))),
+        "left_knee_lock": (
+            "lleg4_joint",
+            pin.SE3(pin.utils.rotate("x", 0.4), np.array([0.02, 0.03, -0.1])),
+        ),
+        "right_knee_lock": ("rleg4_joint", pin.SE3(np.eye(3), np.zeros(3))),
+    }
     for frame, (joint, placement) in names.items():
-        model.addFrame(pin.Frame(frame, model.getJointId(joint), placement,
-                                 pin.FrameType.OP_FRAME))
+        model.addFrame(pin.Frame(frame, model.getJointId(joint), placement, pin.FrameType.OP_FRAME))
     rng = np.random.default_rng(3)
     q0 = pin.integrate(model, pin.neutral(model), 0.3 * rng.standard_normal(model.nv))
     kp, kd = gains
-    constraints = [KinematicConstraint.closure(model, "left_knee_lock", "right_knee_lock",
-                                               closed_at=q0, kp=kp, kd=kd, name="knee_bar")]
+    constraints = [
+        KinematicConstraint.closure(
+            model, "left_knee_lock", "right_knee_lock", closed_at=q0, kp=kp, kd=kd, name="knee_bar"
+        )
+    ]
     if feet:
-        constraints += [KinematicConstraint.contact(model, "left_sole", q=q0, kp=kp, kd=kd),
-                        KinematicConstraint.contact(model, "right_sole", q=q0, kind="3D", kp=kp,
-                                                    kd=kd)]
+        constraints += [
+            KinematicConstraint.contact(model, "left_sole", q=q0, kp=kp, kd=kd),
+            KinematicConstraint.contact(model, "right_sole", q=q0, kind="3D", kp=kp, kd=kd),
+        ]
     actuated = list(range(6, model.nv))
     return Linkage(model, constraints, q0, actuated)
 
 
-def constraint_residual(model: pin.Model, constraints: list[KinematicConstraint],
-                        q: np.ndarray) -> np.ndarray:
+def constraint_residual(
+    model: pin.Model, constraints: list[KinematicConstraint], q: np.ndarray
+) -> np.ndarray:
     """Stacked placement errors log6(1M2) (or 1p2 for 3D constraints) at ``q``."""
     data = model.createData()
     pin.forwardKinematics(model, data, q)
@@ -159,8 +202,13 @@ def constraint_residual(model: pin.Model, constraints: list[KinematicConstraint]
     return np.concatenate(out)
 
 
-def project(model: pin.Model, constraints: list[KinematicConstraint], q: np.ndarray,
-            tol: float = 1e-13, max_iter: int = 50) -> np.ndarray:
+def project(
+    model: pin.Model,
+    constraints: list[KinematicConstraint],
+    q: np.ndarray,
+    tol: float = 1e-13,
+    max_iter: int = 50,
+) -> np.ndarray:
     """Gauss-Newton projection of ``q`` onto the constraint manifold.
 
     The Jacobian of the residual is taken by finite differences: this is test scaffolding.
@@ -171,9 +219,13 @@ def project(model: pin.Model, constraints: list[KinematicConstraint], q: np.ndar
         r = constraint_residual(model, constraints, q)
         if np.abs(r).max() < tol:
             return q
-        jac = np.column_stack([(constraint_residual(model, constraints,
-                                                    pin.integrate(model, q, eps * e)) - r) / eps
-                               for e in np.eye(model.nv)])
+        jac = np.column_stack(
+            [
+                (constraint_residual(model, constraints, pin.integrate(model, q, eps * e)) - r)
+                / eps
+                for e in np.eye(model.nv)
+            ]
+        )
         q = pin.integrate(model, q, -np.linalg.lstsq(jac, r, rcond=1e-10)[0])
     raise RuntimeError("projection onto the constraint manifold did not converge")
 
@@ -191,8 +243,9 @@ def spatial_four_bar_3d() -> Linkage:
     model = pin.Model()
     model.name = "spatial_four_bar_3d"
     crank_len, lever_len = 0.05, 0.07
-    lever_placement = pin.SE3(pin.utils.rotate("x", 0.3) @ _rot_z(0.4),
-                              np.array([0.0, 0.04, -0.18]))
+    lever_placement = pin.SE3(
+        pin.utils.rotate("x", 0.3) @ _rot_z(0.4), np.array([0.0, 0.04, -0.18])
+    )
     p_s = np.array([crank_len, 0.0, 0.0])
     p_u = lever_placement.act(np.array([lever_len, 0.0, 0.0]))
     rod = p_u - p_s
@@ -200,20 +253,32 @@ def spatial_four_bar_3d() -> Linkage:
     r_rod = _frame_along_x(rod)
     crank = _body(model, 0, pin.JointModelRY(), pin.SE3.Identity(), "crank", 0.2, crank_len)
     lever = _body(model, 0, pin.JointModelRY(), lever_placement, "lever", 0.3, lever_len)
-    u1 = model.addJoint(lever, pin.JointModelRZ(),
-                        pin.SE3(lever_placement.rotation.T @ r_rod @ _rot_z(np.pi),
-                                np.array([lever_len, 0.0, 0.0])), "u_joint_z")
+    u1 = model.addJoint(
+        lever,
+        pin.JointModelRZ(),
+        pin.SE3(
+            lever_placement.rotation.T @ r_rod @ _rot_z(np.pi), np.array([lever_len, 0.0, 0.0])
+        ),
+        "u_joint_z",
+    )
     rod_b = _body(model, u1, pin.JointModelRY(), pin.SE3.Identity(), "rod", 0.05, half)
     # the crank-side half, placed where the 6D weld of spatial_four_bar holds it
-    b_m_a = (pin.SE3(_rot_z(np.pi), np.array([half, 0.0, 0.0]))
-             * pin.SE3(np.eye(3), np.array([half, 0.0, 0.0])).inverse())
-    half_a = pin.Inertia(0.05, np.array([half / 2, 0.0, 0.0]),
-                         np.diag([1e-4 + 0.05e-3, 1e-4 + 0.05 * half**2 / 12,
-                                  1e-4 + 0.05 * half**2 / 12]))
+    b_m_a = (
+        pin.SE3(_rot_z(np.pi), np.array([half, 0.0, 0.0]))
+        * pin.SE3(np.eye(3), np.array([half, 0.0, 0.0])).inverse()
+    )
+    half_a = pin.Inertia(
+        0.05,
+        np.array([half / 2, 0.0, 0.0]),
+        np.diag([1e-4 + 0.05e-3, 1e-4 + 0.05 * half**2 / 12, 1e-4 + 0.05 * half**2 / 12]),
+    )
     model.appendBodyToJoint(rod_b, b_m_a.act(half_a), pin.SE3.Identity())
     model.addFrame(pin.Frame("crank_tip", crank, pin.SE3(r_rod, p_s), pin.FrameType.OP_FRAME))
-    model.addFrame(pin.Frame("rod_tip", rod_b, pin.SE3(np.eye(3), np.array([2 * half, 0, 0])),
-                             pin.FrameType.OP_FRAME))
+    model.addFrame(
+        pin.Frame(
+            "rod_tip", rod_b, pin.SE3(np.eye(3), np.array([2 * half, 0, 0])), pin.FrameType.OP_FRAME
+        )
+    )
     ball = KinematicConstraint.closure(model, "crank_tip", "rod_tip", kind="3D", name="ball")
     return Linkage(model, [ball], pin.neutral(model), [model.joints[crank].idx_v])
 
@@ -232,12 +297,27 @@ def finite_differences(dyn, data, q: np.ndarray, v: np.ndarray, tau: np.ndarray)
         return np.concatenate([data.ddq, data.lambda_c])
 
     eye = np.eye(model.nv)
-    fd_q = np.column_stack([(solve(pin.integrate(model, q, H_Q * e), v, tau)
-                             - solve(pin.integrate(model, q, -H_Q * e), v, tau)) / (2 * H_Q)
-                            for e in eye])
-    fd_v = np.column_stack([(solve(q, v + H_VTAU * e, tau) - solve(q, v - H_VTAU * e, tau))
-                            / (2 * H_VTAU) for e in eye])
-    fd_tau = np.column_stack([(solve(q, v, tau + H_VTAU * e) - solve(q, v, tau - H_VTAU * e))
-                              / (2 * H_VTAU) for e in eye])
+    fd_q = np.column_stack(
+        [
+            (
+                solve(pin.integrate(model, q, H_Q * e), v, tau)
+                - solve(pin.integrate(model, q, -H_Q * e), v, tau)
+            )
+            / (2 * H_Q)
+            for e in eye
+        ]
+    )
+    fd_v = np.column_stack(
+        [
+            (solve(q, v + H_VTAU * e, tau) - solve(q, v - H_VTAU * e, tau)) / (2 * H_VTAU)
+            for e in eye
+        ]
+    )
+    fd_tau = np.column_stack(
+        [
+            (solve(q, v, tau + H_VTAU * e) - solve(q, v, tau - H_VTAU * e)) / (2 * H_VTAU)
+            for e in eye
+        ]
+    )
     dyn.forward(data, q, v, tau)
     return fd_q, fd_v, fd_tau

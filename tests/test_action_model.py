@@ -21,16 +21,24 @@ def rel_err(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.linalg.norm(a - b) / max(np.linalg.norm(b), 1e-12))
 
 
-def force_costs(state: crocoddyl.StateMultibody, nu: int, x_ref: np.ndarray,
-                left: str = "left_sole", right: str = "right_sole") -> crocoddyl.CostModelSum:
+def force_costs(
+    state: crocoddyl.StateMultibody,
+    nu: int,
+    x_ref: np.ndarray,
+    left: str = "left_sole",
+    right: str = "right_sole",
+) -> crocoddyl.CostModelSum:
     """State and control regularisation plus Crocoddyl's force-based residuals on both feet."""
     model = state.pinocchio
     lf, rf = model.getFrameId(left), model.getFrameId(right)
     costs = crocoddyl.CostModelSum(state, nu)
 
     def add(name, residual, weight, activation=None):
-        cost = (crocoddyl.CostModelResidual(state, residual) if activation is None
-                else crocoddyl.CostModelResidual(state, activation, residual))
+        cost = (
+            crocoddyl.CostModelResidual(state, residual)
+            if activation is None
+            else crocoddyl.CostModelResidual(state, activation, residual)
+        )
         costs.addCost(name, cost, weight)
 
     def barrier(lb, ub):
@@ -39,19 +47,37 @@ def force_costs(state: crocoddyl.StateMultibody, nu: int, x_ref: np.ndarray,
     add("x", crocoddyl.ResidualModelState(state, x_ref, nu), 1.0)
     add("u", crocoddyl.ResidualModelControl(state, nu), 1e-2)
     add("com", crocoddyl.ResidualModelCoMPosition(state, np.zeros(3), nu), 1.0)
-    add("f_left", crocoddyl.ResidualModelContactForce(state, lf, pin.Force(np.arange(6.0)), 6,
-                                                      nu), 1e-3)
-    add("f_right", crocoddyl.ResidualModelContactForce(state, rf, pin.Force(np.ones(6)), 3, nu),
-        1e-3)
+    add(
+        "f_left",
+        crocoddyl.ResidualModelContactForce(state, lf, pin.Force(np.arange(6.0)), 6, nu),
+        1e-3,
+    )
+    add(
+        "f_right",
+        crocoddyl.ResidualModelContactForce(state, rf, pin.Force(np.ones(6)), 3, nu),
+        1e-3,
+    )
     cone = crocoddyl.FrictionCone(np.eye(3), 0.7, 4, False)
-    add("cone", crocoddyl.ResidualModelContactFrictionCone(state, rf, cone, nu), 1e-2,
-        barrier(cone.lb, cone.ub))
+    add(
+        "cone",
+        crocoddyl.ResidualModelContactFrictionCone(state, rf, cone, nu),
+        1e-2,
+        barrier(cone.lb, cone.ub),
+    )
     cop = crocoddyl.CoPSupport(np.eye(3), np.array([0.1, 0.05]))
-    add("cop", crocoddyl.ResidualModelContactCoPPosition(state, lf, cop, nu), 1e-2,
-        barrier(cop.lb, cop.ub))
+    add(
+        "cop",
+        crocoddyl.ResidualModelContactCoPPosition(state, lf, cop, nu),
+        1e-2,
+        barrier(cop.lb, cop.ub),
+    )
     wrench = crocoddyl.WrenchCone(np.eye(3), 0.7, np.array([0.1, 0.05]), 4, False)
-    add("wrench", crocoddyl.ResidualModelContactWrenchCone(state, lf, wrench, nu), 1e-2,
-        barrier(wrench.lb, wrench.ub))
+    add(
+        "wrench",
+        crocoddyl.ResidualModelContactWrenchCone(state, lf, wrench, nu),
+        1e-2,
+        barrier(wrench.lb, wrench.ub),
+    )
     return costs
 
 
@@ -70,13 +96,16 @@ def finite_differences(dam, data, x, u):
         dam.calc(data, x_, u_)
         return np.concatenate([data.xout, [data.cost], data.lambda_c])
 
-    cols_x = [(evaluate(state.integrate(x, H * e), u) - evaluate(state.integrate(x, -H * e), u))
-              / (2 * H) for e in np.eye(state.ndx)]
+    cols_x = [
+        (evaluate(state.integrate(x, H * e), u) - evaluate(state.integrate(x, -H * e), u)) / (2 * H)
+        for e in np.eye(state.ndx)
+    ]
     cols_u = [(evaluate(x, u + H * e) - evaluate(x, u - H * e)) / (2 * H) for e in np.eye(dam.nu)]
     return np.column_stack(cols_x), np.column_stack(cols_u)
 
 
 # ----- equivalence with Crocoddyl on contacts only -----------------------------------------------
+
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_matches_crocoddyl_contact_dynamics(backend: str) -> None:
@@ -91,15 +120,20 @@ def test_matches_crocoddyl_contact_dynamics(backend: str) -> None:
     for c in feet:
         fid = link.model.getFrameId(c.frame1)
         gains = np.array([c.kp, c.kd])
-        contacts.addContact(c.name, crocoddyl.ContactModel6D(
-            state, fid, c.placement2, pin.ReferenceFrame.LOCAL, nu, gains) if c.size == 6 else
-            crocoddyl.ContactModel3D(state, fid, c.placement2.translation,
-                                     pin.ReferenceFrame.LOCAL, nu, gains))
+        contacts.addContact(
+            c.name,
+            crocoddyl.ContactModel6D(state, fid, c.placement2, pin.ReferenceFrame.LOCAL, nu, gains)
+            if c.size == 6
+            else crocoddyl.ContactModel3D(
+                state, fid, c.placement2.translation, pin.ReferenceFrame.LOCAL, nu, gains
+            ),
+        )
     reference = crocoddyl.DifferentialActionModelContactFwdDynamics(
-        state, actuation, contacts, force_costs(state, nu, x_ref), 0.0, True)
-    dam = DifferentialActionModelClosedLoopFwdDynamics(state, actuation, feet,
-                                                       force_costs(state, nu, x_ref),
-                                                       backend=backend)
+        state, actuation, contacts, force_costs(state, nu, x_ref), 0.0, True
+    )
+    dam = DifferentialActionModelClosedLoopFwdDynamics(
+        state, actuation, feet, force_costs(state, nu, x_ref), backend=backend
+    )
     x, u = random_point(state, link.q0, nu)
     ref_data, data = reference.createData(), dam.createData()
     for model, d in ((reference, ref_data), (dam, data)):
@@ -107,20 +141,23 @@ def test_matches_crocoddyl_contact_dynamics(backend: str) -> None:
         model.calcDiff(d, x, u)
     for name in ("xout", "Fx", "Fu", "Lx", "Lu", "Lxx", "Lxu", "Luu"):
         ours, theirs = getattr(data, name), getattr(ref_data, name)
-        np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-10 * max(1, np.abs(theirs).max()),
-                                   err_msg=name)
+        np.testing.assert_allclose(
+            ours, theirs, rtol=0, atol=1e-10 * max(1, np.abs(theirs).max()), err_msg=name
+        )
     assert data.cost == pytest.approx(ref_data.cost, rel=1e-10)
     for c in feet:
         ours, theirs = data.contacts.contacts[c.name], ref_data.multibody.contacts.contacts[c.name]
         for name in ("df_dx", "df_du"):
             a, b = getattr(ours, name), getattr(theirs, name)
             np.testing.assert_allclose(a, b, rtol=0, atol=1e-10 * np.abs(b).max(), err_msg=name)
-        np.testing.assert_allclose(ours.f.vector, theirs.f.vector, rtol=0,
-                                   atol=1e-10 * np.abs(theirs.f.vector).max())
-        np.testing.assert_allclose(dam.force(data, c.name), ours.f.vector[:c.size])
+        np.testing.assert_allclose(
+            ours.f.vector, theirs.f.vector, rtol=0, atol=1e-10 * np.abs(theirs.f.vector).max()
+        )
+        np.testing.assert_allclose(dam.force(data, c.name), ours.f.vector[: c.size])
 
 
 # ----- derivatives of the model with loops ------------------------------------------------------
+
 
 @cache
 def biped_model(support: str, backend: str):
@@ -129,17 +166,35 @@ def biped_model(support: str, backend: str):
     state = crocoddyl.StateMultibody(model)
     motors = [model.getJointId(n) for n in robot.motor_joints]
     actuation = ActuationModelJointSelection.from_joints(state, motors)
-    feet = [KinematicConstraint.contact(model, f, q=robot.q0, kd=100.0)
-            for f in robot.feet_frames][: {"double": 2, "single": 1}[support]]
+    feet = [KinematicConstraint.contact(model, f, q=robot.q0, kd=100.0) for f in robot.feet_frames][
+        : {"double": 2, "single": 1}[support]
+    ]
     x_ref = np.concatenate([robot.q0, np.zeros(state.nv)])
     costs = crocoddyl.CostModelSum(state, actuation.nu)
-    costs.addCost("x", crocoddyl.CostModelResidual(
-        state, crocoddyl.ResidualModelState(state, x_ref, actuation.nu)), 1.0)
-    costs.addCost("f", crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelContactForce(
-        state, model.getFrameId(robot.feet_frames[0]), pin.Force(np.ones(6)), 6, actuation.nu)),
-        1e-4)
-    dam = DifferentialActionModelClosedLoopFwdDynamics(state, actuation, feet + robot.closures,
-                                                       costs, backend=backend)
+    costs.addCost(
+        "x",
+        crocoddyl.CostModelResidual(
+            state, crocoddyl.ResidualModelState(state, x_ref, actuation.nu)
+        ),
+        1.0,
+    )
+    costs.addCost(
+        "f",
+        crocoddyl.CostModelResidual(
+            state,
+            crocoddyl.ResidualModelContactForce(
+                state,
+                model.getFrameId(robot.feet_frames[0]),
+                pin.Force(np.ones(6)),
+                6,
+                actuation.nu,
+            ),
+        ),
+        1e-4,
+    )
+    dam = DifferentialActionModelClosedLoopFwdDynamics(
+        state, actuation, feet + robot.closures, costs, backend=backend
+    )
     return dam, robot.q0
 
 
@@ -149,14 +204,16 @@ def humanoid_model(backend: str):
     actuation = ActuationModelJointSelection(state, link.actuated)
     x_ref = np.concatenate([link.q0, np.zeros(state.nv)])
     dam = DifferentialActionModelClosedLoopFwdDynamics(
-        state, actuation, link.constraints, force_costs(state, actuation.nu, x_ref),
-        backend=backend)
+        state, actuation, link.constraints, force_costs(state, actuation.nu, x_ref), backend=backend
+    )
     return dam, link.q0
 
 
-MODELS = {"humanoid_loop_feet": humanoid_model,
-          "biped_double_support": lambda b: biped_model("double", b),
-          "biped_single_support": lambda b: biped_model("single", b)}
+MODELS = {
+    "humanoid_loop_feet": humanoid_model,
+    "biped_double_support": lambda b: biped_model("double", b),
+    "biped_single_support": lambda b: biped_model("single", b),
+}
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
@@ -174,8 +231,8 @@ def test_dam_derivatives_match_finite_differences(name: str, backend: str) -> No
     assert rel_err(data.Fu, fd_u[:nv]) <= 1e-6
     assert rel_err(data.Lx, fd_x[nv]) <= 1e-6
     assert rel_err(data.Lu, fd_u[nv]) <= 1e-6
-    assert rel_err(data.dlambda_dx, fd_x[nv + 1:]) <= 1e-6
-    assert rel_err(data.dlambda_du, fd_u[nv + 1:]) <= 1e-6
+    assert rel_err(data.dlambda_dx, fd_x[nv + 1 :]) <= 1e-6
+    assert rel_err(data.dlambda_du, fd_u[nv + 1 :]) <= 1e-6
 
 
 def test_contact_force_residual_on_closed_loop_model() -> None:
@@ -185,8 +242,9 @@ def test_contact_force_residual_on_closed_loop_model() -> None:
     actuation = ActuationModelJointSelection(state, link.actuated)
     fref = pin.Force(np.array([1.0, -2.0, 30.0, 0.1, 0.2, 0.3]))
     costs = crocoddyl.CostModelSum(state, actuation.nu)
-    residual = crocoddyl.ResidualModelContactForce(state, link.model.getFrameId("left_sole"),
-                                                   fref, 6, actuation.nu)
+    residual = crocoddyl.ResidualModelContactForce(
+        state, link.model.getFrameId("left_sole"), fref, 6, actuation.nu
+    )
     costs.addCost("f", crocoddyl.CostModelResidual(state, residual), 2.0)
     dam = DifferentialActionModelClosedLoopFwdDynamics(state, actuation, link.constraints, costs)
     data = dam.createData()
@@ -215,29 +273,42 @@ def test_terminal_node_evaluates_costs_only() -> None:
 
 # ----- a tiny optimal control problem ------------------------------------------------------------
 
+
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_tiny_ocp_holds_the_four_bar(backend: str) -> None:
     """FDDP finds the crank torque that holds the spatial four-bar against gravity."""
     link = spatial_four_bar()
     model = link.model
-    q_hold = project(model, link.constraints,
-                     pin.integrate(model, link.q0, 0.2 * np.ones(model.nv)))
+    q_hold = project(
+        model, link.constraints, pin.integrate(model, link.q0, 0.2 * np.ones(model.nv))
+    )
     state = crocoddyl.StateMultibody(model)
     actuation = ActuationModelJointSelection(state, link.actuated)
     x_hold = np.concatenate([q_hold, np.zeros(model.nv)])
 
     def costs(weight_u: float) -> crocoddyl.CostModelSum:
         out = crocoddyl.CostModelSum(state, actuation.nu)
-        out.addCost("x", crocoddyl.CostModelResidual(
-            state, crocoddyl.ResidualModelState(state, x_hold, actuation.nu)), 10.0)
+        out.addCost(
+            "x",
+            crocoddyl.CostModelResidual(
+                state, crocoddyl.ResidualModelState(state, x_hold, actuation.nu)
+            ),
+            10.0,
+        )
         if weight_u:
-            out.addCost("u", crocoddyl.CostModelResidual(
-                state, crocoddyl.ResidualModelControl(state, actuation.nu)), weight_u)
+            out.addCost(
+                "u",
+                crocoddyl.CostModelResidual(
+                    state, crocoddyl.ResidualModelControl(state, actuation.nu)
+                ),
+                weight_u,
+            )
         return out
 
     def node(weight_u: float, dt: float) -> crocoddyl.IntegratedActionModelEuler:
-        dam = DifferentialActionModelClosedLoopFwdDynamics(state, actuation, link.constraints,
-                                                           costs(weight_u), backend=backend)
+        dam = DifferentialActionModelClosedLoopFwdDynamics(
+            state, actuation, link.constraints, costs(weight_u), backend=backend
+        )
         return crocoddyl.IntegratedActionModelEuler(dam, dt)
 
     horizon = 10
@@ -258,8 +329,12 @@ def four_bar_model(backend: str):
     state = crocoddyl.StateMultibody(link.model)
     actuation = ActuationModelJointSelection(state, link.actuated)
     dam = DifferentialActionModelClosedLoopFwdDynamics(
-        state, actuation, link.constraints, crocoddyl.CostModelSum(state, actuation.nu),
-        backend=backend)
+        state,
+        actuation,
+        link.constraints,
+        crocoddyl.CostModelSum(state, actuation.nu),
+        backend=backend,
+    )
     return dam, link.q0
 
 
@@ -279,6 +354,7 @@ def test_quasi_static_control_cancels_accelerations(name: str, backend: str) -> 
 
 # ----- bad input and actuation --------------------------------------------------------------------
 
+
 def test_bad_inputs_are_rejected() -> None:
     dam, q0 = humanoid_model("analytical")
     data = dam.createData()
@@ -293,11 +369,13 @@ def test_bad_inputs_are_rejected() -> None:
         dam.calc(data, x, u[:-1])
     state, actuation = dam.state, dam.actuation
     with pytest.raises(ValueError, match="unknown derivative back-end"):
-        DifferentialActionModelClosedLoopFwdDynamics(state, actuation, [], dam.costs,
-                                                     backend="numdiff")
+        DifferentialActionModelClosedLoopFwdDynamics(
+            state, actuation, [], dam.costs, backend="numdiff"
+        )
     with pytest.raises(ValueError, match="costs are built for nu"):
-        DifferentialActionModelClosedLoopFwdDynamics(state, actuation, [],
-                                                     crocoddyl.CostModelSum(state, 3))
+        DifferentialActionModelClosedLoopFwdDynamics(
+            state, actuation, [], crocoddyl.CostModelSum(state, 3)
+        )
 
 
 def test_joint_selection_actuation() -> None:
@@ -316,7 +394,8 @@ def test_joint_selection_actuation() -> None:
     actuation.commands(data, x, expected)
     np.testing.assert_array_equal(data.u, [1.0, 2.0, 3.0])
     by_joint = ActuationModelJointSelection.from_joints(
-        state, [link.model.getJointId("lleg2_joint"), link.model.getJointId("rleg1_joint")])
+        state, [link.model.getJointId("lleg2_joint"), link.model.getJointId("rleg1_joint")]
+    )
     assert by_joint.v_indices.tolist() == [7, 12]
     with pytest.raises(ValueError, match="must lie in"):
         ActuationModelJointSelection(state, [state.nv])

@@ -73,8 +73,9 @@ def problem(case: str, state: str):
     rng = np.random.default_rng(17)
     q = link.q0
     if "four_bar" in model.name:  # move away from the symmetric neutral pose
-        q = project(model, link.constraints,
-                    pin.integrate(model, q, 0.3 * rng.standard_normal(model.nv)))
+        q = project(
+            model, link.constraints, pin.integrate(model, q, 0.3 * rng.standard_normal(model.nv))
+        )
     if state == "off_manifold":
         q = pin.integrate(model, q, 0.02 * rng.standard_normal(model.nv))
     v, tau = rng.standard_normal(model.nv), rng.standard_normal(model.nv)
@@ -86,8 +87,10 @@ def problem(case: str, state: str):
 
 # ----- forward dynamics --------------------------------------------------------------------------
 
-def _spherical_state(link_3d: Linkage, link_s: Linkage, q: np.ndarray, v: np.ndarray
-                     ) -> tuple[np.ndarray, np.ndarray, pin.SE3]:
+
+def _spherical_state(
+    link_3d: Linkage, link_s: Linkage, q: np.ndarray, v: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, pin.SE3]:
     """The state of the explicit-spherical four-bar equal to ``(q, v)`` of the 3D-closed one.
 
     Also returns the placement of the spherical joint's frame in the frame ``crank_tip``.
@@ -97,8 +100,10 @@ def _spherical_state(link_3d: Linkage, link_s: Linkage, q: np.ndarray, v: np.nda
     pin.forwardKinematics(m3, d3, q)
     qs, vs = pin.neutral(ms), np.zeros(ms.nv)
     for name in COMMON_JOINTS + ("rod",):
-        j3, js = m3.joints[m3.getJointId(name)], ms.joints[ms.getJointId(
-            "rod_b" if name == "rod" else name)]
+        j3, js = (
+            m3.joints[m3.getJointId(name)],
+            ms.joints[ms.getJointId("rod_b" if name == "rod" else name)],
+        )
         qs[js.idx_q], vs[js.idx_v] = q[j3.idx_q], v[j3.idx_v]
     ball = ms.getJointId("rod_a")
     lock_a, lock_b = (ms.frames[ms.getFrameId(f)].placement for f in ("lock_a", "lock_b"))
@@ -106,8 +111,9 @@ def _spherical_state(link_3d: Linkage, link_s: Linkage, q: np.ndarray, v: np.nda
     o_ball_parent = d3.oMi[m3.getJointId("crank")] * ms.jointPlacements[ball]
     tip_m_ball = o_ball_parent.actInv(o_rod_a)
     assert np.linalg.norm(tip_m_ball.translation) < 1e-12  # the 3D closure holds
-    qs[ms.joints[ball].idx_q:ms.joints[ball].idx_q + 4] = pin.Quaternion(
-        tip_m_ball.rotation).coeffs()
+    qs[ms.joints[ball].idx_q : ms.joints[ball].idx_q + 4] = pin.Quaternion(
+        tip_m_ball.rotation
+    ).coeffs()
     # the spherical rate is the one for which the weld's velocity constraint holds
     dyn = ClosedLoopDynamics(ms, link_s.constraints)
     kin = dyn.createData().pinocchio
@@ -130,8 +136,9 @@ def test_forward_equals_explicit_spherical_joint(seed: int) -> None:
     link_3d, link_s = spatial_four_bar_3d(), spatial_four_bar()
     m3, ms = link_3d.model, link_s.model
     rng = np.random.default_rng(seed)
-    q = project(m3, link_3d.constraints,
-                pin.integrate(m3, link_3d.q0, 0.4 * rng.standard_normal(m3.nv)))
+    q = project(
+        m3, link_3d.constraints, pin.integrate(m3, link_3d.q0, 0.4 * rng.standard_normal(m3.nv))
+    )
     dyn3 = ClosedLoopDynamics(m3, link_3d.constraints)
     data3 = dyn3.createData()
     kin = data3.pinocchio
@@ -145,7 +152,8 @@ def test_forward_equals_explicit_spherical_joint(seed: int) -> None:
     taus = np.zeros(ms.nv)
     for name in COMMON_JOINTS + ("rod",):
         taus[ms.joints[ms.getJointId("rod_b" if name == "rod" else name)].idx_v] = tau[
-            m3.joints[m3.getJointId(name)].idx_v]
+            m3.joints[m3.getJointId(name)].idx_v
+        ]
     dyns = ClosedLoopDynamics(ms, link_s.constraints)
     datas = dyns.createData()
     dyns.forward(datas, qs, vs, taus)
@@ -161,14 +169,17 @@ def test_forward_equals_explicit_spherical_joint(seed: int) -> None:
     for _ in range(ms.njoints):
         fext.append(pin.Force.Zero())
     fext[weld.joint1] = weld.placement1.act(f_weld)
-    fext[weld.joint2] = -(weld.placement2 * datas.constraint_datas[0].c1Mc2.inverse()).act(
-        f_weld)
+    fext[weld.joint2] = -(weld.placement2 * datas.constraint_datas[0].c1Mc2.inverse()).act(f_weld)
     rnea = ms.createData()
     np.testing.assert_allclose(pin.rnea(ms, rnea, qs, vs, datas.ddq, fext), taus, atol=1e-9)
     reaction = tip_m_ball.act(rnea.f[ms.getJointId("rod_a")])  # crank on rod, in crank_tip
     assert np.abs(reaction.angular).max() <= 1e-9 * np.abs(reaction.linear).max()
-    np.testing.assert_allclose(-reaction.linear, dyn3.force(data3, "ball"),
-                               rtol=1e-9, atol=1e-9 * np.abs(data3.lambda_c).max())
+    np.testing.assert_allclose(
+        -reaction.linear,
+        dyn3.force(data3, "ball"),
+        rtol=1e-9,
+        atol=1e-9 * np.abs(data3.lambda_c).max(),
+    )
 
 
 @pytest.mark.parametrize("state", STATES)
@@ -178,8 +189,16 @@ def test_kkt_solve_matches_pinocchio_forward(case: str, state: str) -> None:
     dyn, data, q, v, tau, _ = problem(case, state)
     dyn.kkt_solve(data, q, v, tau)
     check = dyn.createData()
-    ddq = pin.constraintDynamics(dyn.model, check.pinocchio, q, v, tau, dyn.rigid_models,
-                                 check.constraint_datas, check.settings)
+    ddq = pin.constraintDynamics(
+        dyn.model,
+        check.pinocchio,
+        q,
+        v,
+        tau,
+        dyn.rigid_models,
+        check.constraint_datas,
+        check.settings,
+    )
     assert rel_err(data.ddq, ddq) <= 1e-10
     assert rel_err(data.lambda_c, check.pinocchio.lambda_c) <= 1e-10
 
@@ -215,14 +234,16 @@ def test_baumgarte_gains_give_spring_damper_gap_dynamics() -> None:
         nu_local, a_local = placement.actInv(kin.v[joint]), placement.actInv(kin.a[joint])
         gap.append(sign * o.translation)
         rate.append(sign * o.rotation @ nu_local.linear)
-        acc.append(sign * o.rotation @ (a_local.linear
-                                        + np.cross(nu_local.angular, nu_local.linear)))
+        acc.append(
+            sign * o.rotation @ (a_local.linear + np.cross(nu_local.angular, nu_local.linear))
+        )
     d, dd, ddd = (np.sum(x, axis=0) for x in (gap, rate, acc))
     assert np.linalg.norm(d) > 1e-4  # off the manifold
     np.testing.assert_allclose(ddd + c.kd * dd + c.kp * d, 0.0, atol=1e-9 * np.abs(ddd).max())
 
 
 # ----- derivatives -------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("state", STATES)
 @pytest.mark.parametrize("case", CASES)
@@ -231,8 +252,11 @@ def test_analytical_derivatives_match_finite_differences(case: str, state: str) 
     dyn.forward(data, q, v, tau)
     d = constrained_dynamics_derivatives(dyn, data, q, v, "analytical")
     nv = dyn.model.nv
-    blocks = {"q": (d.ddq_dq, d.dlambda_dq), "v": (d.ddq_dv, d.dlambda_dv),
-              "tau": (d.ddq_dtau, d.dlambda_dtau)}
+    blocks = {
+        "q": (d.ddq_dq, d.dlambda_dq),
+        "v": (d.ddq_dv, d.dlambda_dv),
+        "tau": (d.ddq_dtau, d.dlambda_dtau),
+    }
     for (wrt, (dddq, dlam)), fd in zip(blocks.items(), fds, strict=True):
         assert rel_err(dddq, fd[:nv]) <= 1e-6, f"d ddq / d {wrt}"
         assert rel_err(dlam, fd[nv:]) <= 1e-6, f"d lambda / d {wrt}"
@@ -244,10 +268,19 @@ def test_pinocchio_derivatives_of_3d_loops_are_wrong(state: str) -> None:
     "pinocchio" back-end refuses them. If this fails, Pinocchio was fixed: lift the refusal."""
     dyn, _, q, v, tau, (fd_q, fd_v, _) = problem("four_bar_3d", state)
     check = dyn.createData()
-    pin.constraintDynamics(dyn.model, check.pinocchio, q, v, tau, dyn.rigid_models,
-                           check.constraint_datas, check.settings)
+    pin.constraintDynamics(
+        dyn.model,
+        check.pinocchio,
+        q,
+        v,
+        tau,
+        dyn.rigid_models,
+        check.constraint_datas,
+        check.settings,
+    )
     ddq_dq, ddq_dv = pin.computeConstraintDynamicsDerivatives(
-        dyn.model, check.pinocchio, dyn.rigid_models, check.constraint_datas, check.settings)[:2]
+        dyn.model, check.pinocchio, dyn.rigid_models, check.constraint_datas, check.settings
+    )[:2]
     nv = dyn.model.nv
     assert rel_err(np.array(ddq_dv), fd_v[:nv]) <= 1e-6
     assert rel_err(np.array(ddq_dq), fd_q[:nv]) > 0.1
@@ -261,26 +294,41 @@ def test_pinocchio_backend_rejects_3d_loops() -> None:
     actuation = ActuationModelJointSelection(state, linkage("four_bar_3d").actuated)
     with pytest.raises(ValueError, match="use backend='analytical'"):
         DifferentialActionModelClosedLoopFwdDynamics(
-            state, actuation, dyn.constraints, crocoddyl.CostModelSum(state, actuation.nu),
-            backend="pinocchio")
+            state,
+            actuation,
+            dyn.constraints,
+            crocoddyl.CostModelSum(state, actuation.nu),
+            backend="pinocchio",
+        )
 
 
 # ----- action model ------------------------------------------------------------------------------
 
-def _action_model(x_ref: np.ndarray, weight_u: float = 1e-4
-                  ) -> DifferentialActionModelClosedLoopFwdDynamics:
+
+def _action_model(
+    x_ref: np.ndarray, weight_u: float = 1e-4
+) -> DifferentialActionModelClosedLoopFwdDynamics:
     """The 3D-closed four-bar, crank actuated, state and control regularisation costs."""
     link = linkage("four_bar_3d")
     state = crocoddyl.StateMultibody(link.model)
     actuation = ActuationModelJointSelection(state, link.actuated)
     costs = crocoddyl.CostModelSum(state, actuation.nu)
-    costs.addCost("x", crocoddyl.CostModelResidual(
-        state, crocoddyl.ResidualModelState(state, x_ref, actuation.nu)), 10.0)
+    costs.addCost(
+        "x",
+        crocoddyl.CostModelResidual(
+            state, crocoddyl.ResidualModelState(state, x_ref, actuation.nu)
+        ),
+        10.0,
+    )
     if weight_u:
-        costs.addCost("u", crocoddyl.CostModelResidual(
-            state, crocoddyl.ResidualModelControl(state, actuation.nu)), weight_u)
-    return DifferentialActionModelClosedLoopFwdDynamics(state, actuation, link.constraints,
-                                                        costs, backend="analytical")
+        costs.addCost(
+            "u",
+            crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelControl(state, actuation.nu)),
+            weight_u,
+        )
+    return DifferentialActionModelClosedLoopFwdDynamics(
+        state, actuation, link.constraints, costs, backend="analytical"
+    )
 
 
 def _hold_state() -> np.ndarray:
@@ -297,8 +345,10 @@ def test_action_model_matches_finite_differences() -> None:
     data = dam.createData()
     state = dam.state
     rng = np.random.default_rng(8)
-    x = state.integrate(x_hold, np.concatenate([0.03 * rng.standard_normal(state.nv),
-                                                rng.standard_normal(state.nv)]))
+    x = state.integrate(
+        x_hold,
+        np.concatenate([0.03 * rng.standard_normal(state.nv), rng.standard_normal(state.nv)]),
+    )
     u = rng.standard_normal(dam.nu)
 
     def evaluate(x_: np.ndarray, u_: np.ndarray) -> np.ndarray:
@@ -306,11 +356,16 @@ def test_action_model_matches_finite_differences() -> None:
         return np.concatenate([data.xout, [data.cost], data.lambda_c])
 
     h = 1e-5
-    fd_x = np.column_stack([(evaluate(state.integrate(x, h * e), u)
-                             - evaluate(state.integrate(x, -h * e), u)) / (2 * h)
-                            for e in np.eye(state.ndx)])
-    fd_u = np.column_stack([(evaluate(x, u + h * e) - evaluate(x, u - h * e)) / (2 * h)
-                            for e in np.eye(dam.nu)])
+    fd_x = np.column_stack(
+        [
+            (evaluate(state.integrate(x, h * e), u) - evaluate(state.integrate(x, -h * e), u))
+            / (2 * h)
+            for e in np.eye(state.ndx)
+        ]
+    )
+    fd_u = np.column_stack(
+        [(evaluate(x, u + h * e) - evaluate(x, u - h * e)) / (2 * h) for e in np.eye(dam.nu)]
+    )
     dam.calc(data, x, u)
     dam.calcDiff(data, x, u)
     nv = state.nv
@@ -318,8 +373,8 @@ def test_action_model_matches_finite_differences() -> None:
     assert rel_err(np.reshape(data.Fu, (nv, dam.nu)), fd_u[:nv]) <= 1e-6
     assert rel_err(data.Lx, fd_x[nv]) <= 1e-6
     assert rel_err(data.Lu, fd_u[nv]) <= 1e-6
-    assert rel_err(data.dlambda_dx, fd_x[nv + 1:]) <= 1e-6
-    assert rel_err(data.dlambda_du, fd_u[nv + 1:]) <= 1e-6
+    assert rel_err(data.dlambda_dx, fd_x[nv + 1 :]) <= 1e-6
+    assert rel_err(data.dlambda_du, fd_u[nv + 1 :]) <= 1e-6
 
 
 def test_tiny_ocp_holds_the_3d_closed_four_bar() -> None:

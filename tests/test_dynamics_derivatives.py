@@ -33,12 +33,18 @@ from parawalk.robots import load
 
 def _biped(support: str) -> Linkage:
     robot = load("battobot", variant="complete")
-    feet = [KinematicConstraint.contact(robot.model, f, q=robot.q0, kd=100.0)
-            for f in robot.feet_frames]
+    feet = [
+        KinematicConstraint.contact(robot.model, f, q=robot.q0, kd=100.0) for f in robot.feet_frames
+    ]
     feet = {"double": feet, "single": feet[:1], "flight": []}[support]
     motors = [robot.model.joints[robot.model.getJointId(n)].idx_v for n in robot.motor_joints]
-    return Linkage(robot.model, feet + [KinematicConstraint.from_rigid_constraint_model(
-        robot.model, c) for c in robot.closures], robot.q0, motors)
+    return Linkage(
+        robot.model,
+        feet
+        + [KinematicConstraint.from_rigid_constraint_model(robot.model, c) for c in robot.closures],
+        robot.q0,
+        motors,
+    )
 
 
 CASES = {
@@ -72,8 +78,11 @@ def problem(case: str, state: str):
     if state == "on_manifold":
         q = link.q0
         if model.name.endswith("four_bar"):  # move away from the symmetric neutral pose
-            q = project(model, link.constraints,
-                        pin.integrate(model, link.q0, 0.3 * rng.standard_normal(model.nv)))
+            q = project(
+                model,
+                link.constraints,
+                pin.integrate(model, link.q0, 0.3 * rng.standard_normal(model.nv)),
+            )
     else:
         q = pin.integrate(model, link.q0, 0.02 * rng.standard_normal(model.nv))
     v = rng.standard_normal(model.nv)
@@ -97,8 +106,11 @@ def test_derivatives_match_finite_differences(case: str, state: str, backend: st
     dyn, _, _, _, _, fds = problem(case, state)
     d = derivatives(case, state, backend)
     nv = dyn.model.nv
-    blocks = {"q": (d.ddq_dq, d.dlambda_dq), "v": (d.ddq_dv, d.dlambda_dv),
-              "tau": (d.ddq_dtau, d.dlambda_dtau)}
+    blocks = {
+        "q": (d.ddq_dq, d.dlambda_dq),
+        "v": (d.ddq_dv, d.dlambda_dv),
+        "tau": (d.ddq_dtau, d.dlambda_dtau),
+    }
     for (wrt, (dddq, dlam)), fd in zip(blocks.items(), fds, strict=True):
         assert rel_err(dddq, fd[:nv]) <= 1e-6, f"d ddq / d {wrt}"
         if CASES[case][1]:
@@ -125,8 +137,7 @@ def test_ddq_dtau_is_projected_inverse_mass(case: str, backend: str) -> None:
     d = derivatives(case, "off_manifold", backend)
     model = dyn.model
     minv = pin.computeMinverse(model, model.createData(), q)
-    jac = pin.getConstraintsJacobian(model, data.pinocchio, dyn.rigid_models,
-                                     data.constraint_datas)
+    jac = pin.getConstraintsJacobian(model, data.pinocchio, dyn.rigid_models, data.constraint_datas)
     x = minv @ jac.T
     expected = minv - x @ np.linalg.pinv(jac @ x, rcond=1e-10) @ x.T
     assert rel_err(d.ddq_dtau, expected) <= 1e-8
@@ -140,8 +151,7 @@ def test_forward_satisfies_the_kkt_system() -> None:
     check = model.createData()
     pin.computeAllTerms(model, check, q, v)
     mass = np.triu(check.M) + np.triu(check.M, 1).T
-    jac = pin.getConstraintsJacobian(model, data.pinocchio, dyn.rigid_models,
-                                     data.constraint_datas)
+    jac = pin.getConstraintsJacobian(model, data.pinocchio, dyn.rigid_models, data.constraint_datas)
     residual = mass @ data.ddq + check.nle - tau - jac.T @ data.lambda_c
     assert np.abs(residual).max() <= 1e-9 * np.abs(tau).max()
     assert dyn.force(data, "knee_bar").shape == (6,)
@@ -152,13 +162,15 @@ def test_redundant_rows_give_finite_solution() -> None:
     """The planar four-bar welded in 6D has rank-3 rows: the proximal solve stays finite."""
     dyn, data, q, v, tau, _ = problem("planar_four_bar", "off_manifold")
     dyn.forward(data, q, v, tau)
-    jac = pin.getConstraintsJacobian(dyn.model, data.pinocchio, dyn.rigid_models,
-                                     data.constraint_datas)
+    jac = pin.getConstraintsJacobian(
+        dyn.model, data.pinocchio, dyn.rigid_models, data.constraint_datas
+    )
     assert np.linalg.matrix_rank(jac, tol=1e-9) == 3
     assert np.all(np.isfinite(data.ddq)) and np.all(np.isfinite(data.lambda_c))
 
 
 # ----- bad input --------------------------------------------------------------------------------
+
 
 def test_closure_on_one_joint_is_rejected() -> None:
     model = spatial_four_bar().model
@@ -195,14 +207,16 @@ def test_constraint_description_errors() -> None:
     with pytest.raises(ValueError, match="kind must be one of"):
         KinematicConstraint.closure(model, "lock_a", "lock_b", kind="2D")
     with pytest.raises(ValueError, match="is not a joint of model"):
-        ClosedLoopDynamics(model, [KinematicConstraint("far", joint1=99,
-                                                       placement1=pin.SE3.Identity())])
+        ClosedLoopDynamics(
+            model, [KinematicConstraint("far", joint1=99, placement1=pin.SE3.Identity())]
+        )
     with pytest.raises(ValueError, match="kp must be finite"):
         KinematicConstraint.closure(model, "lock_a", "lock_b", kp=np.inf)
     with pytest.raises(ValueError, match="unknown derivative back-end"):
         data = ClosedLoopDynamics(model, [loop]).createData()
-        constrained_dynamics_derivatives(ClosedLoopDynamics(model, [loop]), data, link.q0,
-                                         np.zeros(model.nv), "numdiff")
+        constrained_dynamics_derivatives(
+            ClosedLoopDynamics(model, [loop]), data, link.q0, np.zeros(model.nv), "numdiff"
+        )
 
 
 def test_joints_out_of_depth_first_order_are_rejected() -> None:
@@ -220,7 +234,12 @@ def test_rigid_constraint_model_round_trip() -> None:
     back = ClosedLoopDynamics(link.model, rcms).constraints
     for orig, conv in zip(link.constraints, back, strict=True):
         assert (conv.name, conv.kind, conv.kp, conv.kd, conv.frame1) == (
-            orig.name, orig.kind, orig.kp, orig.kd, orig.frame1)
+            orig.name,
+            orig.kind,
+            orig.kp,
+            orig.kd,
+            orig.frame1,
+        )
         assert conv.placement2.isApprox(orig.placement2)
 
 
@@ -236,8 +255,7 @@ def test_without_constraints_reduces_to_aba(backend: str) -> None:
     d = constrained_dynamics_derivatives(dyn, data, q, v, backend)
     aba = model.createData()
     pin.computeABADerivatives(model, aba, q, v, tau)
-    np.testing.assert_allclose(data.ddq, pin.aba(model, model.createData(), q, v, tau),
-                               atol=1e-10)
+    np.testing.assert_allclose(data.ddq, pin.aba(model, model.createData(), q, v, tau), atol=1e-10)
     assert rel_err(d.ddq_dq, aba.ddq_dq) <= 1e-10
     assert rel_err(d.ddq_dv, aba.ddq_dv) <= 1e-10
     assert rel_err(d.ddq_dtau, pin.computeMinverse(model, model.createData(), q)) <= 1e-10

@@ -21,13 +21,29 @@ def _gait(n: int = 6, nq: int = 19, nv: int = 18) -> ReferenceGait:
     contacts = np.ones((n + 1, 2), dtype=bool)
     contacts[2:4, 1] = False
     return ReferenceGait(
-        t=np.arange(n + 1) * 0.015, q=q, v=rng.normal(size=(n + 1, nv)),
-        tau=rng.normal(size=(n, 12)), forces=rng.normal(size=(n, 2, 6)), contacts=contacts,
-        feet=rng.normal(size=(n + 1, 2, 7)), com=rng.normal(size=(n + 1, 3)),
-        serial_q=rng.normal(size=(n + 1, 12)), serial_v=rng.normal(size=(n + 1, 12)),
-        metadata={"robot": "battobot", "variant": "simplified", "speed": 0.5,
-                  "gait": {"dt": 0.015, "initial_nodes": 1, "single_support_nodes": 2,
-                           "double_support_nodes": 1, "n_steps": 2}})
+        t=np.arange(n + 1) * 0.015,
+        q=q,
+        v=rng.normal(size=(n + 1, nv)),
+        tau=rng.normal(size=(n, 12)),
+        forces=rng.normal(size=(n, 2, 6)),
+        contacts=contacts,
+        feet=rng.normal(size=(n + 1, 2, 7)),
+        com=rng.normal(size=(n + 1, 3)),
+        serial_q=rng.normal(size=(n + 1, 12)),
+        serial_v=rng.normal(size=(n + 1, 12)),
+        metadata={
+            "robot": "battobot",
+            "variant": "simplified",
+            "speed": 0.5,
+            "gait": {
+                "dt": 0.015,
+                "initial_nodes": 1,
+                "single_support_nodes": 2,
+                "double_support_nodes": 1,
+                "n_steps": 2,
+            },
+        },
+    )
 
 
 def test_round_trip(tmp_path: Path) -> None:
@@ -100,8 +116,20 @@ def test_shipped_gaits(variant: str) -> None:
 
 def test_cli_gait(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     out = tmp_path / "g.npz"
-    code = main(["gait", "--variant", "simplified", "--speed", "0.3", "--steps", "2",
-                 "--quiet", "-o", str(out)])
+    code = main(
+        [
+            "gait",
+            "--variant",
+            "simplified",
+            "--speed",
+            "0.3",
+            "--steps",
+            "2",
+            "--quiet",
+            "-o",
+            str(out),
+        ]
+    )
     text = capsys.readouterr().out
     assert code == 0, text
     assert "converged" in text and f"wrote {out}" in text
@@ -113,6 +141,8 @@ def test_cli_gait(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
 def test_cli_gait_errors(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     assert main(["gait", "--variant", "reduced", "-o", str(tmp_path / "g.npz")]) == 2
     assert "unknown variant" in capsys.readouterr().err
-    assert main(["gait", "--variant", "simplified", "--speed", "9", "-o",
-                 str(tmp_path / "g.npz")]) == 2
+    assert (
+        main(["gait", "--variant", "simplified", "--speed", "9", "-o", str(tmp_path / "g.npz")])
+        == 2
+    )
     assert "speed" in capsys.readouterr().err

@@ -12,8 +12,13 @@ from parawalk.ocp.problem import Gait, WalkingProblem
 from parawalk.ocp.solve import solve
 from parawalk.robots import ClosureError, load
 
-TINY = {"n_steps": 2, "single_support_nodes": 10, "double_support_nodes": 1,
-        "initial_nodes": 5, "final_nodes": 5}
+TINY = {
+    "n_steps": 2,
+    "single_support_nodes": 10,
+    "double_support_nodes": 1,
+    "initial_nodes": 5,
+    "final_nodes": 5,
+}
 
 
 @cache
@@ -39,7 +44,7 @@ def test_lifting_reproduces_serial_motion() -> None:
     np.testing.assert_allclose(lifted.xs[:, iq], traj["serial_q"], atol=1e-6)
     np.testing.assert_allclose(lifted.xs[:, :3], traj["q"][:, :3], atol=1e-6)
     # Explicit Euler lets the loops drift; their Baumgarte gains keep it small.
-    drift = max(np.abs(robot.closure_residual(x[:robot.model.nq])).max() for x in lifted.xs)
+    drift = max(np.abs(robot.closure_residual(x[: robot.model.nq])).max() for x in lifted.xs)
     assert drift < 2e-3
     assert lifted.feasible, lifted.report()
     assert np.nanmin(lifted.knee_ratio) > 1.2 and np.nanmax(lifted.knee_ratio) < 3.0

@@ -12,8 +12,13 @@ from parawalk.ocp.solve import gait_metrics, solve
 from parawalk.robots import load
 
 # A short walk (2 steps, 32 nodes) that keeps the tests fast.
-TINY = {"n_steps": 2, "single_support_nodes": 10, "double_support_nodes": 1,
-        "initial_nodes": 5, "final_nodes": 5}
+TINY = {
+    "n_steps": 2,
+    "single_support_nodes": 10,
+    "double_support_nodes": 1,
+    "initial_nodes": 5,
+    "final_nodes": 5,
+}
 
 
 @cache
@@ -42,14 +47,17 @@ def test_stairs_heights() -> None:
     assert [round(h, 3) for _, _, h in sched.touchdowns] == [0.05, 0.1, 0.15, 0.15]
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"speed": 5.0}, "speed"),
-    ({"speed": -0.1}, "speed"),
-    ({"n_steps": -1}, "n_steps"),
-    ({"dt": 0.0}, "dt"),
-    ({"first_swing": "middle"}, "first_swing"),
-    ({"n_steps": 2, "step_heights": (0.1,)}, "step_heights"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"speed": 5.0}, "speed"),
+        ({"speed": -0.1}, "speed"),
+        ({"n_steps": -1}, "n_steps"),
+        ({"dt": 0.0}, "dt"),
+        ({"first_swing": "middle"}, "first_swing"),
+        ({"n_steps": 2, "step_heights": (0.1,)}, "step_heights"),
+    ],
+)
 def test_bad_gaits(kwargs: dict, message: str) -> None:
     with pytest.raises(ValueError, match=message):
         Gait(**kwargs)
@@ -78,7 +86,7 @@ def test_quasi_static_holds_double_support() -> None:
         model, data = wp.running_models[0], wp.running_models[0].createData()
         model.calc(data, xs[0], us[0])
         # In double support the held pose does not move.
-        assert np.abs(data.xnext[wp.model.nq:]).max() < 1e-6, variant
+        assert np.abs(data.xnext[wp.model.nq :]).max() < 1e-6, variant
 
 
 @pytest.mark.parametrize("variant", ["simplified", "complete"])

@@ -243,9 +243,7 @@ def test_committed_assets_are_up_to_date(tmp_path):
     texts = battobot.generate(out_dir=tmp_path)
     for variant, text in texts.items():
         committed = battobot.VARIANT_FILES[variant].read_text()
-        assert committed == text, (
-            f"{battobot.VARIANT_FILES[variant].name} is stale: regenerate it"
-        )
+        assert committed == text, f"{battobot.VARIANT_FILES[variant].name} is stale: regenerate it"
 
 
 def test_model_cli_prints_summary_and_writes_plot(tmp_path, capsys):

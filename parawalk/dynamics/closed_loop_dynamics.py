@@ -56,8 +56,9 @@ def require_size(name: str, value: np.ndarray, size: int) -> None:
         raise ValueError(f"{name} must be a vector of size {size}, got shape {np.shape(value)}")
 
 
-def proximal_solve(G: np.ndarray, rhs: np.ndarray, mu: float, accuracy: float,
-                   max_iter: int) -> np.ndarray:
+def proximal_solve(
+    G: np.ndarray, rhs: np.ndarray, mu: float, accuracy: float, max_iter: int
+) -> np.ndarray:
     """Solve ``G y = rhs`` (G symmetric positive semi-definite) by proximal iterations.
 
     ``y <- y + (G + mu I)^{-1} (rhs - G y)`` from ``y = 0``: this converges to the exact solution
@@ -85,8 +86,9 @@ def classical_acceleration(nu: pin.Motion, a: pin.Motion) -> np.ndarray:
     return a.linear + np.cross(nu.angular, nu.linear)
 
 
-def constraint_rows(model: pin.Model, kin: pin.Data, c: KinematicConstraint
-                    ) -> tuple[np.ndarray, np.ndarray, pin.SE3]:
+def constraint_rows(
+    model: pin.Model, kin: pin.Data, c: KinematicConstraint
+) -> tuple[np.ndarray, np.ndarray, pin.SE3]:
     """Jacobian ``J``, drift ``a_0`` (Baumgarte terms included) and ``1M2`` of constraint ``c``.
 
     ``kin`` must hold the placements, the frame velocities, the accelerations at ``ddq = 0`` and
@@ -131,7 +133,8 @@ def _check_depth_first(model: pin.Model) -> None:
             raise ValueError(
                 f"joints of model {model.name!r} are not in depth-first order: joint "
                 f"{model.names[i]!r} follows {model.names[i - 1]!r} but its parent is "
-                f"{model.names[model.parents[i]]!r}; add the joints of each subtree together")
+                f"{model.names[model.parents[i]]!r}; add the joints of each subtree together"
+            )
 
 
 class ClosedLoopDynamicsData:
@@ -159,8 +162,9 @@ class ClosedLoopDynamicsData:
         self.constraint_datas = pin.StdVec_RigidConstraintData()
         for rcm in dynamics.rigid_models:
             self.constraint_datas.append(rcm.createData())
-        pin.initConstraintDynamics(model, self.pinocchio, dynamics.rigid_models,
-                                   self.constraint_datas)
+        pin.initConstraintDynamics(
+            model, self.pinocchio, dynamics.rigid_models, self.constraint_datas
+        )
         self.settings = pin.ProximalSettings(dynamics.accuracy, dynamics.mu, dynamics.max_iter)
         self.ddq = np.zeros(model.nv)
         self.lambda_c = np.zeros(dynamics.nc)
@@ -178,10 +182,14 @@ class ClosedLoopDynamics:
         max_iter: iteration cap of the proximal solver.
     """
 
-    def __init__(self, model: pin.Model,
-                 constraints: Sequence[KinematicConstraint | pin.RigidConstraintModel],
-                 accuracy: float = DEFAULT_ACCURACY, mu: float = DEFAULT_MU,
-                 max_iter: int = DEFAULT_MAX_ITER) -> None:
+    def __init__(
+        self,
+        model: pin.Model,
+        constraints: Sequence[KinematicConstraint | pin.RigidConstraintModel],
+        accuracy: float = DEFAULT_ACCURACY,
+        mu: float = DEFAULT_MU,
+        max_iter: int = DEFAULT_MAX_ITER,
+    ) -> None:
         if not mu > 0.0:
             raise ValueError(f"mu must be > 0, got {mu}")
         _check_depth_first(model)
@@ -199,18 +207,22 @@ class ClosedLoopDynamics:
         for c in self.constraints:
             self.rigid_models.append(c.rigid_constraint_model(model))
         offsets = np.cumsum([0] + [c.size for c in self.constraints])
-        self.slices = {c.name: slice(int(offsets[i]), int(offsets[i + 1]))
-                       for i, c in enumerate(self.constraints)}
+        self.slices = {
+            c.name: slice(int(offsets[i]), int(offsets[i + 1]))
+            for i, c in enumerate(self.constraints)
+        }
         self.nc = int(offsets[-1])
-        self.constrained_joints = sorted({j for c in self.constraints for j in (c.joint1, c.joint2)
-                                          if j > 0})
+        self.constrained_joints = sorted(
+            {j for c in self.constraints for j in (c.joint1, c.joint2) if j > 0}
+        )
 
     def createData(self) -> ClosedLoopDynamicsData:
         """Allocate a workspace for this model."""
         return ClosedLoopDynamicsData(self)
 
-    def forward(self, data: ClosedLoopDynamicsData, q: np.ndarray, v: np.ndarray,
-                tau: np.ndarray) -> np.ndarray:
+    def forward(
+        self, data: ClosedLoopDynamicsData, q: np.ndarray, v: np.ndarray, tau: np.ndarray
+    ) -> np.ndarray:
         """Check the inputs, then solve the constrained dynamics; returns ``data.ddq``."""
         model = self.model
         for name, value, size in (("q", q, model.nq), ("v", v, model.nv), ("tau", tau, model.nv)):
@@ -218,22 +230,31 @@ class ClosedLoopDynamics:
             require_finite(name, value)
         return self.solve(data, q, v, tau)
 
-    def solve(self, data: ClosedLoopDynamicsData, q: np.ndarray, v: np.ndarray,
-              tau: np.ndarray) -> np.ndarray:
+    def solve(
+        self, data: ClosedLoopDynamicsData, q: np.ndarray, v: np.ndarray, tau: np.ndarray
+    ) -> np.ndarray:
         """Solve the constrained dynamics without input checks (hot path of the OCP).
 
         Pinocchio solves models whose loops are all 6D; a 3D loop selects :meth:`kkt_solve`.
         """
         if self.has_3d_closures:
             return self.kkt_solve(data, q, v, tau)
-        data.ddq[:] = pin.constraintDynamics(self.model, data.pinocchio, q, v, tau,
-                                             self.rigid_models, data.constraint_datas,
-                                             data.settings)
+        data.ddq[:] = pin.constraintDynamics(
+            self.model,
+            data.pinocchio,
+            q,
+            v,
+            tau,
+            self.rigid_models,
+            data.constraint_datas,
+            data.settings,
+        )
         data.lambda_c[:] = data.pinocchio.lambda_c
         return data.ddq
 
-    def kkt_solve(self, data: ClosedLoopDynamicsData, q: np.ndarray, v: np.ndarray,
-                  tau: np.ndarray) -> np.ndarray:
+    def kkt_solve(
+        self, data: ClosedLoopDynamicsData, q: np.ndarray, v: np.ndarray, tau: np.ndarray
+    ) -> np.ndarray:
         """Solve eq. 4 with the rows of :func:`constraint_rows`, without input checks.
 
         Elimination through the Delassus matrix: with ``X = M^{-1} J^T`` and the free
@@ -255,8 +276,7 @@ class ClosedLoopDynamics:
             raise np.linalg.LinAlgError(f"Cholesky factorisation of M failed (info = {info})")
         free, _ = lapack.dpotrs(factor, tau - kin.nle)
         x, _ = lapack.dpotrs(factor, jac.T)
-        lam = proximal_solve(jac @ x, -(drift + jac @ free), self.mu, self.accuracy,
-                             self.max_iter)
+        lam = proximal_solve(jac @ x, -(drift + jac @ free), self.mu, self.accuracy, self.max_iter)
         data.lambda_c[:] = lam
         data.ddq[:] = free + x @ lam
         return data.ddq

@@ -78,19 +78,25 @@ class KinematicConstraint:
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
-            raise ValueError(f"constraint {self.name!r}: kind must be one of {list(KINDS)}, "
-                             f"got {self.kind!r}")
+            raise ValueError(
+                f"constraint {self.name!r}: kind must be one of {list(KINDS)}, got {self.kind!r}"
+            )
         if self.joint1 <= 0:
-            raise ValueError(f"constraint {self.name!r}: joint1 must be a moving joint (> 0); "
-                             "put the world as joint2")
+            raise ValueError(
+                f"constraint {self.name!r}: joint1 must be a moving joint (> 0); "
+                "put the world as joint2"
+            )
         if self.joint1 == self.joint2:
-            raise ValueError(f"constraint {self.name!r}: both frames are on joint {self.joint1}; "
-                             "a constraint needs two different bodies")
+            raise ValueError(
+                f"constraint {self.name!r}: both frames are on joint {self.joint1}; "
+                "a constraint needs two different bodies"
+            )
         for gain in ("kp", "kd"):
             value = getattr(self, gain)
             if not np.isfinite(value) or value < 0.0:
-                raise ValueError(f"constraint {self.name!r}: {gain} must be finite and >= 0, "
-                                 f"got {value}")
+                raise ValueError(
+                    f"constraint {self.name!r}: {gain} must be finite and >= 0, got {value}"
+                )
 
     @property
     def size(self) -> int:
@@ -107,23 +113,40 @@ class KinematicConstraint:
         for attr in ("joint1", "joint2"):
             index = getattr(self, attr)
             if not 0 <= index < model.njoints:
-                raise ValueError(f"constraint {self.name!r}: {attr} = {index} is not a joint of "
-                                 f"model {model.name!r} ({model.njoints} joints)")
+                raise ValueError(
+                    f"constraint {self.name!r}: {attr} = {index} is not a joint of "
+                    f"model {model.name!r} ({model.njoints} joints)"
+                )
 
     def rigid_constraint_model(self, model: pin.Model) -> pin.RigidConstraintModel:
         """The equivalent Pinocchio constraint (LOCAL frame, same Baumgarte gains)."""
         self.check_model(model)
-        rcm = pin.RigidConstraintModel(KINDS[self.kind], model, self.joint1, self.placement1,
-                                       self.joint2, self.placement2, pin.ReferenceFrame.LOCAL)
+        rcm = pin.RigidConstraintModel(
+            KINDS[self.kind],
+            model,
+            self.joint1,
+            self.placement1,
+            self.joint2,
+            self.placement2,
+            pin.ReferenceFrame.LOCAL,
+        )
         rcm.name = self.name
         rcm.m_baumgarte_parameters.Kp = self.kp
         rcm.m_baumgarte_parameters.Kd = self.kd
         return rcm
 
     @classmethod
-    def contact(cls, model: pin.Model, frame: str, reference: pin.SE3 | None = None,
-                q: np.ndarray | None = None, kind: str = "6D", kp: float = 0.0, kd: float = 0.0,
-                name: str | None = None) -> KinematicConstraint:
+    def contact(
+        cls,
+        model: pin.Model,
+        frame: str,
+        reference: pin.SE3 | None = None,
+        q: np.ndarray | None = None,
+        kind: str = "6D",
+        kp: float = 0.0,
+        kd: float = 0.0,
+        name: str | None = None,
+    ) -> KinematicConstraint:
         """A contact of model frame ``frame`` with the world.
 
         The reference placement (the target of the Baumgarte term) is ``reference``, or the
@@ -137,14 +160,30 @@ class KinematicConstraint:
             data = model.createData()
             pin.framesForwardKinematics(model, data, q)
             reference = data.oMf[fid]
-        return cls(name=name or frame, joint1=fr.parentJoint, placement1=pin.SE3(fr.placement),
-                   joint2=0, placement2=pin.SE3(reference), kind=kind, kp=kp, kd=kd,
-                   frame1=frame)
+        return cls(
+            name=name or frame,
+            joint1=fr.parentJoint,
+            placement1=pin.SE3(fr.placement),
+            joint2=0,
+            placement2=pin.SE3(reference),
+            kind=kind,
+            kp=kp,
+            kd=kd,
+            frame1=frame,
+        )
 
     @classmethod
-    def closure(cls, model: pin.Model, frame1: str, frame2: str,
-                closed_at: np.ndarray | None = None, kind: str = "6D", kp: float = 0.0,
-                kd: float = 0.0, name: str | None = None) -> KinematicConstraint:
+    def closure(
+        cls,
+        model: pin.Model,
+        frame1: str,
+        frame2: str,
+        closed_at: np.ndarray | None = None,
+        kind: str = "6D",
+        kp: float = 0.0,
+        kd: float = 0.0,
+        name: str | None = None,
+    ) -> KinematicConstraint:
         """A loop closure welding model frame ``frame1`` to model frame ``frame2``.
 
         By default the loop is closed when the two frames coincide (their origins, for
@@ -154,40 +193,68 @@ class KinematicConstraint:
         """
         f1, f2 = (model.frames[_frame_id(model, f)] for f in (frame1, frame2))
         if f1.parentJoint == f2.parentJoint:
-            raise ValueError(f"frames {frame1!r} and {frame2!r} are both on joint "
-                             f"{model.names[f1.parentJoint]!r}: a closure needs two different "
-                             "joints")
+            raise ValueError(
+                f"frames {frame1!r} and {frame2!r} are both on joint "
+                f"{model.names[f1.parentJoint]!r}: a closure needs two different "
+                "joints"
+            )
         placement2 = pin.SE3(f2.placement)
         if closed_at is not None:
             data = model.createData()
             pin.forwardKinematics(model, data, closed_at)
             placement2 = data.oMi[f2.parentJoint].actInv(data.oMi[f1.parentJoint] * f1.placement)
-        return cls(name=name or f"{frame1}__{frame2}", joint1=f1.parentJoint,
-                   placement1=pin.SE3(f1.placement), joint2=f2.parentJoint,
-                   placement2=placement2, kind=kind, kp=kp, kd=kd, frame1=frame1)
+        return cls(
+            name=name or f"{frame1}__{frame2}",
+            joint1=f1.parentJoint,
+            placement1=pin.SE3(f1.placement),
+            joint2=f2.parentJoint,
+            placement2=placement2,
+            kind=kind,
+            kp=kp,
+            kd=kd,
+            frame1=frame1,
+        )
 
     @classmethod
-    def from_rigid_constraint_model(cls, model: pin.Model, rcm: pin.RigidConstraintModel,
-                                    name: str | None = None) -> KinematicConstraint:
+    def from_rigid_constraint_model(
+        cls, model: pin.Model, rcm: pin.RigidConstraintModel, name: str | None = None
+    ) -> KinematicConstraint:
         """Convert a Pinocchio ``RigidConstraintModel`` (LOCAL frame, 6D or 3D)."""
-        label = (name or rcm.name
-                 or f"{model.names[rcm.joint1_id]}__{model.names[rcm.joint2_id]}")
+        label = name or rcm.name or f"{model.names[rcm.joint1_id]}__{model.names[rcm.joint2_id]}"
         if rcm.reference_frame != pin.ReferenceFrame.LOCAL:
-            raise ValueError(f"constraint {label!r}: only LOCAL constraints are supported, got "
-                             f"{rcm.reference_frame}")
+            raise ValueError(
+                f"constraint {label!r}: only LOCAL constraints are supported, got "
+                f"{rcm.reference_frame}"
+            )
         kinds = {v: k for k, v in KINDS.items()}
         if rcm.type not in kinds:
             raise ValueError(f"constraint {label!r}: unsupported contact type {rcm.type}")
-        frame1 = next((f.name for f in model.frames if f.parentJoint == rcm.joint1_id
-                       and f.placement.isApprox(rcm.joint1_placement, 1e-12)), None)
+        frame1 = next(
+            (
+                f.name
+                for f in model.frames
+                if f.parentJoint == rcm.joint1_id
+                and f.placement.isApprox(rcm.joint1_placement, 1e-12)
+            ),
+            None,
+        )
         gains = rcm.m_baumgarte_parameters
-        return cls(name=label, joint1=rcm.joint1_id, placement1=pin.SE3(rcm.joint1_placement),
-                   joint2=rcm.joint2_id, placement2=pin.SE3(rcm.joint2_placement),
-                   kind=kinds[rcm.type], kp=float(gains.Kp), kd=float(gains.Kd), frame1=frame1)
+        return cls(
+            name=label,
+            joint1=rcm.joint1_id,
+            placement1=pin.SE3(rcm.joint1_placement),
+            joint2=rcm.joint2_id,
+            placement2=pin.SE3(rcm.joint2_placement),
+            kind=kinds[rcm.type],
+            kp=float(gains.Kp),
+            kd=float(gains.Kd),
+            frame1=frame1,
+        )
 
 
-def as_constraint(model: pin.Model, constraint: KinematicConstraint | pin.RigidConstraintModel
-                  ) -> KinematicConstraint:
+def as_constraint(
+    model: pin.Model, constraint: KinematicConstraint | pin.RigidConstraintModel
+) -> KinematicConstraint:
     """Accept either description and return a validated :class:`KinematicConstraint`."""
     if isinstance(constraint, pin.RigidConstraintModel):
         constraint = KinematicConstraint.from_rigid_constraint_model(model, constraint)

@@ -91,9 +91,13 @@ def force_cross_matrix(f: np.ndarray) -> np.ndarray:
     return out
 
 
-def constrained_dynamics_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamicsData,
-                                     q: np.ndarray, v: np.ndarray,
-                                     backend: str = "analytical") -> ConstrainedDynamicsDerivatives:
+def constrained_dynamics_derivatives(
+    dynamics: ClosedLoopDynamics,
+    data: ClosedLoopDynamicsData,
+    q: np.ndarray,
+    v: np.ndarray,
+    backend: str = "analytical",
+) -> ConstrainedDynamicsDerivatives:
     """Derivatives at the last solved state, with the back-end ``backend``.
 
     "analytical" is the default: it matches Pinocchio's to 1e-12 and its cost is steady (1 to
@@ -115,21 +119,24 @@ def require_backend(dynamics: ClosedLoopDynamics, backend: str) -> None:
         raise ValueError(
             f"the 'pinocchio' derivative back-end does not support 3D closures between two "
             f"moving joints ({names}): Pinocchio's computeConstraintDynamicsDerivatives gets "
-            "their configuration derivatives wrong; use backend='analytical'")
+            "their configuration derivatives wrong; use backend='analytical'"
+        )
 
 
-def pinocchio_derivatives(dynamics: ClosedLoopDynamics,
-                          data: ClosedLoopDynamicsData) -> ConstrainedDynamicsDerivatives:
+def pinocchio_derivatives(
+    dynamics: ClosedLoopDynamics, data: ClosedLoopDynamicsData
+) -> ConstrainedDynamicsDerivatives:
     """Back-end (b): Pinocchio's ``computeConstraintDynamicsDerivatives``."""
     require_backend(dynamics, "pinocchio")
-    out = pin.computeConstraintDynamicsDerivatives(dynamics.model, data.pinocchio,
-                                                   dynamics.rigid_models, data.constraint_datas,
-                                                   data.settings)
+    out = pin.computeConstraintDynamicsDerivatives(
+        dynamics.model, data.pinocchio, dynamics.rigid_models, data.constraint_datas, data.settings
+    )
     return ConstrainedDynamicsDerivatives(*(np.array(block) for block in out))
 
 
-def _constraint_forces_on_joints(dynamics: ClosedLoopDynamics,
-                                 data: ClosedLoopDynamicsData) -> pin.StdVec_Force:
+def _constraint_forces_on_joints(
+    dynamics: ClosedLoopDynamics, data: ClosedLoopDynamicsData
+) -> pin.StdVec_Force:
     """External forces of the constraints on the joints, in the joint frames (eq. 18).
 
     Constraint ``k`` applies ``lambda_k`` (expressed in F1) on joint1 and its opposite on
@@ -155,8 +162,9 @@ def _constraint_forces_on_joints(dynamics: ClosedLoopDynamics,
     return fext
 
 
-def analytical_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamicsData,
-                           q: np.ndarray, v: np.ndarray) -> ConstrainedDynamicsDerivatives:
+def analytical_derivatives(
+    dynamics: ClosedLoopDynamics, data: ClosedLoopDynamicsData, q: np.ndarray, v: np.ndarray
+) -> ConstrainedDynamicsDerivatives:
     """Back-end (a): the paper's analytical derivatives (eqs. 5, 9-20).
 
     Notation of the paper: F1, F2 the constraint frames, ``1X2`` the action matrix of the
@@ -169,20 +177,32 @@ def analytical_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamic
     minv = pin.computeMinverse(model, kin, q).copy()
     # RNEA derivatives with the constraint forces held fixed in the joint frames: the first
     # two terms of eq. 17. They also fill the kinematic derivatives used below.
-    pin.computeRNEADerivatives(model, kin, q, v, data.ddq,
-                               _constraint_forces_on_joints(dynamics, data))
+    pin.computeRNEADerivatives(
+        model, kin, q, v, data.ddq, _constraint_forces_on_joints(dynamics, data)
+    )
     d_id = np.hstack([kin.dtau_dq, kin.dtau_dv])
     jac = np.empty((dynamics.nc, nv))
     da_dx = np.empty((dynamics.nc, 2 * nv))
     for c, cdata in zip(dynamics.constraints, data.constraint_datas, strict=True):
         rows = dynamics.slices[c.name]
         v1_dq, a1_dq, a1_dv, j1 = pin.getFrameAccelerationDerivatives(
-            model, kin, c.joint1, c.placement1, LOCAL)
+            model, kin, c.joint1, c.placement1, LOCAL
+        )
         nu1 = c.placement1.actInv(kin.v[c.joint1])
         m12 = cdata.c1Mc2
         if c.size == 3:
-            _point_constraint_terms(dynamics, kin, c, m12, data.lambda_c[rows], nu1,
-                                    (v1_dq, a1_dq, a1_dv, j1), jac[rows], da_dx[rows], d_id)
+            _point_constraint_terms(
+                dynamics,
+                kin,
+                c,
+                m12,
+                data.lambda_c[rows],
+                nu1,
+                (v1_dq, a1_dq, a1_dv, j1),
+                jac[rows],
+                da_dx[rows],
+                d_id,
+            )
             continue
         jc, da_dq, da_dv = jac[rows], da_dx[rows, :nv], da_dx[rows, nv:]
         jc[:] = j1
@@ -192,7 +212,8 @@ def analytical_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamic
         x21 = m12.inverse().action
         if not c.is_contact:
             v2_dq, a2_dq, a2_dv, j2 = pin.getFrameAccelerationDerivatives(
-                model, kin, c.joint2, c.placement2, LOCAL)
+                model, kin, c.joint2, c.placement2, LOCAL
+            )
             x12 = m12.action
             j2_1 = x12 @ j2  # 1J_2
             x12_v2_dq = x12 @ v2_dq
@@ -219,20 +240,27 @@ def analytical_derivatives(dynamics: ClosedLoopDynamics, data: ClosedLoopDynamic
     return _solve_kkt_derivatives(dynamics, minv, jac, da_dx, d_id)
 
 
-def _classical_acceleration_derivatives(nu: pin.Motion, v_dq: np.ndarray, a_dq: np.ndarray,
-                                        a_dv: np.ndarray, jac: np.ndarray
-                                        ) -> tuple[np.ndarray, np.ndarray]:
+def _classical_acceleration_derivatives(
+    nu: pin.Motion, v_dq: np.ndarray, a_dq: np.ndarray, a_dv: np.ndarray, jac: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """d/dq and d/dv of ``a_lin + w x v_lin``, from a frame's LOCAL velocity/acceleration
     derivatives (``d(w x v) = w x dv - v x dw``)."""
     w, vl = pin.skew(nu.angular), pin.skew(nu.linear)
-    return (a_dq[:3] + w @ v_dq[:3] - vl @ v_dq[3:],
-            a_dv[:3] + w @ jac[:3] - vl @ jac[3:])
+    return (a_dq[:3] + w @ v_dq[:3] - vl @ v_dq[3:], a_dv[:3] + w @ jac[:3] - vl @ jac[3:])
 
 
-def _point_constraint_terms(dynamics: ClosedLoopDynamics, kin: pin.Data, c: KinematicConstraint,
-                            m12: pin.SE3, lam: np.ndarray, nu1: pin.Motion,
-                            frame1: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
-                            jac: np.ndarray, da_dx: np.ndarray, d_id: np.ndarray) -> None:
+def _point_constraint_terms(
+    dynamics: ClosedLoopDynamics,
+    kin: pin.Data,
+    c: KinematicConstraint,
+    m12: pin.SE3,
+    lam: np.ndarray,
+    nu1: pin.Motion,
+    frame1: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    jac: np.ndarray,
+    da_dx: np.ndarray,
+    d_id: np.ndarray,
+) -> None:
     """Jacobian and acceleration derivative rows of a 3D constraint; its share of dID/dq.
 
     The constraint acceleration is ``a = A_1 - 1R2 A_2 + Kd (v_1 - 1R2 v_2) + Kp e`` with
@@ -255,7 +283,8 @@ def _point_constraint_terms(dynamics: ClosedLoopDynamics, kin: pin.Data, c: Kine
     dvel_dq = v1_dq[:3].copy()
     if not c.is_contact:
         v2_dq, a2_dq, a2_dv, j2 = pin.getFrameAccelerationDerivatives(
-            model, kin, c.joint2, c.placement2, LOCAL)
+            model, kin, c.joint2, c.placement2, LOCAL
+        )
         nu2 = c.placement2.actInv(kin.v[c.joint2])
         acc2 = classical_acceleration(nu2, c.placement2.actInv(kin.a[c.joint2]))
         acc2_dq, acc2_dv = _classical_acceleration_derivatives(nu2, v2_dq, a2_dq, a2_dv, j2)
@@ -263,8 +292,7 @@ def _point_constraint_terms(dynamics: ClosedLoopDynamics, kin: pin.Data, c: Kine
         jac -= r12 @ j2[:3]
         da_dq -= r12 @ (acc2_dq - pin.skew(acc2) @ w2) + pin.skew(r12 @ acc2) @ w1
         da_dv -= r12 @ acc2_dv
-        dvel_dq -= (r12 @ (v2_dq[:3] - pin.skew(nu2.linear) @ w2)
-                    + pin.skew(r12 @ nu2.linear) @ w1)
+        dvel_dq -= r12 @ (v2_dq[:3] - pin.skew(nu2.linear) @ w2) + pin.skew(r12 @ nu2.linear) @ w1
         d_id[:, :nv] -= j2[:3].T @ (r12.T @ pin.skew(lam) @ w1 - pin.skew(r12.T @ lam) @ w2)
     if c.kd:
         da_dq += c.kd * dvel_dq
@@ -273,8 +301,13 @@ def _point_constraint_terms(dynamics: ClosedLoopDynamics, kin: pin.Data, c: Kine
         da_dq += c.kp * (jac - pin.skew(m12.translation) @ j1[3:])
 
 
-def _solve_kkt_derivatives(dynamics: ClosedLoopDynamics, minv: np.ndarray, jac: np.ndarray,
-                           da_dx: np.ndarray, d_id: np.ndarray) -> ConstrainedDynamicsDerivatives:
+def _solve_kkt_derivatives(
+    dynamics: ClosedLoopDynamics,
+    minv: np.ndarray,
+    jac: np.ndarray,
+    da_dx: np.ndarray,
+    d_id: np.ndarray,
+) -> ConstrainedDynamicsDerivatives:
     """Apply K^{-1} (eq. 5) by elimination through the Delassus matrix G = J M^{-1} J^T.
 
     With ``X = M^{-1} J^T``: ``d lambda = -G^+ (da + X^T r)`` and ``d ddq = M^{-1} r + X d lambda``,
@@ -283,9 +316,9 @@ def _solve_kkt_derivatives(dynamics: ClosedLoopDynamics, minv: np.ndarray, jac: 
     nv = dynamics.model.nv
     if dynamics.nc == 0:
         dx = -minv @ d_id
-        return ConstrainedDynamicsDerivatives(dx[:, :nv], dx[:, nv:], minv,
-                                              np.zeros((0, nv)), np.zeros((0, nv)),
-                                              np.zeros((0, nv)))
+        return ConstrainedDynamicsDerivatives(
+            dx[:, :nv], dx[:, nv:], minv, np.zeros((0, nv)), np.zeros((0, nv)), np.zeros((0, nv))
+        )
     x = minv @ jac.T
     rhs = np.hstack([da_dx - x.T @ d_id, x.T])
     delassus = jac @ x
@@ -293,5 +326,11 @@ def _solve_kkt_derivatives(dynamics: ClosedLoopDynamics, minv: np.ndarray, jac: 
     y = proximal_solve(delassus, rhs, mu, dynamics.accuracy, dynamics.max_iter)
     dlam = -y
     dddq = np.hstack([-minv @ d_id, minv]) + x @ dlam
-    return ConstrainedDynamicsDerivatives(dddq[:, :nv], dddq[:, nv:2 * nv], dddq[:, 2 * nv:],
-                                          dlam[:, :nv], dlam[:, nv:2 * nv], dlam[:, 2 * nv:])
+    return ConstrainedDynamicsDerivatives(
+        dddq[:, :nv],
+        dddq[:, nv : 2 * nv],
+        dddq[:, 2 * nv :],
+        dlam[:, :nv],
+        dlam[:, nv : 2 * nv],
+        dlam[:, 2 * nv :],
+    )

@@ -82,17 +82,23 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
         accuracy, mu, max_iter: proximal settings of the constrained solve.
     """
 
-    def __init__(self, state: crocoddyl.StateMultibody,
-                 actuation: crocoddyl.ActuationModelAbstract,
-                 constraints: Sequence[KinematicConstraint | pin.RigidConstraintModel],
-                 costs: crocoddyl.CostModelSum, backend: str = "analytical",
-                 accuracy: float = DEFAULT_ACCURACY, mu: float = DEFAULT_MU,
-                 max_iter: int = DEFAULT_MAX_ITER) -> None:
+    def __init__(
+        self,
+        state: crocoddyl.StateMultibody,
+        actuation: crocoddyl.ActuationModelAbstract,
+        constraints: Sequence[KinematicConstraint | pin.RigidConstraintModel],
+        costs: crocoddyl.CostModelSum,
+        backend: str = "analytical",
+        accuracy: float = DEFAULT_ACCURACY,
+        mu: float = DEFAULT_MU,
+        max_iter: int = DEFAULT_MAX_ITER,
+    ) -> None:
         if backend not in BACKENDS:
             raise ValueError(f"unknown derivative back-end {backend!r}; choose one of {BACKENDS}")
         if costs.nu != actuation.nu:
-            raise ValueError(f"costs are built for nu = {costs.nu} but the actuation has "
-                             f"nu = {actuation.nu}")
+            raise ValueError(
+                f"costs are built for nu = {costs.nu} but the actuation has nu = {actuation.nu}"
+            )
         crocoddyl.DifferentialActionModelAbstract.__init__(self, state, actuation.nu, costs.nr)
         self.actuation = actuation
         self.costs = costs
@@ -107,16 +113,19 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
                 self._exposed.append((c.name, self.dynamics.slices[c.name]))
 
     @staticmethod
-    def _crocoddyl_contact(state: crocoddyl.StateMultibody, c: KinematicConstraint,
-                           nu: int) -> crocoddyl.ContactModelAbstract:
+    def _crocoddyl_contact(
+        state: crocoddyl.StateMultibody, c: KinematicConstraint, nu: int
+    ) -> crocoddyl.ContactModelAbstract:
         """The Crocoddyl contact model equivalent to the world contact ``c``."""
         fid = state.pinocchio.getFrameId(c.frame1)
         gains = np.array([c.kp, c.kd])
         if c.size == 6:
-            return crocoddyl.ContactModel6D(state, fid, c.placement2, pin.ReferenceFrame.LOCAL,
-                                            nu, gains)
-        return crocoddyl.ContactModel3D(state, fid, c.placement2.translation,
-                                        pin.ReferenceFrame.LOCAL, nu, gains)
+            return crocoddyl.ContactModel6D(
+                state, fid, c.placement2, pin.ReferenceFrame.LOCAL, nu, gains
+            )
+        return crocoddyl.ContactModel3D(
+            state, fid, c.placement2.translation, pin.ReferenceFrame.LOCAL, nu, gains
+        )
 
     @property
     def constraints(self) -> tuple[KinematicConstraint, ...]:
@@ -138,15 +147,19 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
             require_size("control u", u, self.nu)
             require_finite("control u", u)
 
-    def calc(self, data: DifferentialActionDataClosedLoopFwdDynamics, x: np.ndarray,
-             u: np.ndarray | None = None) -> None:
+    def calc(
+        self,
+        data: DifferentialActionDataClosedLoopFwdDynamics,
+        x: np.ndarray,
+        u: np.ndarray | None = None,
+    ) -> None:
         """Solve the constrained dynamics (``data.xout``, forces) and evaluate the costs.
 
         Without ``u`` (terminal node) only the costs are evaluated.
         """
         self._check(x, u)
         model = self.state.pinocchio
-        q, v = x[: model.nq], x[model.nq:]
+        q, v = x[: model.nq], x[model.nq :]
         pin.computeAllTerms(model, data.pinocchio, q, v)
         pin.computeCentroidalMomentum(model, data.pinocchio)
         if u is None:
@@ -167,8 +180,12 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
         self.costs.calc(data.costs, x, u)
         data.cost = data.costs.cost
 
-    def calcDiff(self, data: DifferentialActionDataClosedLoopFwdDynamics, x: np.ndarray,
-                 u: np.ndarray | None = None) -> None:
+    def calcDiff(
+        self,
+        data: DifferentialActionDataClosedLoopFwdDynamics,
+        x: np.ndarray,
+        u: np.ndarray | None = None,
+    ) -> None:
         """Derivatives of the dynamics (Fx, Fu), of the forces and of the costs.
 
         Assumes ``calc`` was called at the same ``(x, u)``.
@@ -177,8 +194,9 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
             self.costs.calcDiff(data.costs, x)
             return
         nq, nv = self.state.nq, self.state.nv
-        d = constrained_dynamics_derivatives(self.dynamics, data.dynamics, x[:nq], x[nq:],
-                                             self.backend)
+        d = constrained_dynamics_derivatives(
+            self.dynamics, data.dynamics, x[:nq], x[nq:], self.backend
+        )
         self.actuation.calcDiff(data.actuation, x, u)
         # Crocoddyl returns single-column matrices as vectors: keep them 2D
         dtau_dx = data.actuation.dtau_dx
@@ -202,8 +220,13 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
             contact.df_du = data.dlambda_du[rows]
         self.costs.calcDiff(data.costs, x, u)
 
-    def quasiStatic(self, data: DifferentialActionDataClosedLoopFwdDynamics, x: np.ndarray,
-                    maxiter: int = 100, tol: float = 1e-9) -> np.ndarray:
+    def quasiStatic(
+        self,
+        data: DifferentialActionDataClosedLoopFwdDynamics,
+        x: np.ndarray,
+        maxiter: int = 100,
+        tol: float = 1e-9,
+    ) -> np.ndarray:
         """Controls that hold the configuration of ``x`` at rest: Gauss-Newton on ``ddq = 0``.
 
         With the velocity set to zero, ``u`` is the minimum-norm minimiser of
@@ -214,7 +237,7 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
         ``ShootingProblem.quasiStatic`` calls this method.
         """
         x_rest = np.array(x, dtype=float)
-        x_rest[self.state.nq:] = 0.0
+        x_rest[self.state.nq :] = 0.0
         u = np.zeros(self.nu)
         for _ in range(maxiter):
             self.calc(data, x_rest, u)
@@ -246,7 +269,8 @@ class DifferentialActionDataClosedLoopFwdDynamics(crocoddyl.DifferentialActionDa
         self.joint = crocoddyl.JointDataAbstract(model.state, model.actuation, model.nu)
         self.contacts = model.contacts.createData(self.pinocchio)
         self.multibody = crocoddyl.DataCollectorJointActMultibodyInContact(
-            self.pinocchio, self.actuation, self.joint, self.contacts)
+            self.pinocchio, self.actuation, self.joint, self.contacts
+        )
         self.costs = model.costs.createData(self.multibody)
         self.costs.shareMemory(self)
         self.dynamics = model.dynamics.createData()

@@ -37,8 +37,9 @@ class ActuationModelJointSelection(crocoddyl.ActuationModelAbstract):
         self._selection[indices, np.arange(indices.size)] = 1.0
 
     @classmethod
-    def from_joints(cls, state: crocoddyl.StateMultibody,
-                    joint_ids: Sequence[int]) -> ActuationModelJointSelection:
+    def from_joints(
+        cls, state: crocoddyl.StateMultibody, joint_ids: Sequence[int]
+    ) -> ActuationModelJointSelection:
         """Actuate every velocity of the given (Pinocchio) joints, in that order."""
         model = state.pinocchio
         indices: list[int] = []
@@ -49,23 +50,23 @@ class ActuationModelJointSelection(crocoddyl.ActuationModelAbstract):
             indices.extend(range(joint.idx_v, joint.idx_v + joint.nv))
         return cls(state, indices)
 
-    def calc(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray,
-             u: np.ndarray) -> None:
+    def calc(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray, u: np.ndarray) -> None:
         """Generalised torques ``tau = S^T u``."""
         data.tau[:] = 0.0
         data.tau[self.v_indices] = u
 
-    def calcDiff(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray,
-                 u: np.ndarray) -> None:
+    def calcDiff(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray, u: np.ndarray) -> None:
         """Nothing to do: ``dtau_du = S^T`` is constant (set in createData), ``dtau_dx = 0``."""
 
-    def commands(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray,
-                 tau: np.ndarray) -> None:
+    def commands(
+        self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray, tau: np.ndarray
+    ) -> None:
         """Controls that best produce ``tau``: its motor entries."""
         data.u[:] = tau[self.v_indices]
 
-    def torqueTransform(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray,
-                        u: np.ndarray) -> None:
+    def torqueTransform(
+        self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray, u: np.ndarray
+    ) -> None:
         """The matrix mapping ``tau`` to ``u`` (here ``S``)."""
         data.Mtau = self._selection.T
 

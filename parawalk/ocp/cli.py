@@ -13,30 +13,53 @@ import argparse
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``gait`` and ``compare`` subcommands."""
-    p = subparsers.add_parser("gait", help="solve a walking OCP and write a reference gait file",
-                              description="Solve the walking OCP (FDDP from the quasi-static "
-                              "guess) and write the trajectory as a reference gait (.npz).")
+    p = subparsers.add_parser(
+        "gait",
+        help="solve a walking OCP and write a reference gait file",
+        description="Solve the walking OCP (FDDP from the quasi-static "
+        "guess) and write the trajectory as a reference gait (.npz).",
+    )
     p.add_argument("--robot", default="battobot")
     p.add_argument("--variant", default="complete", help="complete or simplified")
     p.add_argument("--speed", type=float, default=0.5, help="commanded speed (m/s)")
     p.add_argument("--steps", type=int, default=8, help="number of steps")
-    p.add_argument("--stair-height", type=float, default=0.0,
-                   help="climb stairs of this height (m); 0 is flat ground")
-    p.add_argument("--com-height-weight", type=float, default=None,
-                   help="weight of the CoM-height cost (default: the reference 1000)")
-    p.add_argument("--closure-gains", type=float, nargs=2, default=(100.0, 20.0),
-                   metavar=("KP", "KD"), help="Baumgarte gains of the loop closures (complete "
-                   "model; default 100 20; the reference OCP has none: 0 0)")
+    p.add_argument(
+        "--stair-height",
+        type=float,
+        default=0.0,
+        help="climb stairs of this height (m); 0 is flat ground",
+    )
+    p.add_argument(
+        "--com-height-weight",
+        type=float,
+        default=None,
+        help="weight of the CoM-height cost (default: the reference 1000)",
+    )
+    p.add_argument(
+        "--closure-gains",
+        type=float,
+        nargs=2,
+        default=(100.0, 20.0),
+        metavar=("KP", "KD"),
+        help="Baumgarte gains of the loop closures (complete "
+        "model; default 100 20; the reference OCP has none: 0 0)",
+    )
     p.add_argument("--max-iter", type=int, default=200)
     p.add_argument("--quiet", action="store_true", help="no per-iteration progress")
     p.add_argument("-o", "--output", required=True, help="output .npz file")
     p.set_defaults(func=_gait)
 
-    p = subparsers.add_parser("compare", help="complete vs simplified model: the paper's studies",
-                              description="Reference walk, CoM-height-weight sweep, speed sweep "
-                              "and stairs on both models, with lifting; figures and a summary.")
-    p.add_argument("--quick", action="store_true",
-                   help="a reduced set: 4-step walks, 12 cases (about 25 min on 2 busy cores)")
+    p = subparsers.add_parser(
+        "compare",
+        help="complete vs simplified model: the paper's studies",
+        description="Reference walk, CoM-height-weight sweep, speed sweep "
+        "and stairs on both models, with lifting; figures and a summary.",
+    )
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="a reduced set: 4-step walks, 12 cases (about 25 min on 2 busy cores)",
+    )
     p.add_argument("-o", "--output", default="results/compare", help="output folder")
     p.add_argument("--jobs", type=int, default=None, help="parallel processes (default: cores)")
     p.set_defaults(func=_compare)
@@ -57,18 +80,32 @@ def _gait(args: argparse.Namespace) -> int:
     weights = CostWeights()
     if args.com_height_weight is not None:
         weights = dataclasses.replace(weights, com_height=args.com_height_weight)
-    print(f"{robot.name}/{robot.variant}: {gait.n_steps} steps at {gait.speed} m/s, "
-          f"{gait.n_nodes} nodes ({gait.duration:.2f} s)", flush=True)
-    command = (f"parawalk gait --robot {args.robot} --variant {args.variant} --speed "
-               f"{args.speed} --steps {args.steps} --stair-height {args.stair_height}"
-               + (f" --com-height-weight {args.com_height_weight}"
-                  if args.com_height_weight is not None else "")
-               + f" --closure-gains {args.closure_gains[0]} {args.closure_gains[1]}"
-               + f" -o {args.output}")
+    print(
+        f"{robot.name}/{robot.variant}: {gait.n_steps} steps at {gait.speed} m/s, "
+        f"{gait.n_nodes} nodes ({gait.duration:.2f} s)",
+        flush=True,
+    )
+    command = (
+        f"parawalk gait --robot {args.robot} --variant {args.variant} --speed "
+        f"{args.speed} --steps {args.steps} --stair-height {args.stair_height}"
+        + (
+            f" --com-height-weight {args.com_height_weight}"
+            if args.com_height_weight is not None
+            else ""
+        )
+        + f" --closure-gains {args.closure_gains[0]} {args.closure_gains[1]}"
+        + f" -o {args.output}"
+    )
     options = ModelOptions(closure_kp=args.closure_gains[0], closure_kd=args.closure_gains[1])
-    gait_file, result, summary = solve_gait(robot, gait, weights, max_iter=args.max_iter,
-                                            verbose=not args.quiet, command=command,
-                                            options=options)
+    gait_file, result, summary = solve_gait(
+        robot,
+        gait,
+        weights,
+        max_iter=args.max_iter,
+        verbose=not args.quiet,
+        command=command,
+        options=options,
+    )
     path = gait_file.save(args.output)
     print(summary)
     print(f"wrote {path}")

@@ -50,8 +50,10 @@ class Case:
 
     @property
     def name(self) -> str:
-        return (f"{self.study}_{self.variant}_v{self.speed:.2f}_w{self.com_weight:g}"
-                f"_h{self.stair_height:.3f}")
+        return (
+            f"{self.study}_{self.variant}_v{self.speed:.2f}_w{self.com_weight:g}"
+            f"_h{self.stair_height:.3f}"
+        )
 
     def gait(self):
         from parawalk.ocp.problem import Gait
@@ -77,12 +79,26 @@ def cases(quick: bool = False) -> list[Case]:
     for variant in ("complete", "simplified"):
         out.append(Case("reference", variant, n_steps=n_steps, max_iter=max_iter))
     for variant in ("complete", "simplified"):
-        out += [Case("com_weight", variant, com_weight=w, n_steps=n_steps, max_iter=max_iter)
-                for w in weights if w != REFERENCE_WEIGHT]
-        out += [Case("speed", variant, speed=s, com_weight=SPEED_STUDY_WEIGHT,
-                     n_steps=n_steps, max_iter=max_iter) for s in speeds]
-        out += [Case("stairs", variant, stair_height=h, n_steps=min(n_steps, 6),
-                     max_iter=max_iter) for h in stairs]
+        out += [
+            Case("com_weight", variant, com_weight=w, n_steps=n_steps, max_iter=max_iter)
+            for w in weights
+            if w != REFERENCE_WEIGHT
+        ]
+        out += [
+            Case(
+                "speed",
+                variant,
+                speed=s,
+                com_weight=SPEED_STUDY_WEIGHT,
+                n_steps=n_steps,
+                max_iter=max_iter,
+            )
+            for s in speeds
+        ]
+        out += [
+            Case("stairs", variant, stair_height=h, n_steps=min(n_steps, 6), max_iter=max_iter)
+            for h in stairs
+        ]
     return out
 
 
@@ -102,12 +118,24 @@ def run_case(case: Case, folder: str, warm: str | None = None) -> dict:
         ref = ReferenceGait.load(warm)
         if ref.tau.shape[0] == case.gait().n_nodes:
             init = (list(np.hstack([ref.q, ref.v])), list(ref.tau))
-    gait_file, result, _ = solve_gait(robot, case.gait(), weights, max_iter=case.max_iter,
-                                      command=f"parawalk compare ({case.name})", init=init)
+    gait_file, result, _ = solve_gait(
+        robot,
+        case.gait(),
+        weights,
+        max_iter=case.max_iter,
+        command=f"parawalk compare ({case.name})",
+        init=init,
+    )
     path = gait_file.save(Path(folder) / "cases" / f"{case.name}.npz")
-    record = {"case": dataclasses.asdict(case), "name": case.name, "file": str(path),
-              "solver": result.status(), "metrics": gait_file.metadata["metrics"],
-              "costs": gait_file.metadata["cost_terms"], "warm_start": init is not None}
+    record = {
+        "case": dataclasses.asdict(case),
+        "name": case.name,
+        "file": str(path),
+        "solver": result.status(),
+        "metrics": gait_file.metadata["metrics"],
+        "costs": gait_file.metadata["cost_terms"],
+        "warm_start": init is not None,
+    }
     complete = robot if case.variant == "complete" else load("battobot", "complete")
     if case.variant == "complete":
         record["knee_ratio"] = [knee_ratio(robot, q).tolist() for q in gait_file.q]
@@ -119,8 +147,9 @@ def run_case(case: Case, folder: str, warm: str | None = None) -> dict:
         record["lifting_report"] = lifted.report()
         record["knee_ratio"] = np.nan_to_num(lifted.knee_ratio, nan=-1.0).tolist()
         record["knee_torque"] = lifted.us[:, [3, 9]].tolist()
-        record["motor_peak"] = (np.abs(lifted.us).max(axis=0).tolist() if lifted.us.size
-                                else [float("nan")] * 12)
+        record["motor_peak"] = (
+            np.abs(lifted.us).max(axis=0).tolist() if lifted.us.size else [float("nan")] * 12
+        )
         if lifted.lifted_nodes == gait_file.tau.shape[0]:
             wp = WalkingProblem(complete, case.gait(), weights)
             traj = wp.trajectory(lifted.xs, lifted.us)
@@ -137,17 +166,27 @@ def _worker(args: tuple[Case, str, str | None]) -> dict:
     try:
         record = run_case(case, folder, warm)
     except Exception as exc:  # one failed case must not lose the others
-        record = {"case": dataclasses.asdict(case), "name": case.name,
-                  "error": f"{type(exc).__name__}: {exc}"}
+        record = {
+            "case": dataclasses.asdict(case),
+            "name": case.name,
+            "error": f"{type(exc).__name__}: {exc}",
+        }
     record["wall_time"] = time.perf_counter() - start
-    print(f"  {case.name}: " + (record.get("error") or
-          f"{'converged' if record['solver']['converged'] else 'not converged'} in "
-          f"{record['solver']['iterations']} it, {record['wall_time']:.0f} s"), flush=True)
+    print(
+        f"  {case.name}: "
+        + (
+            record.get("error")
+            or f"{'converged' if record['solver']['converged'] else 'not converged'} in "
+            f"{record['solver']['iterations']} it, {record['wall_time']:.0f} s"
+        ),
+        flush=True,
+    )
     return record
 
 
-def run_comparison(folder: str | Path = "results/compare", quick: bool = False,
-                   jobs: int | None = None) -> dict:
+def run_comparison(
+    folder: str | Path = "results/compare", quick: bool = False, jobs: int | None = None
+) -> dict:
     """Run every case, then write the figures, ``results.json`` and ``summary.md``."""
     import crocoddyl
     import pinocchio as pin
@@ -165,18 +204,29 @@ def run_comparison(folder: str | Path = "results/compare", quick: bool = False,
     with ctx.Pool(jobs, maxtasksperchild=1) as pool:
         refs = pool.map(_worker, [(c, str(folder), None) for c in all_cases[:2]])
         warm = refs[0].get("file")
-        rest = pool.map(_worker, [(c, str(folder), warm if c.variant == "complete" else None)
-                                  for c in all_cases[2:]], chunksize=1)
+        rest = pool.map(
+            _worker,
+            [(c, str(folder), warm if c.variant == "complete" else None) for c in all_cases[2:]],
+            chunksize=1,
+        )
     records = refs + rest
     results = {
-        "robot": "battobot", "quick": quick, "wall_time": time.perf_counter() - start,
-        "versions": {"parawalk": parawalk.__version__, "pinocchio": pin.__version__,
-                     "crocoddyl": crocoddyl.__version__, "numpy": np.__version__},
-        "parameters": {"com_weights": QUICK_COM_WEIGHTS if quick else COM_WEIGHTS,
-                       "speeds": QUICK_SPEEDS if quick else SPEEDS,
-                       "stair_heights": QUICK_STAIR_HEIGHTS if quick else STAIR_HEIGHTS,
-                       "speed_study_weight": SPEED_STUDY_WEIGHT,
-                       "reference_weight": REFERENCE_WEIGHT},
+        "robot": "battobot",
+        "quick": quick,
+        "wall_time": time.perf_counter() - start,
+        "versions": {
+            "parawalk": parawalk.__version__,
+            "pinocchio": pin.__version__,
+            "crocoddyl": crocoddyl.__version__,
+            "numpy": np.__version__,
+        },
+        "parameters": {
+            "com_weights": QUICK_COM_WEIGHTS if quick else COM_WEIGHTS,
+            "speeds": QUICK_SPEEDS if quick else SPEEDS,
+            "stair_heights": QUICK_STAIR_HEIGHTS if quick else STAIR_HEIGHTS,
+            "speed_study_weight": SPEED_STUDY_WEIGHT,
+            "reference_weight": REFERENCE_WEIGHT,
+        },
         "cases": records,
     }
     (folder / "results.json").write_text(json.dumps(results, indent=1, default=float))
@@ -192,8 +242,9 @@ def _ok(records: list[dict]) -> list[dict]:
 
 
 def _select(records: list[dict], study: str, variant: str) -> list[dict]:
-    return [r for r in _ok(records) if r["case"]["study"] == study
-            and r["case"]["variant"] == variant]
+    return [
+        r for r in _ok(records) if r["case"]["study"] == study and r["case"]["variant"] == variant
+    ]
 
 
 def _sweep(records: list[dict], study: str, variant: str, key: str) -> list[dict]:
@@ -250,8 +301,13 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
         fig, axes = plt.subplots(2, 1, figsize=(8, 6))
         for v, g in gaits.items():
             for i, ls in ((0, "-"), (1, "--")):
-                axes[0].plot(g.feet[:, i, 0], g.feet[:, i, 2], ls, color=colors[v],
-                             label=f"{v} {'left' if i == 0 else 'right'} foot")
+                axes[0].plot(
+                    g.feet[:, i, 0],
+                    g.feet[:, i, 2],
+                    ls,
+                    color=colors[v],
+                    label=f"{v} {'left' if i == 0 else 'right'} foot",
+                )
             axes[1].plot(g.t, g.com[:, 2], color=colors[v], label=f"{v} CoM height")
         axes[0].set(xlabel="x (m)", ylabel="foot z (m)", title="Feet trajectories (Fig. 4)")
         axes[1].set(xlabel="t (s)", ylabel="CoM z (m)", title="CoM height (Fig. 5)")
@@ -267,8 +323,8 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
             ratio = np.asarray(rec["knee_ratio"])
             label = "complete" if v == "complete" else "simplified, lifted"
             if tau.size:
-                axes[0].plot(gaits[v].t[:tau.shape[0]], tau[:, 0], color=colors[v], label=label)
-            axes[1].plot(gaits[v].t[:ratio.shape[0]], ratio[:, 0], color=colors[v], label=label)
+                axes[0].plot(gaits[v].t[: tau.shape[0]], tau[:, 0], color=colors[v], label=label)
+            axes[1].plot(gaits[v].t[: ratio.shape[0]], ratio[:, 0], color=colors[v], label=label)
         axes[0].set(ylabel="left knee motor (Nm)", title="Knee-motor torque, reference walk")
         axes[1].set(xlabel="t (s)", ylabel="knee reduction ratio", title="Reduction ratio used")
         for ax in axes:
@@ -276,9 +332,11 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
             ax.grid(alpha=0.3)
         save(fig, "reference_knee")
 
-    for study, key, xlabel, log in (("com_weight", "com_weight", "CoM-height weight", True),
-                                    ("speed", "speed", "commanded speed (m/s)", False),
-                                    ("stairs", "stair_height", "stair height (m)", False)):
+    for study, key, xlabel, log in (
+        ("com_weight", "com_weight", "CoM-height weight", True),
+        ("speed", "speed", "commanded speed (m/s)", False),
+        ("stairs", "stair_height", "stair height (m)", False),
+    ):
         data = {v: _sweep(records, study, v, key) for v in colors}
         if not any(data.values()):
             continue
@@ -297,8 +355,9 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
             axes[1].plot(xp, knee, "o-", color=colors[v], label=label)
             bad = [xp[i] for i, r in enumerate(recs) if v == "simplified" and not _lift_ok(r)]
             if bad:
-                axes[1].plot(bad, [0.0] * len(bad), "x", color="red", ms=10,
-                             label="lifting infeasible")
+                axes[1].plot(
+                    bad, [0.0] * len(bad), "x", color="red", ms=10, label="lifting infeasible"
+                )
         for ax in axes:
             if log:
                 ax.set_xscale("log")
@@ -322,64 +381,89 @@ def findings(records: list[dict]) -> list[str]:
         mc, ms = c["metrics"]["com_height_max"], s["metrics"]["com_height_max"]
         dist = (c["metrics"]["distance"], s["metrics"]["distance"])
         verdict = "reproduces" if hs > hc + 0.005 else "does not reproduce"
-        out.append(f"1. Reference walk: CoM height mean {hs:.3f} m (simplified) vs {hc:.3f} m "
-                   f"(complete), max {ms:.3f} vs {mc:.3f} m; distance walked {dist[1]:.2f} vs "
-                   f"{dist[0]:.2f} m. Finding 1 (simplified raises the CoM) **{verdict}**.")
-    sweeps = {v: _sweep(records, "com_weight", v, "com_weight") for v in ("complete",
-                                                                          "simplified")}
+        out.append(
+            f"1. Reference walk: CoM height mean {hs:.3f} m (simplified) vs {hc:.3f} m "
+            f"(complete), max {ms:.3f} vs {mc:.3f} m; distance walked {dist[1]:.2f} vs "
+            f"{dist[0]:.2f} m. Finding 1 (simplified raises the CoM) **{verdict}**."
+        )
+    sweeps = {v: _sweep(records, "com_weight", v, "com_weight") for v in ("complete", "simplified")}
     if all(len(r) > 1 for r in sweeps.values()):
-        span = {v: np.ptp([r["metrics"]["com_height_mean"] for r in recs])
-                for v, recs in sweeps.items()}
-        verdict = ("reproduces" if span["simplified"] > 2 * span["complete"]
-                   else "does not reproduce")
-        out.append(f"2. CoM-height weight sweep: mean CoM height spans "
-                   f"{1e3 * span['simplified']:.1f} mm (simplified) vs "
-                   f"{1e3 * span['complete']:.1f} mm (complete) over weights "
-                   f"{[r['case']['com_weight'] for r in sweeps['complete']]}. Finding 2 "
-                   f"(simplified sensitive, complete robust) **{verdict}**.")
+        span = {
+            v: np.ptp([r["metrics"]["com_height_mean"] for r in recs]) for v, recs in sweeps.items()
+        }
+        verdict = (
+            "reproduces" if span["simplified"] > 2 * span["complete"] else "does not reproduce"
+        )
+        out.append(
+            f"2. CoM-height weight sweep: mean CoM height spans "
+            f"{1e3 * span['simplified']:.1f} mm (simplified) vs "
+            f"{1e3 * span['complete']:.1f} mm (complete) over weights "
+            f"{[r['case']['com_weight'] for r in sweeps['complete']]}. Finding 2 "
+            f"(simplified sensitive, complete robust) **{verdict}**."
+        )
         knee_s = [_knee_peak(r) for r in sweeps["simplified"]]
         knee_c = [_knee_peak(r) for r in sweeps["complete"]]
         ratio_s = max(_ratio_max(r) for r in sweeps["simplified"])
         ratio_c = max(_ratio_max(r) for r in sweeps["complete"])
-        verdict = ("reproduces" if np.nanmax(knee_s) > 1.1 * np.nanmax(knee_c)
-                   and ratio_s > ratio_c else "does not reproduce")
-        out.append(f"3. Knee motor: peak torque of the lifted simplified solutions "
-                   f"{np.nanmax(knee_s):.1f} Nm vs {np.nanmax(knee_c):.1f} Nm for the complete "
-                   f"ones; largest knee reduction ratio used {ratio_s:.2f} vs {ratio_c:.2f}. "
-                   f"Finding 3 (the simplified model drives the knee toward its singularity and a "
-                   f"torque peak) **{verdict}**.")
+        verdict = (
+            "reproduces"
+            if np.nanmax(knee_s) > 1.1 * np.nanmax(knee_c) and ratio_s > ratio_c
+            else "does not reproduce"
+        )
+        out.append(
+            f"3. Knee motor: peak torque of the lifted simplified solutions "
+            f"{np.nanmax(knee_s):.1f} Nm vs {np.nanmax(knee_c):.1f} Nm for the complete "
+            f"ones; largest knee reduction ratio used {ratio_s:.2f} vs {ratio_c:.2f}. "
+            f"Finding 3 (the simplified model drives the knee toward its singularity and a "
+            f"torque peak) **{verdict}**."
+        )
     speeds = {v: _sweep(records, "speed", v, "speed") for v in ("complete", "simplified")}
     if all(len(r) > 1 for r in speeds.values()):
+
         def slope(recs):
             x = [r["case"]["speed"] for r in recs]
             return float(np.polyfit(x, [r["metrics"]["com_height_mean"] for r in recs], 1)[0])
 
         by_speed = {r["case"]["speed"]: r for r in speeds["complete"]}
-        higher = [r["metrics"]["com_height_mean"] > by_speed[r["case"]["speed"]]["metrics"][
-            "com_height_mean"] for r in speeds["simplified"] if r["case"]["speed"] in by_speed]
+        higher = [
+            r["metrics"]["com_height_mean"]
+            > by_speed[r["case"]["speed"]]["metrics"]["com_height_mean"]
+            for r in speeds["simplified"]
+            if r["case"]["speed"] in by_speed
+        ]
         infeasible = [r["case"]["speed"] for r in speeds["simplified"] if not _lift_ok(r)]
         effort = max(_peak_motor(r) for r in speeds["complete"])
         ok = slope(speeds["complete"]) < 0 and slope(speeds["simplified"]) < 0 and all(higher)
-        verdict = "reproduces" if ok and infeasible and min(infeasible) >= 0.6 else (
-            "partly reproduces" if ok or infeasible else "does not reproduce")
-        out.append(f"4. Speed sweep: CoM height slope {1e3 * slope(speeds['simplified']):.1f} mm "
-                   f"per m/s (simplified) and {1e3 * slope(speeds['complete']):.1f} (complete); "
-                   f"simplified higher at {sum(higher)}/{len(higher)} speeds; lifting infeasible "
-                   f"at speeds {infeasible}; complete peak motor torque at most "
-                   f"{100 * effort:.0f} % of a limit. Finding 4 **{verdict}**.")
-    stairs = {v: _sweep(records, "stairs", v, "stair_height") for v in ("complete",
-                                                                        "simplified")}
+        verdict = (
+            "reproduces"
+            if ok and infeasible and min(infeasible) >= 0.6
+            else ("partly reproduces" if ok or infeasible else "does not reproduce")
+        )
+        out.append(
+            f"4. Speed sweep: CoM height slope {1e3 * slope(speeds['simplified']):.1f} mm "
+            f"per m/s (simplified) and {1e3 * slope(speeds['complete']):.1f} (complete); "
+            f"simplified higher at {sum(higher)}/{len(higher)} speeds; lifting infeasible "
+            f"at speeds {infeasible}; complete peak motor torque at most "
+            f"{100 * effort:.0f} % of a limit. Finding 4 **{verdict}**."
+        )
+    stairs = {v: _sweep(records, "stairs", v, "stair_height") for v in ("complete", "simplified")}
     if all(stairs.values()):
         infeasible = [r["case"]["stair_height"] for r in stairs["simplified"] if not _lift_ok(r)]
         ratio_c = [_ratio_max(r) for r in stairs["complete"]]
         ratio_s = [_ratio_max(r) for r in stairs["simplified"]]
-        verdict = ("reproduces" if infeasible and max(ratio_c) >= max(ratio_s)
-                   else "partly reproduces" if infeasible or max(ratio_c) >= max(ratio_s)
-                   else "does not reproduce")
-        out.append(f"5. Stairs {[r['case']['stair_height'] for r in stairs['complete']]} m: "
-                   f"largest knee ratio used {np.round(ratio_c, 2).tolist()} (complete) vs "
-                   f"{np.round(ratio_s, 2).tolist()} (simplified); lifting infeasible at "
-                   f"{infeasible}. Finding 5 **{verdict}**.")
+        verdict = (
+            "reproduces"
+            if infeasible and max(ratio_c) >= max(ratio_s)
+            else "partly reproduces"
+            if infeasible or max(ratio_c) >= max(ratio_s)
+            else "does not reproduce"
+        )
+        out.append(
+            f"5. Stairs {[r['case']['stair_height'] for r in stairs['complete']]} m: "
+            f"largest knee ratio used {np.round(ratio_c, 2).tolist()} (complete) vs "
+            f"{np.round(ratio_s, 2).tolist()} (simplified); lifting infeasible at "
+            f"{infeasible}. Finding 5 **{verdict}**."
+        )
     if ref_c and ref_s and "lifted_costs" in ref_s[0]:
         cc, cl = ref_c[0]["costs"], ref_s[0]["lifted_costs"]
         u_c, u_l = cc.get("control", 0.0), cl.get("control", 0.0)
@@ -391,31 +475,40 @@ def findings(records: list[dict]) -> list[str]:
         ankle = max(peaks[i] for i, n in enumerate(names) if "ankle_motor" in n)
         change = 100 * (u_l - u_c) / u_c if u_c else float("nan")
         verdict = "reproduces" if change > 5 else "does not reproduce"
-        out.append(f"6. Lifted simplified vs complete optimum (reference walk, costs of the "
-                   f"complete OCP): control cost {u_l:.2f} vs {u_c:.2f} ({change:+.0f} %; paper "
-                   f"+24 %); CoP cost {cop_l:.3g} vs {cop_c:.3g} (paper ~20 000 vs ~2, in the "
-                   f"authors' cost scaling); lifted peak torques {hip:.1f} Nm (hip pitch), "
-                   f"{ankle:.1f} Nm (ankle motors) (paper ~85 and up to 68). Finding 6 "
-                   f"**{verdict}**.")
+        out.append(
+            f"6. Lifted simplified vs complete optimum (reference walk, costs of the "
+            f"complete OCP): control cost {u_l:.2f} vs {u_c:.2f} ({change:+.0f} %; paper "
+            f"+24 %); CoP cost {cop_l:.3g} vs {cop_c:.3g} (paper ~20 000 vs ~2, in the "
+            f"authors' cost scaling); lifted peak torques {hip:.1f} Nm (hip pitch), "
+            f"{ankle:.1f} Nm (ankle motors) (paper ~85 and up to 68). Finding 6 "
+            f"**{verdict}**."
+        )
     elif ref_s:
-        out.append("6. The reference simplified walk could not be lifted completely: "
-                   + ref_s[0].get("lifting_report", "no lifting"))
+        out.append(
+            "6. The reference simplified walk could not be lifted completely: "
+            + ref_s[0].get("lifting_report", "no lifting")
+        )
     return out
 
 
 def summary_markdown(results: dict, figures: dict[str, str]) -> str:
     """The Markdown summary: table of cases, findings, figures, versions."""
     records = results["cases"]
-    lines = ["# Complete vs simplified model: the paper's comparison", "",
-             f"Robot {results['robot']}; {'quick' if results['quick'] else 'full'} set; "
-             f"versions {results['versions']}; wall time {results['wall_time']:.0f} s.", "",
-             "| case | variant | CoM mean (m) | CoM max (m) | peak motor / limit | knee ratio max "
-             "| cost | feasible | converged | iterations | solve time (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "# Complete vs simplified model: the paper's comparison",
+        "",
+        f"Robot {results['robot']}; {'quick' if results['quick'] else 'full'} set; "
+        f"versions {results['versions']}; wall time {results['wall_time']:.0f} s.",
+        "",
+        "| case | variant | CoM mean (m) | CoM max (m) | peak motor / limit | knee ratio max "
+        "| cost | feasible | converged | iterations | solve time (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in records:
         c = r["case"]
-        label = (f"{c['study']} v={c['speed']:.2f} w={c['com_weight']:g}"
-                 + (f" h={c['stair_height']:.3f}" if c["stair_height"] else ""))
+        label = f"{c['study']} v={c['speed']:.2f} w={c['com_weight']:g}" + (
+            f" h={c['stair_height']:.3f}" if c["stair_height"] else ""
+        )
         if "error" in r:
             lines.append(f"| {label} | {c['variant']} | error: {r['error']} |||||||||")
             continue
@@ -427,10 +520,16 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
         lines.append(
             f"| {label} | {c['variant']} | {m['com_height_mean']:.3f} | {m['com_height_max']:.3f}"
             f" | {_peak_motor(r):.2f} | {_ratio_max(r):.2f} | {s['cost']:.2f} | {feasible} | "
-            f"{'yes' if s['converged'] else 'no'} | {s['iterations']} | {s['solve_time']:.0f} |")
-    lines += ["", "Peak motor torque: the complete model's motor torques, or the lifted ones for "
-              "the simplified model (12 motors, limits 48/48/88/88/36/36 Nm).", "",
-              "## Paper findings", ""]
+            f"{'yes' if s['converged'] else 'no'} | {s['iterations']} | {s['solve_time']:.0f} |"
+        )
+    lines += [
+        "",
+        "Peak motor torque: the complete model's motor torques, or the lifted ones for "
+        "the simplified model (12 motors, limits 48/48/88/88/36/36 Nm).",
+        "",
+        "## Paper findings",
+        "",
+    ]
     lines += findings(records)
     lines += ["", "## Figures", ""] + [f"- {name}: `{path}`" for name, path in figures.items()]
     lifted = [r for r in _ok(records) if "lifting_report" in r]

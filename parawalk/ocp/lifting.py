@@ -89,10 +89,14 @@ class LiftingResult:
     def feasible(self) -> bool:
         """Every node reachable, tracked within tolerance, torques and motor ranges within
         limits, away from the singularity."""
-        return (not self.unreachable and self.lifted_nodes == self.n_intervals
-                and self.max_tracking_error <= self.tolerance
-                and float(self.torque_ratio.max(initial=0.0)) <= 1.0
-                and self.motor_position_excess <= 0.0 and not self.near_singular)
+        return (
+            not self.unreachable
+            and self.lifted_nodes == self.n_intervals
+            and self.max_tracking_error <= self.tolerance
+            and float(self.torque_ratio.max(initial=0.0)) <= 1.0
+            and self.motor_position_excess <= 0.0
+            and not self.near_singular
+        )
 
     def status(self) -> dict:
         """Plain-data summary."""
@@ -114,28 +118,44 @@ class LiftingResult:
         """What failed, where and by how much."""
         s = self.status()
         n = self.n_intervals
-        lines = [f"lifting: {'feasible' if s['feasible'] else 'NOT feasible'}; "
-                 f"{s['lifted_nodes']}/{n} intervals lifted in {self.solve_time:.1f} s; serial "
-                 f"tracking error max {s['max_serial_q_error']:.2e} rad, "
-                 f"{s['max_serial_v_error']:.2e} rad/s"]
+        lines = [
+            f"lifting: {'feasible' if s['feasible'] else 'NOT feasible'}; "
+            f"{s['lifted_nodes']}/{n} intervals lifted in {self.solve_time:.1f} s; serial "
+            f"tracking error max {s['max_serial_q_error']:.2e} rad, "
+            f"{s['max_serial_v_error']:.2e} rad/s"
+        ]
         if self.unreachable:
             k, msg = self.unreachable[0]
-            lines.append(f"  linkage range: {len(self.unreachable)} nodes unreachable, first at "
-                         f"node {k} ({msg})")
-        lines.append(f"  knee reduction ratio up to {s['max_knee_ratio']:.2f}"
-                     + (" (near the singularity)" if self.near_singular else ""))
-        lines.append(f"  motor torque up to {100 * s['max_torque_ratio']:.0f} % of its limit; "
-                     f"{s['nodes_over_torque_limit']} nodes over a limit")
+            lines.append(
+                f"  linkage range: {len(self.unreachable)} nodes unreachable, first at "
+                f"node {k} ({msg})"
+            )
+        lines.append(
+            f"  knee reduction ratio up to {s['max_knee_ratio']:.2f}"
+            + (" (near the singularity)" if self.near_singular else "")
+        )
+        lines.append(
+            f"  motor torque up to {100 * s['max_torque_ratio']:.0f} % of its limit; "
+            f"{s['nodes_over_torque_limit']} nodes over a limit"
+        )
         if self.motor_position_excess > 0:
             lines.append(f"  motor range exceeded by {self.motor_position_excess:.3f} rad")
         if self.solver_failures:
-            lines.append(f"  {len(self.solver_failures)} one-step OCPs did not converge (first: "
-                         f"interval {self.solver_failures[0]})")
+            lines.append(
+                f"  {len(self.solver_failures)} one-step OCPs did not converge (first: "
+                f"interval {self.solver_failures[0]})"
+            )
         return "\n".join(lines)
 
 
-def complete_state(robot: Robot, serial_q: np.ndarray, serial_v: np.ndarray, base_q: np.ndarray,
-                   base_v: np.ndarray, q_guess: np.ndarray | None = None) -> np.ndarray:
+def complete_state(
+    robot: Robot,
+    serial_q: np.ndarray,
+    serial_v: np.ndarray,
+    base_q: np.ndarray,
+    base_v: np.ndarray,
+    q_guess: np.ndarray | None = None,
+) -> np.ndarray:
     """Closed complete-model state with the given base and serial joints.
 
     The loop joints follow from the closed-loop inverse kinematics (raises
@@ -170,15 +190,27 @@ def knee_ratio(robot: Robot, q: np.ndarray) -> np.ndarray:
     T = robot.transmission_jacobian(q)
     knees = [robot.serial_joints.index(f"{side}_knee") for side in ("left", "right")]
     motors = [robot.motor_joints.index(f"{side}_knee_motor") for side in ("left", "right")]
-    return np.array([1.0 / T[k, m] if abs(T[k, m]) > 1e-12 else np.inf
-                     for k, m in zip(knees, motors, strict=True)])
+    return np.array(
+        [
+            1.0 / T[k, m] if abs(T[k, m]) > 1e-12 else np.inf
+            for k, m in zip(knees, motors, strict=True)
+        ]
+    )
 
 
 class _OneStep:
     """The 1-step lifting OCP for one contact set, whose targets change every step."""
 
-    def __init__(self, robot: Robot, contacts: tuple[bool, bool], dt: float, weights: dict,
-                 kd: float, armature: float, closure_gains: tuple[float, float]) -> None:
+    def __init__(
+        self,
+        robot: Robot,
+        contacts: tuple[bool, bool],
+        dt: float,
+        weights: dict,
+        kd: float,
+        armature: float,
+        closure_gains: tuple[float, float],
+    ) -> None:
         import dataclasses
 
         from parawalk.dynamics import KinematicConstraint
@@ -192,12 +224,21 @@ class _OneStep:
         actuation = ActuationModelJointSelection(state, robot.actuated_v)
         data = model.createData()
         pin.framesForwardKinematics(model, data, robot.q0)
-        constraints: list = [KinematicConstraint.contact(
-            model, robot.feet_frames[i], reference=pin.SE3(data.oMf[model.getFrameId(f)]), kd=kd)
-            for i, (on, f) in enumerate(zip(contacts, robot.feet_frames, strict=True)) if on]
-        constraints += [dataclasses.replace(
-            KinematicConstraint.from_rigid_constraint_model(model, c), kp=closure_gains[0],
-            kd=closure_gains[1]) for c in robot.closures]
+        constraints: list = [
+            KinematicConstraint.contact(
+                model, robot.feet_frames[i], reference=pin.SE3(data.oMf[model.getFrameId(f)]), kd=kd
+            )
+            for i, (on, f) in enumerate(zip(contacts, robot.feet_frames, strict=True))
+            if on
+        ]
+        constraints += [
+            dataclasses.replace(
+                KinematicConstraint.from_rigid_constraint_model(model, c),
+                kp=closure_gains[0],
+                kd=closure_gains[1],
+            )
+            for c in robot.closures
+        ]
 
         running = crocoddyl.CostModelSum(state, nu)
         self.force_residuals: dict[int, crocoddyl.ResidualModelContactForce] = {}
@@ -205,11 +246,15 @@ class _OneStep:
             if on:
                 fid = model.getFrameId(robot.feet_frames[i])
                 res = crocoddyl.ResidualModelContactForce(state, fid, pin.Force.Zero(), 6, nu)
-                running.addCost(f"force_{i}", crocoddyl.CostModelResidual(state, res),
-                                weights["force"])
+                running.addCost(
+                    f"force_{i}", crocoddyl.CostModelResidual(state, res), weights["force"]
+                )
                 self.force_residuals[i] = res
-        running.addCost("control", crocoddyl.CostModelResidual(
-            state, crocoddyl.ResidualModelControl(state, nu)), 1e-12)
+        running.addCost(
+            "control",
+            crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelControl(state, nu)),
+            1e-12,
+        )
         nv = model.nv
         w = np.zeros(2 * nv)
         serial = np.concatenate([robot.base_v, robot.serial_v])
@@ -218,24 +263,40 @@ class _OneStep:
         x0 = np.concatenate([robot.q0, np.zeros(nv)])
         self.target = crocoddyl.ResidualModelState(state, x0, nu)
         terminal = crocoddyl.CostModelSum(state, nu)
-        terminal.addCost("serial", crocoddyl.CostModelResidual(
-            state, crocoddyl.ActivationModelWeightedQuad(w), self.target), 1.0)
-        run = DifferentialActionModelClosedLoopFwdDynamics(state, actuation, constraints,
-                                                           running, backend="analytical")
-        term = DifferentialActionModelClosedLoopFwdDynamics(state, actuation, constraints,
-                                                            terminal, backend="analytical")
+        terminal.addCost(
+            "serial",
+            crocoddyl.CostModelResidual(
+                state, crocoddyl.ActivationModelWeightedQuad(w), self.target
+            ),
+            1.0,
+        )
+        run = DifferentialActionModelClosedLoopFwdDynamics(
+            state, actuation, constraints, running, backend="analytical"
+        )
+        term = DifferentialActionModelClosedLoopFwdDynamics(
+            state, actuation, constraints, terminal, backend="analytical"
+        )
         self.problem = crocoddyl.ShootingProblem(
-            x0, [crocoddyl.IntegratedActionModelEuler(run, dt)],
-            crocoddyl.IntegratedActionModelEuler(term, 0.0))
+            x0,
+            [crocoddyl.IntegratedActionModelEuler(run, dt)],
+            crocoddyl.IntegratedActionModelEuler(term, 0.0),
+        )
         self.solver = crocoddyl.SolverFDDP(self.problem)
         self.solver.th_stop = LIFT_TH_STOP
 
 
-def lift(robot: Robot, trajectory: dict, velocity_weight: float = VELOCITY_WEIGHT,
-         position_weight: float = POSITION_WEIGHT, force_weight: float = FORCE_WEIGHT,
-         kd: float = 100.0, armature: float = 1e-3, tolerance: float = 1e-3,
-         max_iter: int = LIFT_MAX_ITER, closure_gains: tuple[float, float] = (100.0, 20.0)
-         ) -> LiftingResult:
+def lift(
+    robot: Robot,
+    trajectory: dict,
+    velocity_weight: float = VELOCITY_WEIGHT,
+    position_weight: float = POSITION_WEIGHT,
+    force_weight: float = FORCE_WEIGHT,
+    kd: float = 100.0,
+    armature: float = 1e-3,
+    tolerance: float = 1e-3,
+    max_iter: int = LIFT_MAX_ITER,
+    closure_gains: tuple[float, float] = (100.0, 20.0),
+) -> LiftingResult:
     """Lift a simplified-model trajectory onto the complete model ``robot``.
 
     Args:
@@ -261,8 +322,7 @@ def lift(robot: Robot, trajectory: dict, velocity_weight: float = VELOCITY_WEIGH
     if robot.variant != "complete" or not robot.closures:
         raise ValueError(f"lifting needs the complete model, got {robot.name}/{robot.variant}")
     limit_blas_threads(1)
-    get = trajectory.get if isinstance(trajectory, dict) else (
-        lambda k: getattr(trajectory, k))
+    get = trajectory.get if isinstance(trajectory, dict) else (lambda k: getattr(trajectory, k))
     t, qs, vs = np.asarray(get("t")), np.asarray(get("q")), np.asarray(get("v"))
     forces, contacts = np.asarray(get("forces")), np.asarray(get("contacts"), dtype=bool)
     sq, sv = np.asarray(get("serial_q")), np.asarray(get("serial_v"))
@@ -281,7 +341,7 @@ def lift(robot: Robot, trajectory: dict, velocity_weight: float = VELOCITY_WEIGH
         except ClosureError as exc:
             unreachable.append((k, str(exc)))
             continue
-        q_guess = x[:robot.model.nq]
+        q_guess = x[: robot.model.nq]
         ratio[k] = knee_ratio(robot, q_guess)
 
     weights = {"force": force_weight, "velocity": velocity_weight, "position": position_weight}
@@ -305,14 +365,17 @@ def lift(robot: Robot, trajectory: dict, velocity_weight: float = VELOCITY_WEIGH
             target = xs[k].copy()
             target[:7] = qs[k + 1, :7]
             target[robot.q_index(robot.serial_joints)] = sq[k + 1]
-            target[nq:nq + 6] = vs[k + 1, :6]
+            target[nq : nq + 6] = vs[k + 1, :6]
             target[nq + robot.serial_v] = sv[k + 1]
             step.target.reference = target
             step.problem.x0 = xs[k]
             # First guess: the simplified torques seen through the transmission (virtual work:
             # tau_motor = T^T tau_serial).
-            u0 = (u_prev if u_prev is not None
-                  else robot.transmission_jacobian(xs[k, :nq]).T @ tau_s[k])
+            u0 = (
+                u_prev
+                if u_prev is not None
+                else robot.transmission_jacobian(xs[k, :nq]).T @ tau_s[k]
+            )
             step.solver.solve([xs[k], xs[k]], [u0], max_iter, False)
             x_next, u = np.array(step.solver.xs[1]), np.array(step.solver.us[0])
             if not np.all(np.isfinite(x_next)):
@@ -331,10 +394,20 @@ def lift(robot: Robot, trajectory: dict, velocity_weight: float = VELOCITY_WEIGH
         v_err[k] = np.abs(xs[k, nq + robot.serial_v] - sv[k]).max()
     torque_ratio = np.abs(us[:lifted]) / robot.torque_limits
     lo, hi = robot.position_limits
-    motors = xs[:lifted + 1][:, robot.q_index(robot.actuated_joints)]
+    motors = xs[: lifted + 1][:, robot.q_index(robot.actuated_joints)]
     excess = float(max(0.0, (lo - motors).max(initial=0.0), (motors - hi).max(initial=0.0)))
     return LiftingResult(
-        xs=xs[:lifted + 1], us=us[:lifted], lifted_nodes=lifted, n_intervals=n,
-        serial_q_error=q_err, serial_v_error=v_err, unreachable=unreachable,
-        knee_ratio=ratio, torque_ratio=torque_ratio, motor_position_excess=excess,
-        solver_failures=failures, solve_time=time.perf_counter() - start, tolerance=tolerance)
+        xs=xs[: lifted + 1],
+        us=us[:lifted],
+        lifted_nodes=lifted,
+        n_intervals=n,
+        serial_q_error=q_err,
+        serial_v_error=v_err,
+        unreachable=unreachable,
+        knee_ratio=ratio,
+        torque_ratio=torque_ratio,
+        motor_position_excess=excess,
+        solver_failures=failures,
+        solve_time=time.perf_counter() - start,
+        tolerance=tolerance,
+    )

@@ -78,8 +78,12 @@ class Gait:
             raise ValueError(f"commanded speed {self.speed} m/s is outside [0, {MAX_SPEED}] m/s")
         if self.n_steps < 0:
             raise ValueError(f"n_steps must be >= 0, got {self.n_steps}")
-        for name in ("single_support_nodes", "double_support_nodes", "initial_nodes",
-                     "final_nodes"):
+        for name in (
+            "single_support_nodes",
+            "double_support_nodes",
+            "initial_nodes",
+            "final_nodes",
+        ):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}")
         if not self.dt > 0.0:
@@ -87,8 +91,9 @@ class Gait:
         if self.first_swing not in FEET:
             raise ValueError(f"first_swing must be 'left' or 'right', got {self.first_swing!r}")
         if self.step_heights and len(self.step_heights) != self.n_steps:
-            raise ValueError(f"step_heights has {len(self.step_heights)} entries for "
-                             f"{self.n_steps} steps")
+            raise ValueError(
+                f"step_heights has {len(self.step_heights)} entries for {self.n_steps} steps"
+            )
 
     @classmethod
     def stairs(cls, height: float, n_steps: int = 6, **kwargs) -> Gait:
@@ -107,8 +112,11 @@ class Gait:
     @property
     def n_nodes(self) -> int:
         """Number of running nodes (the shooting problem has one more, terminal)."""
-        return (self.initial_nodes + self.final_nodes
-                + self.n_steps * (self.single_support_nodes + self.double_support_nodes))
+        return (
+            self.initial_nodes
+            + self.final_nodes
+            + self.n_steps * (self.single_support_nodes + self.double_support_nodes)
+        )
 
     @property
     def duration(self) -> float:
@@ -129,8 +137,10 @@ class Gait:
     @property
     def walking_time(self) -> float:
         """Time from the first lift-off to the last touchdown (s)."""
-        return (self.n_steps * self.single_support_nodes
-                + max(self.n_steps - 1, 0) * self.double_support_nodes) * self.dt
+        return (
+            self.n_steps * self.single_support_nodes
+            + max(self.n_steps - 1, 0) * self.double_support_nodes
+        ) * self.dt
 
     @property
     def final_height(self) -> float:
@@ -277,8 +287,14 @@ class WalkingProblem:
         running_models / terminal_model: the integrated action models, node by node.
     """
 
-    def __init__(self, robot: Robot, gait: Gait | None = None, weights: CostWeights | None = None,
-                 options: ModelOptions | None = None, x0: np.ndarray | None = None) -> None:
+    def __init__(
+        self,
+        robot: Robot,
+        gait: Gait | None = None,
+        weights: CostWeights | None = None,
+        options: ModelOptions | None = None,
+        x0: np.ndarray | None = None,
+    ) -> None:
         if robot.variant not in ("complete", "simplified"):
             raise ValueError(f"unknown variant {robot.variant!r}; expected complete or simplified")
         self.robot = robot
@@ -302,8 +318,7 @@ class WalkingProblem:
         self._cache: dict[tuple, crocoddyl.IntegratedActionModelEuler] = {}
         self.running_models = [self._node_model(k) for k in range(self.schedule.n_nodes)]
         self.terminal_model = self._terminal_model()
-        self.problem = crocoddyl.ShootingProblem(self.x0, self.running_models,
-                                                 self.terminal_model)
+        self.problem = crocoddyl.ShootingProblem(self.x0, self.running_models, self.terminal_model)
 
     # ----- weights ----------------------------------------------------------------------------
     def state_weights(self) -> np.ndarray:
@@ -327,12 +342,13 @@ class WalkingProblem:
         x = self.x0.copy()
         x[0] += self.expected_displacement
         x[2] += self.gait.final_height
-        x[self.model.nq:] = 0.0
+        x[self.model.nq :] = 0.0
         return x
 
     # ----- dynamics ---------------------------------------------------------------------------
-    def _dam(self, contacts: tuple[bool, bool], costs: crocoddyl.CostModelSum
-             ) -> crocoddyl.DifferentialActionModelAbstract:
+    def _dam(
+        self, contacts: tuple[bool, bool], costs: crocoddyl.CostModelSum
+    ) -> crocoddyl.DifferentialActionModelAbstract:
         kd = self.options.contact_kd
         if self.robot.variant == "simplified":
             actuation = crocoddyl.ActuationModelFloatingBase(self.state)
@@ -340,34 +356,52 @@ class WalkingProblem:
             for i, on in enumerate(contacts):
                 if on:
                     contact = crocoddyl.ContactModel6D(
-                        self.state, self.feet_ids[i], self.feet0[i], pin.ReferenceFrame.LOCAL,
-                        self.nu, np.array([0.0, kd]))
+                        self.state,
+                        self.feet_ids[i],
+                        self.feet0[i],
+                        pin.ReferenceFrame.LOCAL,
+                        self.nu,
+                        np.array([0.0, kd]),
+                    )
                     multiple.addContact(self.robot.feet_frames[i], contact)
             return crocoddyl.DifferentialActionModelContactFwdDynamics(
-                self.state, actuation, multiple, costs, 0.0, True)
+                self.state, actuation, multiple, costs, 0.0, True
+            )
         from parawalk.dynamics import KinematicConstraint
         from parawalk.ocp.action_model import DifferentialActionModelClosedLoopFwdDynamics
         from parawalk.ocp.actuation import ActuationModelJointSelection
 
         actuation = ActuationModelJointSelection(self.state, self.robot.actuated_v)
         constraints: list = [
-            KinematicConstraint.contact(self.model, self.robot.feet_frames[i],
-                                        reference=self.feet0[i], kd=kd)
-            for i, on in enumerate(contacts) if on]
+            KinematicConstraint.contact(
+                self.model, self.robot.feet_frames[i], reference=self.feet0[i], kd=kd
+            )
+            for i, on in enumerate(contacts)
+            if on
+        ]
         constraints += [
-            dataclasses.replace(KinematicConstraint.from_rigid_constraint_model(self.model, c),
-                                kp=self.options.closure_kp, kd=self.options.closure_kd)
-            for c in self.robot.closures]
+            dataclasses.replace(
+                KinematicConstraint.from_rigid_constraint_model(self.model, c),
+                kp=self.options.closure_kp,
+                kd=self.options.closure_kd,
+            )
+            for c in self.robot.closures
+        ]
         return DifferentialActionModelClosedLoopFwdDynamics(
-            self.state, actuation, constraints, costs, backend=self.options.backend)
+            self.state, actuation, constraints, costs, backend=self.options.backend
+        )
 
     # ----- costs ------------------------------------------------------------------------------
-    def _add(self, costs: crocoddyl.CostModelSum, name: str, residual, weight: float,
-             activation=None) -> None:
+    def _add(
+        self, costs: crocoddyl.CostModelSum, name: str, residual, weight: float, activation=None
+    ) -> None:
         if weight == 0.0:
             return
-        cost = (crocoddyl.CostModelResidual(self.state, residual) if activation is None
-                else crocoddyl.CostModelResidual(self.state, activation, residual))
+        cost = (
+            crocoddyl.CostModelResidual(self.state, residual)
+            if activation is None
+            else crocoddyl.CostModelResidual(self.state, activation, residual)
+        )
         costs.addCost(name, cost, weight)
 
     def _node_model(self, k: int) -> crocoddyl.IntegratedActionModelEuler:
@@ -376,97 +410,162 @@ class WalkingProblem:
         touchdown = next(((foot, h) for node, foot, h in sched.touchdowns if node == k), None)
         key = (contacts, touchdown, float(sched.swing_ground[k]), float(sched.support_ground[k]))
         if key not in self._cache:
-            dam = self._dam(contacts, self._running_costs(contacts, touchdown,
-                                                          float(sched.swing_ground[k]),
-                                                          float(sched.support_ground[k])))
+            dam = self._dam(
+                contacts,
+                self._running_costs(
+                    contacts,
+                    touchdown,
+                    float(sched.swing_ground[k]),
+                    float(sched.support_ground[k]),
+                ),
+            )
             self._cache[key] = crocoddyl.IntegratedActionModelEuler(dam, self.gait.dt)
         return self._cache[key]
 
-    def _running_costs(self, contacts: tuple[bool, bool], touchdown: tuple[int, float] | None,
-                       swing_ground: float, support_ground: float) -> crocoddyl.CostModelSum:
+    def _running_costs(
+        self,
+        contacts: tuple[bool, bool],
+        touchdown: tuple[int, float] | None,
+        swing_ground: float,
+        support_ground: float,
+    ) -> crocoddyl.CostModelSum:
         w, nu, st = self.weights, self.nu, self.state
         costs = crocoddyl.CostModelSum(st, nu)
-        self._add(costs, "state", crocoddyl.ResidualModelState(st, self.x0, nu), w.state,
-                  crocoddyl.ActivationModelWeightedQuad(self.state_weights()))
+        self._add(
+            costs,
+            "state",
+            crocoddyl.ResidualModelState(st, self.x0, nu),
+            w.state,
+            crocoddyl.ActivationModelWeightedQuad(self.state_weights()),
+        )
         self._add(costs, "control", crocoddyl.ResidualModelControl(st, nu), w.control)
         from parawalk.ocp.residuals import ResidualModelCoMVelocity, ResidualModelFlyHigh
 
-        self._add(costs, "com_velocity",
-                  ResidualModelCoMVelocity(st, np.array([self.gait.speed, 0.0, 0.0]), nu),
-                  w.com_velocity, crocoddyl.ActivationModelWeightedQuad(np.array([1.0, 0, 0])))
+        self._add(
+            costs,
+            "com_velocity",
+            ResidualModelCoMVelocity(st, np.array([self.gait.speed, 0.0, 0.0]), nu),
+            w.com_velocity,
+            crocoddyl.ActivationModelWeightedQuad(np.array([1.0, 0, 0])),
+        )
         com_ref = self.com0.copy()
         com_ref[2] += support_ground
-        self._add(costs, "com_height", crocoddyl.ResidualModelCoMPosition(st, com_ref, nu),
-                  w.com_height, crocoddyl.ActivationModelWeightedQuad(np.array([0.0, 0, 1])))
+        self._add(
+            costs,
+            "com_height",
+            crocoddyl.ResidualModelCoMPosition(st, com_ref, nu),
+            w.com_height,
+            crocoddyl.ActivationModelWeightedQuad(np.array([0.0, 0, 1])),
+        )
         mg = self.robot.mass * GRAVITY
         share = 1.0 / sum(contacts)
         for i, on in enumerate(contacts):
             foot, fid = FEET[i], self.feet_ids[i]
             if on:
                 fref = pin.Force(np.array([0.0, 0.0, share * mg]), np.zeros(3))
-                self._add(costs, f"{foot}_force",
-                          crocoddyl.ResidualModelContactForce(st, fid, fref, 6, nu),
-                          w.force / mg**2)
+                self._add(
+                    costs,
+                    f"{foot}_force",
+                    crocoddyl.ResidualModelContactForce(st, fid, fref, 6, nu),
+                    w.force / mg**2,
+                )
                 size = 2.0 * w.cop_half_size
                 cop = crocoddyl.ResidualModelContactCoPPosition(
-                    st, fid, crocoddyl.CoPSupport(np.eye(3), np.array([size, size])), nu)
-                self._add(costs, f"{foot}_cop", cop, w.cop,
-                          crocoddyl.ActivationModelQuadraticBarrier(
-                              crocoddyl.ActivationBounds(np.full(4, -np.inf), np.zeros(4))))
+                    st, fid, crocoddyl.CoPSupport(np.eye(3), np.array([size, size])), nu
+                )
+                self._add(
+                    costs,
+                    f"{foot}_cop",
+                    cop,
+                    w.cop,
+                    crocoddyl.ActivationModelQuadraticBarrier(
+                        crocoddyl.ActivationBounds(np.full(4, -np.inf), np.zeros(4))
+                    ),
+                )
                 cone = crocoddyl.FrictionCone(np.eye(3), w.friction_mu, 4, True)
-                self._add(costs, f"{foot}_friction",
-                          crocoddyl.ResidualModelContactFrictionCone(st, fid, cone, nu),
-                          w.friction, crocoddyl.ActivationModelQuadraticBarrier(
-                              crocoddyl.ActivationBounds(cone.lb, cone.ub)))
+                self._add(
+                    costs,
+                    f"{foot}_friction",
+                    crocoddyl.ResidualModelContactFrictionCone(st, fid, cone, nu),
+                    w.friction,
+                    crocoddyl.ActivationModelQuadraticBarrier(
+                        crocoddyl.ActivationBounds(cone.lb, cone.ub)
+                    ),
+                )
             else:
-                self._add(costs, f"{foot}_fly_high",
-                          ResidualModelFlyHigh(st, fid, w.fly_high_slope, nu, swing_ground),
-                          w.fly_high)
+                self._add(
+                    costs,
+                    f"{foot}_fly_high",
+                    ResidualModelFlyHigh(st, fid, w.fly_high_slope, nu, swing_ground),
+                    w.fly_high,
+                )
         if touchdown is not None:
             i, height = touchdown
             foot, fid = FEET[i], self.feet_ids[i]
             dt = self.gait.dt
             target = np.array([0.0, 0.0, height])
-            self._add(costs, f"{foot}_impact_altitude",
-                      crocoddyl.ResidualModelFrameTranslation(st, fid, target, nu),
-                      w.impact_altitude / dt,
-                      crocoddyl.ActivationModelWeightedQuad(np.array([0.0, 0, 1])))
-            self._add(costs, f"{foot}_impact_rotation",
-                      crocoddyl.ResidualModelFrameRotation(st, fid, np.eye(3), nu),
-                      w.impact_rotation / dt,
-                      crocoddyl.ActivationModelWeightedQuad(np.array([1.0, 1, 0])))
-            self._add(costs, f"{foot}_impact_velocity",
-                      crocoddyl.ResidualModelFrameVelocity(st, fid, pin.Motion.Zero(),
-                                                           pin.ReferenceFrame.LOCAL, nu),
-                      w.impact_velocity / dt)
+            self._add(
+                costs,
+                f"{foot}_impact_altitude",
+                crocoddyl.ResidualModelFrameTranslation(st, fid, target, nu),
+                w.impact_altitude / dt,
+                crocoddyl.ActivationModelWeightedQuad(np.array([0.0, 0, 1])),
+            )
+            self._add(
+                costs,
+                f"{foot}_impact_rotation",
+                crocoddyl.ResidualModelFrameRotation(st, fid, np.eye(3), nu),
+                w.impact_rotation / dt,
+                crocoddyl.ActivationModelWeightedQuad(np.array([1.0, 1, 0])),
+            )
+            self._add(
+                costs,
+                f"{foot}_impact_velocity",
+                crocoddyl.ResidualModelFrameVelocity(
+                    st, fid, pin.Motion.Zero(), pin.ReferenceFrame.LOCAL, nu
+                ),
+                w.impact_velocity / dt,
+            )
         return costs
 
     def _terminal_model(self) -> crocoddyl.IntegratedActionModelEuler:
         st, nu = self.state, self.nu
         costs = crocoddyl.CostModelSum(st, nu)
-        self._add(costs, "terminal_state",
-                  crocoddyl.ResidualModelState(st, self.terminal_reference(), nu),
-                  self.weights.terminal_state,
-                  crocoddyl.ActivationModelWeightedQuad(self.state_weights()))
+        self._add(
+            costs,
+            "terminal_state",
+            crocoddyl.ResidualModelState(st, self.terminal_reference(), nu),
+            self.weights.terminal_state,
+            crocoddyl.ActivationModelWeightedQuad(self.state_weights()),
+        )
         return crocoddyl.IntegratedActionModelEuler(self._dam((True, True), costs), 0.0)
 
     # ----- guesses ----------------------------------------------------------------------------
-    def quasi_static_controls(self, contacts: tuple[bool, bool], q: np.ndarray | None = None
-                              ) -> np.ndarray:
+    def quasi_static_controls(
+        self, contacts: tuple[bool, bool], q: np.ndarray | None = None
+    ) -> np.ndarray:
         """Controls that best hold configuration ``q`` (default ``x0``) at rest with the given
         feet on the ground: the least-squares solution of ``g(q) = B u + J^T lambda`` over the
         controls and the contact and closure forces (exact in double support)."""
         model = self.model
-        q = self.x0[:model.nq] if q is None else q
+        q = self.x0[: model.nq] if q is None else q
         data = model.createData()
         pin.framesForwardKinematics(model, data, q)
         rigid = pin.StdVec_RigidConstraintModel()
         for i, on in enumerate(contacts):
             if on:
                 frame = model.frames[self.feet_ids[i]]
-                rigid.append(pin.RigidConstraintModel(
-                    pin.ContactType.CONTACT_6D, model, frame.parentJoint, frame.placement, 0,
-                    data.oMf[self.feet_ids[i]], pin.ReferenceFrame.LOCAL))
+                rigid.append(
+                    pin.RigidConstraintModel(
+                        pin.ContactType.CONTACT_6D,
+                        model,
+                        frame.parentJoint,
+                        frame.placement,
+                        0,
+                        data.oMf[self.feet_ids[i]],
+                        pin.ReferenceFrame.LOCAL,
+                    )
+                )
         for closure in self.robot.closures:
             rigid.append(closure)
         datas = pin.StdVec_RigidConstraintData()
@@ -477,16 +576,19 @@ class WalkingProblem:
         gravity = pin.computeGeneralizedGravity(model, data, q)
         system = np.hstack([self.robot.actuation_matrix, jac.T])
         solution = np.linalg.lstsq(system, gravity, rcond=1e-10)[0]
-        return solution[:self.nu].copy()
+        return solution[: self.nu].copy()
 
     def initial_guess(self) -> tuple[list[np.ndarray], list[np.ndarray]]:
         """The quasi-static guess: x0 at every node, the controls that hold it there with the
         feet of that node on the ground."""
         xs = [self.x0.copy() for _ in range(self.schedule.n_nodes + 1)]
-        held = {c: self.quasi_static_controls(c) for c in {(True, True), (True, False),
-                                                           (False, True)}}
-        us = [held[tuple(bool(c) for c in self.schedule.contacts[k])]
-              for k in range(self.schedule.n_nodes)]
+        held = {
+            c: self.quasi_static_controls(c) for c in {(True, True), (True, False), (False, True)}
+        }
+        us = [
+            held[tuple(bool(c) for c in self.schedule.contacts[k])]
+            for k in range(self.schedule.n_nodes)
+        ]
         return xs, [u.copy() for u in us]
 
     # ----- evaluation -------------------------------------------------------------------------
@@ -520,22 +622,36 @@ class WalkingProblem:
         iq = self.robot.q_index(self.robot.serial_joints)
         return {
             "t": np.arange(n + 1) * self.gait.dt,
-            "q": xs[:, :nq].copy(), "v": xs[:, nq:].copy(), "tau": us.copy(),
-            "forces": forces, "contacts": self.schedule.contacts.copy(), "feet": feet,
-            "com": com, "serial_q": xs[:, iq].copy(),
-            "serial_v": xs[:, nq + self.robot.serial_v].copy(), "costs": costs,
+            "q": xs[:, :nq].copy(),
+            "v": xs[:, nq:].copy(),
+            "tau": us.copy(),
+            "forces": forces,
+            "contacts": self.schedule.contacts.copy(),
+            "feet": feet,
+            "com": com,
+            "serial_q": xs[:, iq].copy(),
+            "serial_v": xs[:, nq + self.robot.serial_v].copy(),
+            "costs": costs,
         }
 
     def metadata(self) -> dict:
         """Description of this problem for result files: robot, gait, weights, options."""
         g = self.gait
         return {
-            "robot": self.robot.name, "variant": self.robot.variant, "speed": g.speed,
-            "dt": g.dt, "n_nodes": g.n_nodes,
-            "step_timing": {"single_support_s": g.single_support_nodes * g.dt,
-                            "double_support_s": g.double_support_nodes * g.dt,
-                            "initial_s": g.initial_nodes * g.dt, "final_s": g.final_nodes * g.dt,
-                            "n_steps": g.n_steps, "first_swing": g.first_swing},
-            "gait": g.as_dict(), "weights": self.weights.as_dict(),
+            "robot": self.robot.name,
+            "variant": self.robot.variant,
+            "speed": g.speed,
+            "dt": g.dt,
+            "n_nodes": g.n_nodes,
+            "step_timing": {
+                "single_support_s": g.single_support_nodes * g.dt,
+                "double_support_s": g.double_support_nodes * g.dt,
+                "initial_s": g.initial_nodes * g.dt,
+                "final_s": g.final_nodes * g.dt,
+                "n_steps": g.n_steps,
+                "first_swing": g.first_swing,
+            },
+            "gait": g.as_dict(),
+            "weights": self.weights.as_dict(),
             "options": dataclasses.asdict(self.options),
         }

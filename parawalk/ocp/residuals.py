@@ -54,14 +54,16 @@ class ResidualModelCoMVelocity(crocoddyl.ResidualModelAbstract):
         crocoddyl.ResidualModelAbstract.__init__(self, state, 3, nu, True, True, False)
         self.vref = np.asarray(vref, dtype=float).reshape(3).copy()
 
-    def calc(self, data: ResidualDataCoMVelocity, x: np.ndarray, u: np.ndarray | None = None
-             ) -> None:
+    def calc(
+        self, data: ResidualDataCoMVelocity, x: np.ndarray, u: np.ndarray | None = None
+    ) -> None:
         model, nq = self.state.pinocchio, self.state.nq
         pin.centerOfMass(model, data.pinocchio, x[:nq], x[nq:])
         data.r[:] = data.pinocchio.vcom[0] - self.vref
 
-    def calcDiff(self, data: ResidualDataCoMVelocity, x: np.ndarray,
-                 u: np.ndarray | None = None) -> None:
+    def calcDiff(
+        self, data: ResidualDataCoMVelocity, x: np.ndarray, u: np.ndarray | None = None
+    ) -> None:
         model, nq, nv = self.state.pinocchio, self.state.nq, self.state.nv
         q, v = x[:nq], x[nq:]
         pin.computeForwardKinematicsDerivatives(model, data.pinocchio, q, v, data.zero_a)
@@ -76,8 +78,9 @@ class ResidualModelCoMVelocity(crocoddyl.ResidualModelAbstract):
 class ResidualDataCoMVelocity(crocoddyl.ResidualDataAbstract):
     """Data of :class:`ResidualModelCoMVelocity`."""
 
-    def __init__(self, model: ResidualModelCoMVelocity,
-                 collector: crocoddyl.DataCollectorAbstract) -> None:
+    def __init__(
+        self, model: ResidualModelCoMVelocity, collector: crocoddyl.DataCollectorAbstract
+    ) -> None:
         crocoddyl.ResidualDataAbstract.__init__(self, model, collector)
         self.model_pinocchio = model.state.pinocchio
         self.zero_a = np.zeros(model.state.nv)
@@ -99,15 +102,20 @@ class ResidualModelFlyHigh(crocoddyl.ResidualModelAbstract):
         ground_height: altitude ``z0`` of the ground under the swing foot.
     """
 
-    def __init__(self, state: crocoddyl.StateMultibody, frame_id: int, slope: float, nu: int,
-                 ground_height: float = 0.0) -> None:
+    def __init__(
+        self,
+        state: crocoddyl.StateMultibody,
+        frame_id: int,
+        slope: float,
+        nu: int,
+        ground_height: float = 0.0,
+    ) -> None:
         crocoddyl.ResidualModelAbstract.__init__(self, state, 2, nu, True, True, False)
         self.frame_id = int(frame_id)
         self.slope = float(slope)
         self.ground_height = float(ground_height)
 
-    def calc(self, data: ResidualDataFlyHigh, x: np.ndarray, u: np.ndarray | None = None
-             ) -> None:
+    def calc(self, data: ResidualDataFlyHigh, x: np.ndarray, u: np.ndarray | None = None) -> None:
         model, nq = self.state.pinocchio, self.state.nq
         pd = data.pinocchio
         pin.forwardKinematics(model, pd, x[:nq], x[nq:])
@@ -118,8 +126,9 @@ class ResidualModelFlyHigh(crocoddyl.ResidualModelAbstract):
         data.vxy = pin.getFrameVelocity(model, pd, self.frame_id, LWA).linear[:2]
         data.r[:] = data.weight * data.vxy
 
-    def calcDiff(self, data: ResidualDataFlyHigh, x: np.ndarray,
-                 u: np.ndarray | None = None) -> None:
+    def calcDiff(
+        self, data: ResidualDataFlyHigh, x: np.ndarray, u: np.ndarray | None = None
+    ) -> None:
         model, nq, nv = self.state.pinocchio, self.state.nq, self.state.nv
         pd = data.pinocchio
         pin.computeForwardKinematicsDerivatives(model, pd, x[:nq], x[nq:], data.zero_a)
@@ -144,8 +153,9 @@ class ResidualDataFlyHigh(crocoddyl.ResidualDataAbstract):
     """Data of :class:`ResidualModelFlyHigh`: the altitude weight and the horizontal velocity
     of the last ``calc``."""
 
-    def __init__(self, model: ResidualModelFlyHigh,
-                 collector: crocoddyl.DataCollectorAbstract) -> None:
+    def __init__(
+        self, model: ResidualModelFlyHigh, collector: crocoddyl.DataCollectorAbstract
+    ) -> None:
         crocoddyl.ResidualDataAbstract.__init__(self, model, collector)
         self.model_pinocchio = model.state.pinocchio
         self.zero_a = np.zeros(model.state.nv)

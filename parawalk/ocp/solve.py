@@ -20,8 +20,12 @@ import numpy as np
 TH_STOP = 1e-3
 MAX_ITER = 200
 REG_MIN = 1e-6
-_BLAS_SETTERS = ("scipy_openblas_set_num_threads64_", "scipy_openblas_set_num_threads",
-                 "openblas_set_num_threads64_", "openblas_set_num_threads")
+_BLAS_SETTERS = (
+    "scipy_openblas_set_num_threads64_",
+    "scipy_openblas_set_num_threads",
+    "openblas_set_num_threads64_",
+    "openblas_set_num_threads",
+)
 
 
 def limit_blas_threads(n: int = 1) -> int:
@@ -64,11 +68,18 @@ class ProgressCallback(crocoddyl.CallbackAbstract):
     def __call__(self, solver: crocoddyl.SolverAbstract) -> None:
         if solver.iter == 0:
             self.start = time.perf_counter()
-            print(f"{self.label}{'iter':>4} {'cost':>13} {'stop':>10} {'feas':>10} "
-                  f"{'step':>6} {'reg':>8} {'time':>7}", file=self.stream)
-        print(f"{self.label}{solver.iter:>4} {solver.cost:>13.6e} {solver.stop:>10.3e} "
-              f"{solver.ffeas:>10.3e} {solver.stepLength:>6.3f} {solver.preg:>8.1e} "
-              f"{time.perf_counter() - self.start:>6.1f}s", file=self.stream, flush=True)
+            print(
+                f"{self.label}{'iter':>4} {'cost':>13} {'stop':>10} {'feas':>10} "
+                f"{'step':>6} {'reg':>8} {'time':>7}",
+                file=self.stream,
+            )
+        print(
+            f"{self.label}{solver.iter:>4} {solver.cost:>13.6e} {solver.stop:>10.3e} "
+            f"{solver.ffeas:>10.3e} {solver.stepLength:>6.3f} {solver.preg:>8.1e} "
+            f"{time.perf_counter() - self.start:>6.1f}s",
+            file=self.stream,
+            flush=True,
+        )
 
 
 @dataclass
@@ -100,13 +111,19 @@ class SolveResult:
 
     def status(self) -> dict:
         """Plain-data summary, for metadata and tables."""
-        return {"converged": self.converged, "iterations": self.iterations, "cost": self.cost,
-                "stop": self.stop, "feasibility": self.feasibility,
-                "solve_time": self.solve_time}
+        return {
+            "converged": self.converged,
+            "iterations": self.iterations,
+            "cost": self.cost,
+            "stop": self.stop,
+            "feasibility": self.feasibility,
+            "solve_time": self.solve_time,
+        }
 
 
-def make_solver(problem: crocoddyl.ShootingProblem, th_stop: float = TH_STOP,
-                reg_min: float = REG_MIN) -> crocoddyl.SolverFDDP:
+def make_solver(
+    problem: crocoddyl.ShootingProblem, th_stop: float = TH_STOP, reg_min: float = REG_MIN
+) -> crocoddyl.SolverFDDP:
     """An FDDP solver with the reference settings."""
     solver = crocoddyl.SolverFDDP(problem)
     solver.th_stop = th_stop
@@ -114,10 +131,16 @@ def make_solver(problem: crocoddyl.ShootingProblem, th_stop: float = TH_STOP,
     return solver
 
 
-def solve(problem: crocoddyl.ShootingProblem,
-          init: tuple[Sequence[np.ndarray], Sequence[np.ndarray]] | None = None,
-          max_iter: int = MAX_ITER, th_stop: float = TH_STOP, reg_min: float = REG_MIN,
-          verbose: bool = False, label: str = "", stream: TextIO | None = None) -> SolveResult:
+def solve(
+    problem: crocoddyl.ShootingProblem,
+    init: tuple[Sequence[np.ndarray], Sequence[np.ndarray]] | None = None,
+    max_iter: int = MAX_ITER,
+    th_stop: float = TH_STOP,
+    reg_min: float = REG_MIN,
+    verbose: bool = False,
+    label: str = "",
+    stream: TextIO | None = None,
+) -> SolveResult:
     """Solve ``problem`` with FDDP.
 
     Args:
@@ -138,8 +161,10 @@ def solve(problem: crocoddyl.ShootingProblem,
     else:
         xs, us = [np.asarray(x) for x in init[0]], [np.asarray(u) for u in init[1]]
         if len(xs) != problem.T + 1 or len(us) != problem.T:
-            raise ValueError(f"warm start has {len(xs)} states and {len(us)} controls; the "
-                             f"problem needs {problem.T + 1} and {problem.T}")
+            raise ValueError(
+                f"warm start has {len(xs)} states and {len(us)} controls; the "
+                f"problem needs {problem.T + 1} and {problem.T}"
+            )
     solver = make_solver(problem, th_stop, reg_min)
     if verbose:
         solver.setCallbacks([ProgressCallback(stream, label)])
@@ -147,14 +172,20 @@ def solve(problem: crocoddyl.ShootingProblem,
     solver.solve(xs, us, max_iter, False)
     elapsed = time.perf_counter() - start
     return SolveResult(
-        xs=np.array(solver.xs), us=np.array(solver.us),
-        converged=bool(solver.stop <= th_stop), iterations=int(solver.iter),
-        cost=float(solver.cost), stop=float(solver.stop), feasibility=float(solver.ffeas),
-        solve_time=elapsed)
+        xs=np.array(solver.xs),
+        us=np.array(solver.us),
+        converged=bool(solver.stop <= th_stop),
+        iterations=int(solver.iter),
+        cost=float(solver.cost),
+        stop=float(solver.stop),
+        feasibility=float(solver.ffeas),
+        solve_time=elapsed,
+    )
 
 
-def gait_metrics(robot, traj: dict[str, np.ndarray], friction_mu: float = 0.7,
-                 cop_half_size: float = 0.05) -> dict[str, float]:
+def gait_metrics(
+    robot, traj: dict[str, np.ndarray], friction_mu: float = 0.7, cop_half_size: float = 0.05
+) -> dict[str, float]:
     """Physical checks of a walking trajectory (arrays of :meth:`WalkingProblem.trajectory`).
 
     Returns CoM height mean/max/min, the peak torque of each actuator over its limit
@@ -174,8 +205,9 @@ def gait_metrics(robot, traj: dict[str, np.ndarray], friction_mu: float = 0.7,
             if contacts[k, i] and contacts[k - 1, i]:
                 slip = max(slip, float(np.linalg.norm(feet[k, i, :3] - feet[k - 1, i, :3])))
             elif contacts[k, i] and not contacts[k - 1, i]:
-                td_speed = max(td_speed, float(np.linalg.norm(
-                    feet[k, i, :3] - feet[k - 1, i, :3]) / dt))
+                td_speed = max(
+                    td_speed, float(np.linalg.norm(feet[k, i, :3] - feet[k - 1, i, :3]) / dt)
+                )
                 rot = pin.Quaternion(feet[k, i, 3:]).toRotationMatrix()
                 td_tilt = max(td_tilt, float(np.arccos(np.clip(rot[2, 2], -1.0, 1.0))))
     on = contacts[:-1]
@@ -208,27 +240,42 @@ def gait_metrics(robot, traj: dict[str, np.ndarray], friction_mu: float = 0.7,
 def format_summary(robot, result: SolveResult, metrics: dict) -> str:
     """A few lines stating convergence, time and the physical checks."""
     status = "converged" if result.converged else "NOT converged"
-    return "\n".join([
-        f"{robot.name}/{robot.variant}: {status} in {result.iterations} iterations, "
-        f"{result.solve_time:.1f} s ({1e3 * result.time_per_iteration:.0f} ms/iter), "
-        f"cost {result.cost:.3f}, stop {result.stop:.1e}, gaps {result.feasibility:.1e}",
-        f"  walked {metrics['distance']:.3f} m; CoM height mean {metrics['com_height_mean']:.3f}"
-        f" m, max {metrics['com_height_max']:.3f} m; serial knee in "
-        f"[{metrics['knee_min']:.2f}, {metrics['knee_max']:.2f}] rad",
-        f"  peak torque {100 * metrics['torque_ratio']:.0f} % of its limit "
-        f"({metrics['peak_torque_actuator']}); stance slip {1e3 * metrics['stance_slip']:.2f} mm;"
-        f" touchdown speed {metrics['touchdown_speed']:.3f} m/s, tilt "
-        f"{np.degrees(metrics['touchdown_tilt']):.2f} deg",
-        f"  friction |ft|/fz max {metrics['friction_ratio']:.2f} (in cone: "
-        f"{metrics['friction_ok']}); min normal force {metrics['min_normal_force']:.1f} N; "
-        f"CoP max {1e3 * metrics['cop_max']:.1f} mm (in sole: {metrics['cop_ok']})"
-        + (f"; loop closure residual max {metrics['closure_residual_max']:.1e}"
-           if "closure_residual_max" in metrics else ""),
-    ])
+    return "\n".join(
+        [
+            f"{robot.name}/{robot.variant}: {status} in {result.iterations} iterations, "
+            f"{result.solve_time:.1f} s ({1e3 * result.time_per_iteration:.0f} ms/iter), "
+            f"cost {result.cost:.3f}, stop {result.stop:.1e}, gaps {result.feasibility:.1e}",
+            f"  walked {metrics['distance']:.3f} m; CoM height mean "
+            f"{metrics['com_height_mean']:.3f} m, max {metrics['com_height_max']:.3f} m; "
+            "serial knee in "
+            f"[{metrics['knee_min']:.2f}, {metrics['knee_max']:.2f}] rad",
+            f"  peak torque {100 * metrics['torque_ratio']:.0f} % of its limit "
+            f"({metrics['peak_torque_actuator']}); stance slip "
+            f"{1e3 * metrics['stance_slip']:.2f} mm; touchdown speed "
+            f"{metrics['touchdown_speed']:.3f} m/s, tilt "
+            f"{np.degrees(metrics['touchdown_tilt']):.2f} deg",
+            f"  friction |ft|/fz max {metrics['friction_ratio']:.2f} (in cone: "
+            f"{metrics['friction_ok']}); min normal force {metrics['min_normal_force']:.1f} N; "
+            f"CoP max {1e3 * metrics['cop_max']:.1f} mm (in sole: {metrics['cop_ok']})"
+            + (
+                f"; loop closure residual max {metrics['closure_residual_max']:.1e}"
+                if "closure_residual_max" in metrics
+                else ""
+            ),
+        ]
+    )
 
 
-def solve_gait(robot, gait, weights=None, max_iter: int = MAX_ITER, verbose: bool = False,
-               command: str = "", init=None, options=None):
+def solve_gait(
+    robot,
+    gait,
+    weights=None,
+    max_iter: int = MAX_ITER,
+    verbose: bool = False,
+    command: str = "",
+    init=None,
+    options=None,
+):
     """Build, solve and package one walk: returns (ReferenceGait, SolveResult, summary text).
 
     ``weights`` (:class:`CostWeights`) and ``options`` (:class:`ModelOptions`) default to the
@@ -243,23 +290,41 @@ def solve_gait(robot, gait, weights=None, max_iter: int = MAX_ITER, verbose: boo
     from parawalk.ocp.problem import WalkingProblem
 
     wp = WalkingProblem(robot, gait, weights, options)
-    result = solve(wp.problem, init or wp.initial_guess(), max_iter=max_iter, verbose=verbose,
-                   label=robot.variant)
+    result = solve(
+        wp.problem,
+        init or wp.initial_guess(),
+        max_iter=max_iter,
+        verbose=verbose,
+        label=robot.variant,
+    )
     traj = wp.trajectory(result.xs, result.us)
     costs = traj.pop("costs")
     metrics = gait_metrics(robot, traj, wp.weights.friction_mu, wp.weights.cop_half_size)
     if robot.closures:
-        metrics["closure_residual_max"] = float(max(
-            np.abs(robot.closure_residual(q)).max() for q in traj["q"]))
+        metrics["closure_residual_max"] = float(
+            max(np.abs(robot.closure_residual(q)).max() for q in traj["q"])
+        )
     meta = wp.metadata()
-    meta.update({
-        "solver": {**result.status(), "th_stop": TH_STOP, "reg_min": REG_MIN,
-                   "max_iter": max_iter},
-        "iterations": result.iterations, "cost": result.cost, "cost_terms": costs,
-        "metrics": metrics, "package_version": parawalk.__version__,
-        "versions": {"pinocchio": pin.__version__, "crocoddyl": _crocoddyl.__version__,
-                     "numpy": np.__version__},
-        "created_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
-        "command": command,
-    })
+    meta.update(
+        {
+            "solver": {
+                **result.status(),
+                "th_stop": TH_STOP,
+                "reg_min": REG_MIN,
+                "max_iter": max_iter,
+            },
+            "iterations": result.iterations,
+            "cost": result.cost,
+            "cost_terms": costs,
+            "metrics": metrics,
+            "package_version": parawalk.__version__,
+            "versions": {
+                "pinocchio": pin.__version__,
+                "crocoddyl": _crocoddyl.__version__,
+                "numpy": np.__version__,
+            },
+            "created_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+            "command": command,
+        }
+    )
     return ReferenceGait(**traj, metadata=meta), result, format_summary(robot, result, metrics)
