@@ -240,6 +240,20 @@ class WalkEnv(gym.Env):
         self._viewer: Any = None
 
     # ----- episode -------------------------------------------------------------------------
+    @property
+    def actuated_qpos_index(self) -> np.ndarray:
+        """``qpos`` addresses of the actuated joints, in actuator order."""
+        return self._act_q
+
+    @property
+    def serial_qpos_index(self) -> np.ndarray:
+        """``qpos`` addresses of the 12 serial joints (both models have them)."""
+        return self._ser_q
+
+    def reference_state(self, offset: float = 0.0) -> ReferenceState:
+        """The reference ``offset`` seconds after the current time (MuJoCo conventions)."""
+        return self.reference.state(self._time + offset, self._quat_adr)
+
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:

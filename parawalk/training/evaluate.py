@@ -82,8 +82,8 @@ def run_episode(
     while True:
         obs, _, terminated, truncated, info = env.step(policy(obs))
         steps += 1
-        ref = walk.reference.state(walk._time, walk._quat_adr)
-        sq_err.append(np.mean((walk.data.qpos[walk._ser_q] - ref.qpos[walk._ser_q]) ** 2))
+        ref, ser = walk.reference_state(), walk.serial_qpos_index
+        sq_err.append(np.mean((walk.data.qpos[ser] - ref.qpos[ser]) ** 2))
         ratio = np.abs(walk.data.actuator_force) / limits
         peak = np.maximum(peak, ratio)
         sq_tau = sq_tau + ratio**2
@@ -94,7 +94,7 @@ def run_episode(
         if terminated or truncated:
             break
     duration = steps * walk.dt
-    ref_end = walk.reference.state(walk._time, walk._quat_adr)
+    ref_end = walk.reference_state()
     rms = np.sqrt(sq_tau / steps)
     return {
         "seed": seed,

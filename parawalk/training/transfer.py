@@ -124,11 +124,13 @@ class SerialPolicyOnComplete(gym.Wrapper):
         """The complete environment's motor residual realising a serial residual (closed-loop IK
         at the reference time the step targets)."""
         walk = self.env.unwrapped
-        ref = walk.reference.state(walk._time + 0.5 * walk.dt, walk._quat_adr)
-        serial_target = ref.qpos[walk._ser_q] + self._scale * np.clip(serial_action, -1.0, 1.0)
+        ref = walk.reference_state(0.5 * walk.dt)
+        serial_target = ref.qpos[walk.serial_qpos_index] + self._scale * np.clip(
+            serial_action, -1.0, 1.0
+        )
         self._q = self.robot.inverse_kinematics(serial_target, q_guess=self._q)
         motor_target = self._q[self._motor_q]
-        return np.clip((motor_target - ref.qpos[walk._act_q]) / self._scale, -1.0, 1.0)
+        return np.clip((motor_target - ref.qpos[walk.actuated_qpos_index]) / self._scale, -1.0, 1.0)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         motor = self.motor_action(np.asarray(action, dtype=float))
