@@ -71,20 +71,24 @@ def _rot_z(angle: float) -> np.ndarray:
     return pin.utils.rotate("z", angle)
 
 
-def spatial_four_bar() -> Linkage:
-    """R-S-U-R four-bar with non-parallel crank and lever axes, closed at the neutral pose."""
-    model = pin.Model()
-    model.name = "spatial_four_bar"
+def _spatial_four_bar_geometry() -> tuple[float, float, pin.SE3, np.ndarray, float, np.ndarray]:
+    """Crank and lever lengths, lever placement, crank tip, half rod length and rod frame of the
+    spatial four-bar, closed at the neutral pose."""
     crank_len, lever_len = 0.05, 0.07
-    # Joints are added depth first (each subtree contiguous), as Pinocchio's algorithms need.
     lever_placement = pin.SE3(
         pin.utils.rotate("x", 0.3) @ _rot_z(0.4), np.array([0.0, 0.04, -0.18])
     )
     p_s = np.array([crank_len, 0.0, 0.0])
-    p_u = lever_placement.act(np.array([lever_len, 0.0, 0.0]))
-    rod = p_u - p_s
-    half = np.linalg.norm(rod) / 2
-    r_rod = _frame_along_x(rod)
+    rod = lever_placement.act(np.array([lever_len, 0.0, 0.0])) - p_s
+    return crank_len, lever_len, lever_placement, p_s, np.linalg.norm(rod) / 2, _frame_along_x(rod)
+
+
+def spatial_four_bar() -> Linkage:
+    """R-S-U-R four-bar with non-parallel crank and lever axes, closed at the neutral pose."""
+    model = pin.Model()
+    model.name = "spatial_four_bar"
+    # Joints are added depth first (each subtree contiguous), as Pinocchio's algorithms need.
+    crank_len, lever_len, lever_placement, p_s, half, r_rod = _spatial_four_bar_geometry()
     r_rod_b = r_rod @ _rot_z(np.pi)
     crank = _body(model, 0, pin.JointModelRY(), pin.SE3.Identity(), "crank", 0.2, crank_len)
     rod_a = _body(model, crank, pin.JointModelSpherical(), pin.SE3(r_rod, p_s), "rod_a", 0.05, half)
@@ -242,15 +246,7 @@ def spatial_four_bar_3d() -> Linkage:
     """
     model = pin.Model()
     model.name = "spatial_four_bar_3d"
-    crank_len, lever_len = 0.05, 0.07
-    lever_placement = pin.SE3(
-        pin.utils.rotate("x", 0.3) @ _rot_z(0.4), np.array([0.0, 0.04, -0.18])
-    )
-    p_s = np.array([crank_len, 0.0, 0.0])
-    p_u = lever_placement.act(np.array([lever_len, 0.0, 0.0]))
-    rod = p_u - p_s
-    half = np.linalg.norm(rod) / 2
-    r_rod = _frame_along_x(rod)
+    crank_len, lever_len, lever_placement, p_s, half, r_rod = _spatial_four_bar_geometry()
     crank = _body(model, 0, pin.JointModelRY(), pin.SE3.Identity(), "crank", 0.2, crank_len)
     lever = _body(model, 0, pin.JointModelRY(), lever_placement, "lever", 0.3, lever_len)
     u1 = model.addJoint(

@@ -6,36 +6,24 @@ from functools import cache
 
 import numpy as np
 import pytest
+from ocp_cases import TINY, load_variant
 
 from parawalk.ocp.lifting import complete_state, knee_ratio, lift
 from parawalk.ocp.problem import Gait, WalkingProblem
 from parawalk.ocp.solve import solve
-from parawalk.robots import ClosureError, load
-
-TINY = {
-    "n_steps": 2,
-    "single_support_nodes": 10,
-    "double_support_nodes": 1,
-    "initial_nodes": 5,
-    "final_nodes": 5,
-}
-
-
-@cache
-def _robot(variant: str):
-    return load("battobot", variant=variant)
+from parawalk.robots import ClosureError
 
 
 @cache
 def _simplified_walk() -> dict:
-    wp = WalkingProblem(_robot("simplified"), Gait(speed=0.4, **TINY))
+    wp = WalkingProblem(load_variant("simplified"), Gait(speed=0.4, **TINY))
     result = solve(wp.problem, wp.initial_guess())
     assert result.converged
     return wp.trajectory(result.xs, result.us)
 
 
 def test_lifting_reproduces_serial_motion() -> None:
-    robot = _robot("complete")
+    robot = load_variant("complete")
     traj = _simplified_walk()
     lifted = lift(robot, traj)
     assert lifted.lifted_nodes == traj["tau"].shape[0]
@@ -52,7 +40,7 @@ def test_lifting_reproduces_serial_motion() -> None:
 
 
 def test_unreachable_configuration_is_reported() -> None:
-    robot = _robot("complete")
+    robot = load_variant("complete")
     traj = {k: np.array(v, copy=True) for k, v in _simplified_walk().items() if k != "costs"}
     traj["serial_q"][8:, 3] = -0.3  # left knee hyper-extended past the linkage's range
     lifted = lift(robot, traj)
@@ -63,7 +51,7 @@ def test_unreachable_configuration_is_reported() -> None:
 
 
 def test_complete_state_and_ratio() -> None:
-    robot = _robot("complete")
+    robot = load_variant("complete")
     serial = robot.q0[robot.q_index(robot.serial_joints)]
     x = complete_state(robot, serial, np.full(12, 0.1), robot.q0[:7], np.zeros(6))
     nq = robot.model.nq
@@ -78,4 +66,4 @@ def test_complete_state_and_ratio() -> None:
 
 def test_lifting_needs_complete_model() -> None:
     with pytest.raises(ValueError, match="complete model"):
-        lift(_robot("simplified"), _simplified_walk())
+        lift(load_variant("simplified"), _simplified_walk())

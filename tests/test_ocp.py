@@ -2,28 +2,13 @@
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 import pytest
+from ocp_cases import TINY, load_variant
 
 from parawalk.ocp.problem import CostWeights, Gait, WalkingProblem
 from parawalk.ocp.solve import gait_metrics, solve
 from parawalk.robots import load
-
-# A short walk (2 steps, 32 nodes) that keeps the tests fast.
-TINY = {
-    "n_steps": 2,
-    "single_support_nodes": 10,
-    "double_support_nodes": 1,
-    "initial_nodes": 5,
-    "final_nodes": 5,
-}
-
-
-@cache
-def _robot(variant: str):
-    return load("battobot", variant=variant)
 
 
 def test_reference_schedule() -> None:
@@ -69,7 +54,7 @@ def test_unknown_variant() -> None:
 
 
 def test_state_weights_zero_on_loops() -> None:
-    robot = _robot("complete")
+    robot = load_variant("complete")
     wp = WalkingProblem(robot, Gait(**TINY))
     w = wp.state_weights()
     nv = robot.model.nv
@@ -81,7 +66,7 @@ def test_state_weights_zero_on_loops() -> None:
 
 def test_quasi_static_holds_double_support() -> None:
     for variant in ("simplified", "complete"):
-        wp = WalkingProblem(_robot(variant), Gait(**TINY))
+        wp = WalkingProblem(load_variant(variant), Gait(**TINY))
         xs, us = wp.initial_guess()
         model, data = wp.running_models[0], wp.running_models[0].createData()
         model.calc(data, xs[0], us[0])
@@ -91,7 +76,7 @@ def test_quasi_static_holds_double_support() -> None:
 
 @pytest.mark.parametrize("variant", ["simplified", "complete"])
 def test_short_walk_converges(variant: str) -> None:
-    robot = _robot(variant)
+    robot = load_variant(variant)
     wp = WalkingProblem(robot, Gait(speed=0.4, **TINY), CostWeights(com_height=500.0))
     result = solve(wp.problem, wp.initial_guess())
     assert result.converged, result.status()
@@ -108,7 +93,7 @@ def test_short_walk_converges(variant: str) -> None:
 
 
 def test_warm_start_from_solution() -> None:
-    wp = WalkingProblem(_robot("simplified"), Gait(**TINY))
+    wp = WalkingProblem(load_variant("simplified"), Gait(**TINY))
     first = solve(wp.problem, wp.initial_guess())
     again = solve(wp.problem, (first.xs, first.us))
     assert again.converged and again.iterations <= 2

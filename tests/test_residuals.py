@@ -6,19 +6,12 @@ robot variants, with a swing foot above and below its ground height.
 
 from __future__ import annotations
 
-from functools import cache
-
 import crocoddyl
 import numpy as np
 import pytest
+from ocp_cases import load_variant
 
 from parawalk.ocp.residuals import ResidualModelCoMVelocity, ResidualModelFlyHigh
-from parawalk.robots import load
-
-
-@cache
-def _robot(variant: str):
-    return load("battobot", variant=variant)
 
 
 def _check(residual, state, x: np.ndarray, rtol: float = 1e-5) -> None:
@@ -42,7 +35,7 @@ def _check(residual, state, x: np.ndarray, rtol: float = 1e-5) -> None:
 
 @pytest.mark.parametrize("variant", ["simplified", "complete"])
 def test_com_velocity_derivatives(variant: str) -> None:
-    robot = _robot(variant)
+    robot = load_variant(variant)
     state = crocoddyl.StateMultibody(robot.model)
     rng = np.random.default_rng(0)
     x = np.concatenate([robot.q0, rng.normal(size=state.nv)])
@@ -53,7 +46,7 @@ def test_com_velocity_derivatives(variant: str) -> None:
 @pytest.mark.parametrize("variant", ["simplified", "complete"])
 @pytest.mark.parametrize("ground", [0.0, 0.03])
 def test_fly_high_derivatives(variant: str, ground: float) -> None:
-    robot = _robot(variant)
+    robot = load_variant(variant)
     state = crocoddyl.StateMultibody(robot.model)
     rng = np.random.default_rng(1)
     x = np.concatenate([robot.q0, rng.normal(size=state.nv)])
@@ -63,7 +56,7 @@ def test_fly_high_derivatives(variant: str, ground: float) -> None:
 
 
 def test_fly_high_value() -> None:
-    robot = _robot("simplified")
+    robot = load_variant("simplified")
     state = crocoddyl.StateMultibody(robot.model)
     x = np.concatenate([robot.q0, np.zeros(state.nv)])
     x[robot.model.nq] = 0.3  # base moving forward: the whole foot at 0.3 m/s
@@ -77,7 +70,7 @@ def test_fly_high_value() -> None:
 
 
 def test_com_velocity_value() -> None:
-    robot = _robot("simplified")
+    robot = load_variant("simplified")
     state = crocoddyl.StateMultibody(robot.model)
     x = np.concatenate([robot.q0, np.zeros(state.nv)])
     x[robot.model.nq] = 0.4
