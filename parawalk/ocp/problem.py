@@ -223,24 +223,38 @@ class CostWeights:
 
     The per-joint importances are squared into the activation weights of the state residual.
     Impact weights are divided by ``dt`` when used, since running costs are multiplied by it.
+
+    The centre-of-pressure and friction-cone barriers weigh 1000 here, against 10 and 0 in the
+    paper's runs: their residuals are forces and moments (N, N m), so a weak barrier lets a
+    lightly loaded foot leave the cone or tip over its edge (at weight 10 the complete walk
+    reached a friction ratio of 0.715 against mu 0.7 and a CoP 186 mm from the sole centre on a
+    foot carrying 1 to 5 N). The cone is also tightened by ``friction_margin``: the OCP asks
+    for ``(1 - friction_margin) * friction_mu`` so that the soft barrier keeps the true
+    ``friction_mu``.
+
+    The base's lateral position and yaw get importances 5 and 50 (0 and 0 in the paper's
+    runs): with nothing to hold them, the 8-step walk turned by 29 degrees and drifted 0.12 m
+    sideways, the feet nearly crossing at mid-walk; a reference that a longer walk repeats
+    (:func:`parawalk.gaits.extend.extend_gait`) must go straight.
     """
 
     state: float = 0.15
     control: float = 0.02
     com_velocity: float = 1000.0
     com_height: float = 1000.0
-    cop: float = 10.0
+    cop: float = 1000.0
     force: float = 1.0  # times 1 / (m g)^2
     impact_altitude: float = 1e4
     impact_rotation: float = 1e4
     impact_velocity: float = 1e4
     fly_high: float = 100.0
     fly_high_slope: float = 75.0
-    friction: float = 10.0
+    friction: float = 1000.0
     friction_mu: float = 0.7
+    friction_margin: float = 0.1
     cop_half_size: float = 0.05
     terminal_state: float = 100.0
-    base_q: tuple[float, ...] = (0.0, 0.0, 0.0, 50.0, 50.0, 0.0)
+    base_q: tuple[float, ...] = (0.0, 5.0, 0.0, 50.0, 50.0, 50.0)
     base_v: tuple[float, ...] = (0.0, 0.0, 0.0, 3.0, 3.0, 1.0)
     leg_q: tuple[float, ...] = field(default_factory=_default_leg_q)
     leg_v: tuple[float, ...] = field(default_factory=_default_leg_v)
@@ -482,7 +496,9 @@ class WalkingProblem:
                         crocoddyl.ActivationBounds(np.full(4, -np.inf), np.zeros(4))
                     ),
                 )
-                cone = crocoddyl.FrictionCone(np.eye(3), w.friction_mu, 4, True)
+                cone = crocoddyl.FrictionCone(
+                    np.eye(3), (1.0 - w.friction_margin) * w.friction_mu, 4, True
+                )
                 self._add(
                     costs,
                     f"{foot}_friction",

@@ -183,6 +183,10 @@ def solve(
     )
 
 
+#: normal force (N) above which a foot in contact counts in the friction and CoP checks
+LOADED = 1.0
+
+
 def gait_metrics(
     robot, traj: dict[str, np.ndarray], friction_mu: float = 0.7, cop_half_size: float = 0.05
 ) -> dict[str, float]:
@@ -192,8 +196,10 @@ def gait_metrics(
     (``torque_ratio``: max over actuators), the largest stance-foot slip between two contact
     nodes (m), the foot speed and tilt at touchdown, the largest tangential/normal force ratio,
     the smallest normal force in contact, the largest CoP distance from the sole centre, and the
-    serial knee range. The friction and CoP constraints are soft (quadratic barriers), so the
-    flags ``friction_ok`` / ``cop_ok`` allow 2 % over the cone and 5 mm over the sole edge.
+    serial knee range. The friction and CoP checks cover the feet carrying more than ``LOADED``
+    (1 N): on an unloaded foot both ratios are undefined. ``friction_ok`` checks the true cone
+    (the OCP imposes a tighter one, see :class:`~parawalk.ocp.problem.CostWeights`); the CoP
+    barrier is soft, so ``cop_ok`` allows 5 mm over the sole edge.
     """
     import pinocchio as pin
 
@@ -211,7 +217,8 @@ def gait_metrics(
                 rot = pin.Quaternion(feet[k, i, 3:]).toRotationMatrix()
                 td_tilt = max(td_tilt, float(np.arccos(np.clip(rot[2, 2], -1.0, 1.0))))
     on = contacts[:-1]
-    f = forces[on]
+    fz_contact = forces[on][:, 2]
+    f = forces[on][fz_contact > LOADED]
     fz = f[:, 2]
     ft = np.linalg.norm(f[:, :2], axis=1)
     cop = np.abs(np.stack([-f[:, 4], f[:, 3]], axis=1) / np.maximum(fz, 1e-9)[:, None])
@@ -227,8 +234,8 @@ def gait_metrics(
         "touchdown_speed": td_speed,
         "touchdown_tilt": td_tilt,
         "friction_ratio": float((ft / np.maximum(fz, 1e-9)).max()) if fz.size else 0.0,
-        "friction_ok": bool(fz.size == 0 or (ft <= 1.02 * friction_mu * fz + 1e-6).all()),
-        "min_normal_force": float(fz.min()) if fz.size else 0.0,
+        "friction_ok": bool(fz.size == 0 or (ft <= friction_mu * fz + 1e-6).all()),
+        "min_normal_force": float(fz_contact.min()) if fz_contact.size else 0.0,
         "cop_max": float(cop.max()) if cop.size else 0.0,
         "cop_ok": bool(cop.size == 0 or cop.max() <= cop_half_size + 5e-3),
         "knee_min": float(knee.min()),
