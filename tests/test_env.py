@@ -80,6 +80,7 @@ def test_reward_is_the_sum_of_its_terms(actuation: str) -> None:
         "com",
         "base_orientation",
         "base_height",
+        "base_position",
         "torque",
         "action_rate",
     }

@@ -36,6 +36,10 @@ class RewardConfig:
     #: base height (squared error, m²)
     base_height_weight: float = 0.15
     base_height_sigma: float = 0.05
+    #: base horizontal position (squared distance, m²): wide, so that a robot drifting off the
+    #: reference path still feels which way it is
+    base_position_weight: float = 0.1
+    base_position_sigma: float = 0.3
     #: actuator effort: mean of (actuator force / torque limit)²
     torque_weight: float = 0.05
     #: action smoothness: mean of (a_t - a_{t-1})² over the 12 actions
@@ -113,6 +117,10 @@ class EnvConfig:
     velocity_targets: bool = True
     #: append the privileged group (critic) to the observation vector
     privileged: bool = False
+    #: repeat a steady gait cycle of a walking reference shorter than ``max_episode_s`` until
+    #: it lasts that long (the start and the stop of the OCP walk are kept); see
+    #: :func:`parawalk.gaits.extend.extend_gait`
+    extend_reference: bool = True
     #: std of a uniform noise added to the actuated joints at reset (rad), then projected
     #: onto the closure manifold; 0 = start exactly on the reference
     reset_noise_scale: float = 0.0

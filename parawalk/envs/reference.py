@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
+from parawalk.gaits.extend import cycle_starts, extend_gait
 from parawalk.gaits.reference_gait import ReferenceGait, default_gait_path
 from parawalk.robots import Robot
 from parawalk.robots.closed_loop_kinematics import closure_jacobian
@@ -183,19 +184,33 @@ def standing(robot: Robot, duration: float = 10.0, dt: float = 0.015) -> Referen
     )
 
 
-def load_reference(source: Any, robot: Robot, standing_duration: float = 10.0) -> ReferenceMotion:
+def load_reference(
+    source: Any, robot: Robot, duration: float = 10.0, extend: bool = True
+) -> ReferenceMotion:
     """A :class:`ReferenceMotion` from ``source``: ``None`` (the shipped walking gait of the
     variant if present, else :func:`standing`), ``"standing"``, a gait file path, a gait object,
-    or a :class:`ReferenceMotion` (returned as is)."""
+    or a :class:`ReferenceMotion` (returned as is).
+
+    ``duration`` is the length wanted (s): the standing reference lasts that long, and with
+    ``extend`` a shorter walking gait (one whose metadata gives its step timing, as the OCP
+    writes it) gets steady gait cycles inserted until it is that long
+    (:func:`parawalk.gaits.extend.extend_gait`); any other gait is used as it is."""
     if isinstance(source, ReferenceMotion):
         return source
     if source is None:
         path = default_gait_path(robot.variant, robot.name)
         source = path if path.is_file() else "standing"
     if isinstance(source, str) and source == "standing":
-        return standing(robot, standing_duration)
+        return standing(robot, duration)
     if isinstance(source, str | Path):
         if not Path(source).is_file():
             raise FileNotFoundError(f"gait file not found: {source}")
         source = ReferenceGait.load(source)
+    if (
+        extend
+        and source.duration < duration
+        and (source.variant or robot.variant) == robot.variant
+        and cycle_starts(source)
+    ):
+        source = extend_gait(source, robot, duration)
     return from_gait(source, robot)

@@ -47,6 +47,12 @@ def base_height(z: float, z_ref: float, cfg: RewardConfig) -> float:
     return _kernel((z - z_ref) ** 2, cfg.base_height_weight, cfg.base_height_sigma)
 
 
+def base_position(xy: np.ndarray, xy_ref: np.ndarray, cfg: RewardConfig) -> float:
+    """Base horizontal position: squared distance (m²)."""
+    err = float(np.sum((xy - xy_ref) ** 2))
+    return _kernel(err, cfg.base_position_weight, cfg.base_position_sigma)
+
+
 def torque(force: np.ndarray, limits: np.ndarray, cfg: RewardConfig) -> float:
     """Actuator effort: mean of (force / limit)², in [0, 1] below the limits."""
     return -cfg.torque_weight * float(np.mean((force / limits) ** 2))

@@ -140,12 +140,15 @@ class WalkEnv(gym.Env):
     :class:`~parawalk.envs.config.RewardConfig`), each in ``info["reward_terms"]``, the reward
     being their sum: imitation ``w exp(-err/sigma²)`` of the serial joint positions
     (``joint_pos``) and velocities (``joint_vel``), sole positions (``feet_pos``), centre of mass
-    (``com``), base orientation (``base_orientation``) and base height (``base_height``); minus
+    (``com``), base orientation (``base_orientation``), base height (``base_height``) and base
+    horizontal position (``base_position``); minus
     ``torque`` (mean squared torque over limit) and ``action_rate`` (mean squared action change).
 
     **Episode end.** Terminated when the base falls below ``min_base_height`` (0.35 m), tilts more
     than ``max_tilt`` (0.8 rad), or the physics diverges (``info["unstable"]``). Truncated after
-    ``max_episode_s`` (10 s) or at the end of the reference.
+    ``max_episode_s`` (10 s) or at the end of the reference. A walking reference shorter than
+    ``max_episode_s`` is lengthened by repeating its steadiest gait cycle
+    (``extend_reference``, see :func:`parawalk.gaits.extend.extend_gait`).
 
     **Info.** ``reward_terms``, ``critic_obs`` (the 79-dim observation with the privileged
     group), ``time`` (reference time, s), ``phase``, ``closure_pos`` and ``closure_rot`` (largest
@@ -199,7 +202,10 @@ class WalkEnv(gym.Env):
         self.data = mujoco.MjData(self.model)
         horizon = cfg.termination.max_episode_s
         self.reference: ReferenceMotion = load_reference(
-            gait, self.robot, standing_duration=horizon if np.isfinite(horizon) else 10.0
+            gait,
+            self.robot,
+            duration=horizon if np.isfinite(horizon) else 10.0,
+            extend=cfg.extend_reference,
         )
         self.frame_skip = cfg.sim.frame_skip
         self.dt = self.model.opt.timestep * self.frame_skip
@@ -361,6 +367,7 @@ class WalkEnv(gym.Env):
             "com": rewards.com(d.subtree_com[self._pelvis], ref.com, c),
             "base_orientation": rewards.base_orientation(d.qpos[3:7], ref.qpos[3:7], c),
             "base_height": rewards.base_height(float(d.qpos[2]), float(ref.qpos[2]), c),
+            "base_position": rewards.base_position(d.qpos[:2], ref.qpos[:2], c),
             "torque": rewards.torque(d.actuator_force, self.torque_limits, c),
             "action_rate": rewards.action_rate(action, self._action, c),
         }
