@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
+from pathlib import Path
+
 import numpy as np
 import pytest
 from ocp_cases import TINY, load_variant
@@ -101,3 +104,24 @@ def test_warm_start_from_solution() -> None:
     assert again.cost <= first.cost + 1e-6
     with pytest.raises(ValueError, match="warm start"):
         solve(wp.problem, (first.xs[:-2], first.us))
+
+
+def test_comparison_resumes_finished_cases(tmp_path: Path) -> None:
+    from parawalk.ocp.compare import Case, _worker, finished_record
+    from parawalk.utils.io import write_json
+
+    case = Case("reference", "simplified", n_steps=2, max_iter=3)
+    (tmp_path / "cases").mkdir()
+    gait_file = tmp_path / "cases" / f"{case.name}.npz"
+    gait_file.write_bytes(b"solved earlier")
+    record = {"case": dataclasses.asdict(case), "name": case.name, "file": str(gait_file)}
+    write_json(tmp_path / "cases" / f"{case.name}.json", {**record, "wall_time": 1.0})
+    # a finished case is kept as it is, without solving anything
+    assert _worker((case, str(tmp_path), None))["wall_time"] == 1.0
+    # another case, a failed one, or a record whose gait file is gone is solved again
+    assert finished_record(dataclasses.replace(case, max_iter=4), tmp_path) is None
+    write_json(tmp_path / "cases" / f"{case.name}.json", {**record, "error": "ValueError: x"})
+    assert finished_record(case, tmp_path) is None
+    write_json(tmp_path / "cases" / f"{case.name}.json", record)
+    gait_file.unlink()
+    assert finished_record(case, tmp_path) is None

@@ -62,6 +62,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("-o", "--output", default="results/compare", help="output folder")
     p.add_argument("--jobs", type=int, default=None, help="parallel processes (default: cores)")
+    p.add_argument(
+        "--redo",
+        action="store_true",
+        help="solve every case again (default: keep the cases an earlier run into the same "
+        "folder finished, so an interrupted comparison resumes)",
+    )
     p.set_defaults(func=_compare)
 
 
@@ -115,5 +121,5 @@ def _gait(args: argparse.Namespace) -> int:
 def _compare(args: argparse.Namespace) -> int:
     from parawalk.ocp.compare import run_comparison
 
-    run_comparison(args.output, quick=args.quick, jobs=args.jobs)
+    run_comparison(args.output, quick=args.quick, jobs=args.jobs, redo=args.redo)
     return 0

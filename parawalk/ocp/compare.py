@@ -26,6 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
+from parawalk.utils.io import atomic_open, write_json
+
 COM_WEIGHTS = (0.0, 10.0, 100.0, 250.0, 500.0, 1000.0, 2500.0, 5000.0, 10000.0)
 SPEEDS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7)
 STAIR_HEIGHTS = (0.02, 0.05, 0.08, 0.11)
@@ -160,8 +162,31 @@ def run_case(case: Case, folder: str, warm: str | None = None) -> dict:
     return record
 
 
+def _record_path(case: Case, folder: str | Path) -> Path:
+    return Path(folder) / "cases" / f"{case.name}.json"
+
+
+def finished_record(case: Case, folder: str | Path) -> dict | None:
+    """The record of ``case`` left in ``folder`` by an earlier (possibly interrupted) run, if that
+    run finished the case without error; ``None`` otherwise."""
+    path = _record_path(case, folder)
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+    if record.get("case") != dataclasses.asdict(case) or "error" in record:
+        return None
+    if not Path(record.get("file", "")).is_file():
+        return None
+    return record
+
+
 def _worker(args: tuple[Case, str, str | None]) -> dict:
     case, folder, warm = args
+    done = finished_record(case, folder)
+    if done is not None:
+        print(f"  {case.name}: done in an earlier run, kept", flush=True)
+        return done
     start = time.perf_counter()
     try:
         record = run_case(case, folder, warm)
@@ -172,6 +197,7 @@ def _worker(args: tuple[Case, str, str | None]) -> dict:
             "error": f"{type(exc).__name__}: {exc}",
         }
     record["wall_time"] = time.perf_counter() - start
+    write_json(_record_path(case, folder), record, default=float)
     print(
         f"  {case.name}: "
         + (
@@ -185,9 +211,16 @@ def _worker(args: tuple[Case, str, str | None]) -> dict:
 
 
 def run_comparison(
-    folder: str | Path = "results/compare", quick: bool = False, jobs: int | None = None
+    folder: str | Path = "results/compare",
+    quick: bool = False,
+    jobs: int | None = None,
+    redo: bool = False,
 ) -> dict:
-    """Run every case, then write the figures, ``results.json`` and ``summary.md``."""
+    """Run every case, then write the figures, ``results.json`` and ``summary.md``.
+
+    Each finished case leaves its gait file and its record (``cases/<case>.json``) in
+    ``folder`` as soon as it is done, so that an interrupted comparison rerun into the same
+    folder only solves the cases that are missing or failed (``redo`` solves them all)."""
     import crocoddyl
     import pinocchio as pin
 
@@ -198,6 +231,9 @@ def run_comparison(
     jobs = jobs or os.cpu_count() or 1
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     all_cases = cases(quick)
+    if redo:
+        for case in all_cases:
+            _record_path(case, folder).unlink(missing_ok=True)
     start = time.perf_counter()
     ctx = multiprocessing.get_context("spawn")
     print(f"comparison: {len(all_cases)} cases on {jobs} processes -> {folder}", flush=True)
@@ -229,9 +265,10 @@ def run_comparison(
         },
         "cases": records,
     }
-    (folder / "results.json").write_text(json.dumps(results, indent=1, default=float))
+    write_json(folder / "results.json", results, default=float)
     figures = make_figures(records, folder)
-    (folder / "summary.md").write_text(summary_markdown(results, figures))
+    with atomic_open(folder / "summary.md") as f:
+        f.write(summary_markdown(results, figures))
     print(f"wrote {folder / 'summary.md'}", flush=True)
     return results
 

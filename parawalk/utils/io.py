@@ -8,7 +8,7 @@ import json
 import os
 import platform
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from importlib import metadata
 from pathlib import Path
 from typing import IO, Any
@@ -53,10 +53,11 @@ def atomic_write_bytes(path: str | Path, payload: bytes) -> None:
         f.write(payload)
 
 
-def write_json(path: str | Path, obj: Any) -> None:
-    """Write ``obj`` as indented JSON, atomically."""
+def write_json(path: str | Path, obj: Any, default: Callable[[Any], Any] = str) -> None:
+    """Write ``obj`` as indented JSON, atomically; ``default`` converts what JSON cannot hold
+    (``float`` keeps numpy scalars numbers)."""
     with atomic_open(path) as f:
-        json.dump(obj, f, indent=2, sort_keys=True, default=str)
+        json.dump(obj, f, indent=2, sort_keys=True, default=default)
         f.write("\n")
 
 
