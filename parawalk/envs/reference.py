@@ -184,6 +184,9 @@ def standing(robot: Robot, duration: float = 10.0, dt: float = 0.015) -> Referen
     )
 
 
+_FILE_REFERENCES: dict[tuple, ReferenceMotion] = {}
+
+
 def load_reference(
     source: Any, robot: Robot, duration: float = 10.0, extend: bool = True
 ) -> ReferenceMotion:
@@ -194,7 +197,11 @@ def load_reference(
     ``duration`` is the length wanted (s): the standing reference lasts that long, and with
     ``extend`` a shorter walking gait (one whose metadata gives its step timing, as the OCP
     writes it) gets steady gait cycles inserted until it is that long
-    (:func:`parawalk.gaits.extend.extend_gait`); any other gait is used as it is."""
+    (:func:`parawalk.gaits.extend.extend_gait`); any other gait is used as it is.
+
+    A reference read from a file is kept for the life of the process (keyed by the file, its
+    modification time, the model and the arguments): putting a long complete-model walk on the
+    closure manifold takes about a second, and vector environments in one process share it."""
     if isinstance(source, ReferenceMotion):
         return source
     if source is None:
@@ -203,9 +210,14 @@ def load_reference(
     if isinstance(source, str) and source == "standing":
         return standing(robot, duration)
     if isinstance(source, str | Path):
-        if not Path(source).is_file():
+        path = Path(source).resolve()
+        if not path.is_file():
             raise FileNotFoundError(f"gait file not found: {source}")
-        source = ReferenceGait.load(source)
+        key = (str(path), path.stat().st_mtime_ns, robot.name, robot.variant, duration, extend)
+        if key not in _FILE_REFERENCES:
+            gait = ReferenceGait.load(path)
+            _FILE_REFERENCES[key] = load_reference(gait, robot, duration, extend)
+        return _FILE_REFERENCES[key]
     if (
         extend
         and source.duration < duration
