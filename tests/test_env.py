@@ -81,6 +81,7 @@ def test_reward_is_the_sum_of_its_terms(actuation: str) -> None:
         "base_orientation",
         "base_height",
         "base_position",
+        "base_velocity",
         "torque",
         "action_rate",
     }

@@ -37,9 +37,14 @@ class RewardConfig:
     base_height_weight: float = 0.15
     base_height_sigma: float = 0.05
     #: base horizontal position (squared distance, m²): wide, so that a robot drifting off the
-    #: reference path still feels which way it is
-    base_position_weight: float = 0.1
-    base_position_sigma: float = 0.3
+    #: reference path still feels which way it is (the feet and CoM terms vanish beyond 0.1 m)
+    base_position_weight: float = 0.2
+    base_position_sigma: float = 0.5
+    #: base horizontal velocity, world frame (squared error, (m/s)²): holds the walking speed
+    #: whatever the accumulated position error (without it a policy walked 0.62 m/s on the
+    #: 0.5 m/s reference, 1.5 m ahead after 10 s)
+    base_velocity_weight: float = 0.2
+    base_velocity_sigma: float = 0.25
     #: actuator effort: mean of (actuator force / torque limit)²
     torque_weight: float = 0.05
     #: action smoothness: mean of (a_t - a_{t-1})² over the 12 actions

@@ -53,6 +53,12 @@ def base_position(xy: np.ndarray, xy_ref: np.ndarray, cfg: RewardConfig) -> floa
     return _kernel(err, cfg.base_position_weight, cfg.base_position_sigma)
 
 
+def base_velocity(v_xy: np.ndarray, v_ref_xy: np.ndarray, cfg: RewardConfig) -> float:
+    """Base horizontal velocity in the world frame: squared error ((m/s)²)."""
+    err = float(np.sum((v_xy - v_ref_xy) ** 2))
+    return _kernel(err, cfg.base_velocity_weight, cfg.base_velocity_sigma)
+
+
 def torque(force: np.ndarray, limits: np.ndarray, cfg: RewardConfig) -> float:
     """Actuator effort: mean of (force / limit)², in [0, 1] below the limits."""
     return -cfg.torque_weight * float(np.mean((force / limits) ** 2))

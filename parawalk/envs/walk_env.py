@@ -140,8 +140,8 @@ class WalkEnv(gym.Env):
     :class:`~parawalk.envs.config.RewardConfig`), each in ``info["reward_terms"]``, the reward
     being their sum: imitation ``w exp(-err/sigma²)`` of the serial joint positions
     (``joint_pos``) and velocities (``joint_vel``), sole positions (``feet_pos``), centre of mass
-    (``com``), base orientation (``base_orientation``), base height (``base_height``) and base
-    horizontal position (``base_position``); minus
+    (``com``), base orientation (``base_orientation``), base height (``base_height``), base
+    horizontal position (``base_position``) and velocity (``base_velocity``); minus
     ``torque`` (mean squared torque over limit) and ``action_rate`` (mean squared action change).
 
     **Episode end.** Terminated when the base falls below ``min_base_height`` (0.35 m), tilts more
@@ -368,6 +368,7 @@ class WalkEnv(gym.Env):
             "base_orientation": rewards.base_orientation(d.qpos[3:7], ref.qpos[3:7], c),
             "base_height": rewards.base_height(float(d.qpos[2]), float(ref.qpos[2]), c),
             "base_position": rewards.base_position(d.qpos[:2], ref.qpos[:2], c),
+            "base_velocity": rewards.base_velocity(d.qvel[:2], ref.qvel[:2], c),
             "torque": rewards.torque(d.actuator_force, self.torque_limits, c),
             "action_rate": rewards.action_rate(action, self._action, c),
         }
