@@ -5,10 +5,11 @@ the complete robot (a simplified-model policy through closed-loop inverse kinema
 would be deployed). The table reports, per cell:
 
 * environment steps and wall time until the mean training-episode return first reaches
-  ``threshold`` (the imitation reward is at most 1 per step at 50 Hz; tracking the shipped
-  reference with a zero residual earns about 34 on the complete robot and 27 on the simplified
-  one, so the default 45 asks for clearly better than the reference's open loop); wall time
-  includes the warm start's preparation;
+  ``threshold`` (the reward is at most 1.4 per step at 50 Hz; tracking the shipped reference
+  with a zero residual from random reset times earns about 86 on the complete robot and 72 on
+  the simplified one, falling after 1.7 s and 1.4 s on average, so the default 150 asks for
+  clearly better than the reference's open loop); wall time includes the warm start's
+  preparation;
 * the mean return at the end of the budget;
 * the success rate (full reference walked without falling) and the peak motor torque over its
   limit, on the complete robot.
@@ -40,7 +41,7 @@ class BenchConfig:
     seeds: int = 1
     actuations: tuple[str, ...] = ("simplified", "complete")
     inits: tuple[str, ...] = ("scratch", "warm")
-    threshold: float = 45.0
+    threshold: float = 150.0
     eval_seeds: int = 3
     base: TrainConfig = dataclasses.field(
         default_factory=lambda: TrainConfig(num_envs=16, n_steps=64, checkpoint_every=5)

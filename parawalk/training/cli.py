@@ -82,8 +82,8 @@ def _bench(args: argparse.Namespace) -> int:
         seeds=args.seeds,
         actuations=tuple(args.actuations),
         inits=tuple(args.inits),
-        threshold=args.threshold,
         eval_seeds=args.eval_seeds,
+        **({} if args.threshold is None else {"threshold": args.threshold}),
     )
     result = run_bench(cfg, args.out)
     print(format_table(result))
@@ -131,7 +131,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--seeds", type=int, default=1)
     p.add_argument("--actuations", nargs="+", choices=ACTUATIONS, default=list(ACTUATIONS))
     p.add_argument("--inits", nargs="+", choices=INITS, default=list(INITS))
-    p.add_argument("--threshold", type=float, default=45.0, help="tracking-return threshold")
+    p.add_argument(
+        "--threshold",
+        type=float,
+        default=None,
+        help="tracking-return threshold (default: BenchConfig's, 150)",
+    )
     p.add_argument("--eval-seeds", type=int, default=3)
     p.add_argument("--out", default="results/bench_rl")
     p.set_defaults(func=_bench)
