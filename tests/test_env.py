@@ -298,3 +298,22 @@ def test_play_command_writes_an_mp4(tmp_path, capsys: pytest.CaptureFixture[str]
     assert main(args) == 0
     assert out.stat().st_size > 0
     assert "stayed up" in capsys.readouterr().out
+
+
+def test_straying_from_the_reference_path_ends_the_episode() -> None:
+    env = WalkEnv(actuation="simplified")
+    env.reset(seed=0, options={"time": 1.0})
+    *_, terminated, _, _ = env.step(np.zeros(12))
+    assert not terminated
+    env.data.qpos[1] += 0.6  # sideways, upright: only the path check can end the episode
+    *_, terminated, _, _ = env.step(np.zeros(12))
+    assert terminated
+
+
+def test_share_of_resets_at_the_start() -> None:
+    always = EnvConfig(termination=TerminationConfig(reset_at_start_prob=1.0))
+    env = WalkEnv(actuation="simplified", config=always)
+    assert all(env.reset(seed=s)[1]["time"] == 0.0 for s in range(5))
+    never = EnvConfig(termination=TerminationConfig(reset_at_start_prob=0.0))
+    env = WalkEnv(actuation="simplified", config=never)
+    assert all(env.reset(seed=s)[1]["time"] > 0.0 for s in range(5))

@@ -80,11 +80,17 @@ class TerminationConfig:
     min_base_height: float = 0.35
     #: terminate when the base z axis tilts more than this from the vertical (rad)
     max_tilt: float = 0.8
+    #: terminate when the base is farther than this from the reference base horizontally (m)
+    max_base_position_error: float = 0.5
     #: truncate after this many seconds (also truncated when the reference ends)
     max_episode_s: float = 10.0
     #: reset times are drawn in [0, reference duration - min_remaining_s] (reference state
     #: initialisation)
     min_remaining_s: float = 1.0
+    #: share of the resets made at the start of the reference (t = 0) rather than at a uniform
+    #: time: the start from rest is where evaluation begins and, in a 10 s reference, only the
+    #: first 2 s of it (a policy trained with uniform resets fell there)
+    reset_at_start_prob: float = 0.2
 
 
 @dataclass

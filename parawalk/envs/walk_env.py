@@ -145,7 +145,9 @@ class WalkEnv(gym.Env):
     ``torque`` (mean squared torque over limit) and ``action_rate`` (mean squared action change).
 
     **Episode end.** Terminated when the base falls below ``min_base_height`` (0.35 m), tilts more
-    than ``max_tilt`` (0.8 rad), or the physics diverges (``info["unstable"]``). Truncated after
+    than ``max_tilt`` (0.8 rad), strays more than ``max_base_position_error`` (0.5 m) from the
+    reference base horizontally (the robot stopped following the motion: standing still is not
+    walking), or the physics diverges (``info["unstable"]``). Truncated after
     ``max_episode_s`` (10 s) or at the end of the reference. A walking reference shorter than
     ``max_episode_s`` is lengthened by repeating its steadiest gait cycle
     (``extend_reference``, see :func:`parawalk.gaits.extend.extend_gait`).
@@ -268,7 +270,10 @@ class WalkEnv(gym.Env):
         options = options or {}
         m, d = self.model, self.data
         self._latency = self._randomizer.sample(m, self.np_random).latency_steps
-        latest = max(0.0, self.reference.duration - self.cfg.termination.min_remaining_s)
+        term = self.cfg.termination
+        latest = max(0.0, self.reference.duration - term.min_remaining_s)
+        if self.np_random.uniform() < term.reset_at_start_prob:
+            latest = 0.0
         t0 = float(options.get("time", self.np_random.uniform(0.0, latest)))
         ref = self.reference.state(t0, self._quat_adr)
         mujoco.mj_resetData(m, d)
@@ -322,10 +327,12 @@ class WalkEnv(gym.Env):
         self._action = action
         reward = float(sum(terms.values()))
         tilt = np.arccos(np.clip(self._rotation()[2, 2], -1.0, 1.0))
+        off_path = float(np.linalg.norm(d.qpos[:2] - ref.qpos[:2]))
         terminated = bool(
             unstable
             or d.qpos[2] < self.cfg.termination.min_base_height
             or tilt > self.cfg.termination.max_tilt
+            or off_path > self.cfg.termination.max_base_position_error
         )
         truncated = bool(
             self._elapsed * self.dt >= self.cfg.termination.max_episode_s - 1e-9
