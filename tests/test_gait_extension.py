@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -52,14 +54,8 @@ def test_extended_walk_is_long_continuous_and_periodic(simplified: ReferenceGait
 def test_long_enough_or_unextendable(simplified: ReferenceGait) -> None:
     robot = load("battobot", "simplified")
     assert extend_gait(simplified, robot, 2.0) is simplified
-    short = ReferenceGait(
-        **{k: getattr(simplified, k) for k in ("t", "q", "v", "tau", "forces", "contacts")},
-        feet=simplified.feet,
-        com=simplified.com,
-        serial_q=simplified.serial_q,
-        serial_v=simplified.serial_v,
-        metadata={**simplified.metadata, "gait": {**simplified.metadata["gait"], "n_steps": 1}},
-    )
+    timing = {**simplified.metadata["gait"], "n_steps": 1}
+    short = dataclasses.replace(simplified, metadata={**simplified.metadata, "gait": timing})
     with pytest.raises(GaitFileError, match="two-step cycle"):
         extend_gait(short, robot, 10.0)
     with pytest.raises(GaitFileError, match="does not fit"):

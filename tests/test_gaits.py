@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from parawalk.cli import main
@@ -111,6 +112,13 @@ def test_shipped_gaits(variant: str) -> None:
     assert gait.variant == variant and gait.q.shape[1] == robot.model.nq
     assert gait.metadata["speed"] == 0.5
     assert gait.com[-1, 0] - gait.com[0, 0] > 1.0  # it walked
+    # straight ahead: no turn, no sideways drift, the feet kept apart
+    yaw = [pin.rpy.matrixToRpy(pin.Quaternion(q[3:7]).toRotationMatrix())[2] for q in gait.q]
+    assert np.degrees(np.abs(yaw)).max() < 2.0
+    assert np.abs(gait.q[:, 1]).max() < 0.06
+    assert (gait.feet[:, 0, 1] - gait.feet[:, 1, 1]).min() > 0.15
+    metrics = gait.metadata["metrics"]
+    assert metrics["friction_ok"] and metrics["cop_ok"] and metrics["torque_ratio"] < 1.0
     assert not gait.forces[~gait.contacts[:-1]].any()
 
 

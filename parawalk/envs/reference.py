@@ -218,11 +218,6 @@ def load_reference(
             gait = ReferenceGait.load(path)
             _FILE_REFERENCES[key] = load_reference(gait, robot, duration, extend)
         return _FILE_REFERENCES[key]
-    if (
-        extend
-        and source.duration < duration
-        and (source.variant or robot.variant) == robot.variant
-        and cycle_starts(source)
-    ):
-        source = extend_gait(source, robot, duration)
+    if extend and (source.variant or robot.variant) == robot.variant and cycle_starts(source):
+        source = extend_gait(source, robot, duration)  # unchanged when already long enough
     return from_gait(source, robot)
