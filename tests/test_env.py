@@ -5,7 +5,9 @@ from __future__ import annotations
 import dataclasses
 
 import gymnasium as gym
+import mujoco
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import parawalk.envs  # noqa: F401  (registers parawalk/Walk-v0)
@@ -155,13 +157,34 @@ def test_privileged_observation_layout() -> None:
     obs, info = env.reset(seed=0)
     assert obs.shape == (POLICY_OBS + PRIVILEGED_OBS,)
     assert np.allclose(obs, info["critic_obs"])
-    assert obs[48] == pytest.approx(env.data.qpos[2], abs=1e-6)
+    assert obs[POLICY_OBS] == pytest.approx(env.data.qpos[2], abs=1e-6)
     assert np.allclose(obs[0:3], [0.0, 0.0, -1.0], atol=0.1)
     assert np.allclose(obs[42:44] ** 2 @ np.ones(2), 1.0, atol=1e-6)
     for _ in range(5):
         obs, *_ = env.step(np.zeros(12))
     weight = env.robot.mass * 9.81
-    assert obs[73:79].reshape(2, 3)[:, 2].sum() == pytest.approx(weight, rel=0.05)
+    assert obs[-6:].reshape(2, 3)[:, 2].sum() == pytest.approx(weight, rel=0.05)
+
+
+def test_base_velocity_and_path_offset_observed() -> None:
+    # Indices 45-47: base velocity in the base frame; 48-49: the base's offset from the
+    # reference base in the reference's heading frame, which tells a policy walking ahead.
+    env = WalkEnv(actuation="simplified")
+    obs, _ = env.reset(seed=0, options={"time": 1.0})
+    assert np.allclose(obs[48:50], 0.0, atol=2e-3)
+    for _ in range(25):
+        obs, *_ = env.step(np.full(12, 0.3))
+    d = env.data
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, d.qpos[3:7])
+    assert np.allclose(obs[45:48], R.reshape(3, 3).T @ d.qvel[:3], atol=1e-5)
+    ref = env.reference_state()
+    ref_rot = pin.Quaternion(*ref.qpos[3:7]).matrix()  # Eigen order: w, x, y, z
+    heading = np.arctan2(ref_rot[1, 0], ref_rot[0, 0])
+    c, s = np.cos(heading), np.sin(heading)
+    world = np.array([[c, -s], [s, c]]) @ obs[48:50]
+    assert np.linalg.norm(world) > 0.01  # the robot left the path, by a known amount
+    assert np.allclose(world, d.qpos[:2] - ref.qpos[:2], atol=1e-5)
 
 
 def test_domain_randomisation_changes_the_model() -> None:

@@ -6,7 +6,7 @@
 * :class:`RslRlVecEnv`: rsl-rl's ``VecEnv`` contract over any such vector env (wrapped walking
   environments included, in this process or one process each). Observations are a
   ``TensorDict`` with groups ``policy`` and, when the environments put it in
-  ``info["critic_obs"]``, ``critic`` (79: policy + privileged); an env that ends is reset in the
+  ``info["critic_obs"]``, ``critic`` (81: policy + privileged); an env that ends is reset in the
   same step; ``extras["time_outs"]`` flags truncations, ``extras["log"]`` holds the mean reward
   terms of the step, the largest closure violation and the statistics of the episodes that ended.
 """

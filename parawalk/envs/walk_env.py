@@ -16,8 +16,8 @@ from parawalk.envs.reference import ReferenceMotion, ReferenceState, load_refere
 from parawalk.robots import Robot, load
 
 #: sizes of the observation groups (12 actuated joints)
-POLICY_OBS = 45
-PRIVILEGED_OBS = 34
+POLICY_OBS = 50
+PRIVILEGED_OBS = 31
 
 
 def build_model(robot: Robot, cfg: EnvConfig) -> mujoco.MjModel:
@@ -114,7 +114,7 @@ class WalkEnv(gym.Env):
     with ``tau_ref`` the reference feed-forward torque (``feedforward=True``), sent as a target
     offset so the torque limit holds on the total. A NaN or infinite action raises ``ValueError``.
 
-    **Observation space.** ``Box(-inf, inf, (45,), float32)`` (79 with ``privileged=True``):
+    **Observation space.** ``Box(-inf, inf, (50,), float32)`` (81 with ``privileged=True``):
 
     =======  ==================================================================
     index    quantity
@@ -126,15 +126,21 @@ class WalkEnv(gym.Env):
     30-41    previous action
     42-43    gait phase: sin(2 pi phase), cos(2 pi phase)
     44       commanded forward speed (m/s), from the reference
-    ---      privileged group (critic), with ``privileged=True``:
     45-47    base linear velocity, base frame (m/s)
-    48       base height (m)
-    49-60    serial joint positions minus the nominal pose (rad)
-    61-72    serial joint velocities (rad/s)
-    73-78    contact force on the left then right foot, world frame (N)
+    48-49    base horizontal position minus the reference's, in the reference's heading
+             frame (m): where the robot is along (48) and across (49) the reference path
+    ---      privileged group (critic), with ``privileged=True``:
+    50       base height (m)
+    51-62    serial joint positions minus the nominal pose (rad)
+    63-74    serial joint velocities (rad/s)
+    75-80    contact force on the left then right foot, world frame (N)
     =======  ==================================================================
 
-    :meth:`privileged_observation` always returns indices 45-78, for asymmetric actor-critic.
+    The base velocity and the offset from the reference path are what a tracking policy needs
+    to hold the reference's pace (on hardware they come from a state estimator and odometry,
+    as in motion-tracking controllers); without them the policy cannot tell that it walks
+    ahead of the reference. :meth:`privileged_observation` always returns indices 50-80, for
+    asymmetric actor-critic.
 
     **Rewards** (:mod:`parawalk.envs.rewards`, weights and widths in
     :class:`~parawalk.envs.config.RewardConfig`), each in ``info["reward_terms"]``, the reward
@@ -152,7 +158,7 @@ class WalkEnv(gym.Env):
     ``max_episode_s`` is lengthened by repeating its steadiest gait cycle
     (``extend_reference``, see :func:`parawalk.gaits.extend.extend_gait`).
 
-    **Info.** ``reward_terms``, ``critic_obs`` (the 79-dim observation with the privileged
+    **Info.** ``reward_terms``, ``critic_obs`` (the 81-dim observation with the privileged
     group), ``time`` (reference time, s), ``phase``, ``closure_pos`` and ``closure_rot`` (largest
     weld violation, m and rad), ``base_height``, ``unstable`` (after a step).
 
@@ -394,18 +400,31 @@ class WalkEnv(gym.Env):
         if self._noise.any():
             proprio += self.np_random.uniform(-self._noise, self._noise)
         phase = 2.0 * np.pi * ref.phase
-        obs = [proprio, self._action, [np.sin(phase), np.cos(phase), self.reference.speed]]
+        obs = [
+            proprio,
+            self._action,
+            [np.sin(phase), np.cos(phase), self.reference.speed],
+            R.T @ d.qvel[0:3],
+            self._path_offset(ref),
+        ]
         if self.cfg.privileged:
             obs.append(self.privileged_observation())
         return np.concatenate(obs).astype(np.float32)
 
+    def _path_offset(self, ref: ReferenceState) -> np.ndarray:
+        """Base horizontal position minus the reference's, in the reference's heading frame."""
+        w, x, y, z = ref.qpos[3:7]
+        yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        dx, dy = self.data.qpos[:2] - ref.qpos[:2]
+        c, s = np.cos(yaw), np.sin(yaw)
+        return np.array([c * dx + s * dy, -s * dx + c * dy])
+
     def privileged_observation(self) -> np.ndarray:
-        """Base linear velocity (base frame), base height, serial joint state (relative to the
-        nominal pose) and feet contact forces (world frame): observation indices 45-78."""
+        """Base height, serial joint state (relative to the nominal pose) and feet contact
+        forces (world frame): observation indices 50-80."""
         d = self.data
         return np.concatenate(
             [
-                self._rotation().T @ d.qvel[0:3],
                 [d.qpos[2]],
                 d.qpos[self._ser_q] - self._qpos0[self._ser_q],
                 d.qvel[self._ser_v],

@@ -26,11 +26,12 @@ from parawalk.gaits.reference_gait import ReferenceGait
 from parawalk.robots import Robot, load
 
 #: slices of the walking environment's observation (see parawalk.envs.walk_env): gravity and
-#: angular velocity of the base; gait phase and commanded speed. Joint positions (6-17),
-#: velocities (18-29) and the previous action (30-41) are the actuators' and are replaced.
-BASE, COMMAND = slice(0, 6), slice(42, 45)
+#: angular velocity of the base; gait phase, commanded speed, base velocity and offset from the
+#: reference path. Joint positions (6-17), velocities (18-29) and the previous action (30-41)
+#: are the actuators' and are replaced.
+BASE, COMMAND = slice(0, 6), slice(42, 50)
 #: serial joint positions and velocities in WalkEnv.privileged_observation()
-PRIV_SERIAL_POS, PRIV_SERIAL_VEL = slice(4, 16), slice(16, 28)
+PRIV_SERIAL_POS, PRIV_SERIAL_VEL = slice(1, 13), slice(13, 25)
 
 
 def complete_gait_from_serial(gait: ReferenceGait, robot: Robot | None = None) -> ReferenceGait:
@@ -86,7 +87,7 @@ def complete_gait_path(serial_gait: str | Path, out_dir: str | Path) -> Path:
 class SerialPolicyOnComplete(gym.Wrapper):
     """A complete-robot walking environment driven by a policy of the simplified model.
 
-    Observation and action spaces are those of the simplified environment (45 and 12). The
+    Observation and action spaces are those of the simplified environment (50 and 12). The
     wrapped environment must simulate the complete robot on a reference that moves the serial
     joints as the policy's simplified reference does (:func:`complete_gait_from_serial`).
     """
