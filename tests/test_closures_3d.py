@@ -28,7 +28,7 @@ from linkages import (
 )
 
 from parawalk.dynamics import ClosedLoopDynamics, constrained_dynamics_derivatives
-from parawalk.dynamics.closed_loop_dynamics import constraint_rows
+from parawalk.dynamics.closed_loop_dynamics import ClosedLoopDynamicsData, constraint_rows
 from parawalk.ocp import ActuationModelJointSelection, DifferentialActionModelClosedLoopFwdDynamics
 
 COMMON_JOINTS = ("crank", "lever", "u_joint_z")  # rod (3D model) = rod_b (spherical model)
@@ -182,14 +182,15 @@ def test_forward_equals_explicit_spherical_joint(seed: int) -> None:
     )
 
 
-@pytest.mark.parametrize("state", STATES)
-@pytest.mark.parametrize("case", CASES)
-def test_kkt_solve_matches_pinocchio_forward(case: str, state: str) -> None:
-    """Pinocchio's constraintDynamics solves 3D loops with v != 0 to the same solution."""
-    dyn, data, q, v, tau, _ = problem(case, state)
-    dyn.kkt_solve(data, q, v, tau)
-    check = dyn.createData()
-    ddq = pin.constraintDynamics(
+def pinocchio_constraint_dynamics(
+    dyn: ClosedLoopDynamics,
+    check: ClosedLoopDynamicsData,
+    q: np.ndarray,
+    v: np.ndarray,
+    tau: np.ndarray,
+) -> np.ndarray:
+    """Pinocchio's own constrained forward dynamics on ``check``'s data (the reference)."""
+    return pin.constraintDynamics(
         dyn.model,
         check.pinocchio,
         q,
@@ -199,6 +200,16 @@ def test_kkt_solve_matches_pinocchio_forward(case: str, state: str) -> None:
         check.constraint_datas,
         check.settings,
     )
+
+
+@pytest.mark.parametrize("state", STATES)
+@pytest.mark.parametrize("case", CASES)
+def test_kkt_solve_matches_pinocchio_forward(case: str, state: str) -> None:
+    """Pinocchio's constraintDynamics solves 3D loops with v != 0 to the same solution."""
+    dyn, data, q, v, tau, _ = problem(case, state)
+    dyn.kkt_solve(data, q, v, tau)
+    check = dyn.createData()
+    ddq = pinocchio_constraint_dynamics(dyn, check, q, v, tau)
     assert rel_err(data.ddq, ddq) <= 1e-10
     assert rel_err(data.lambda_c, check.pinocchio.lambda_c) <= 1e-10
 
@@ -268,16 +279,7 @@ def test_pinocchio_derivatives_of_3d_loops_are_wrong(state: str) -> None:
     "pinocchio" back-end refuses them. If this fails, Pinocchio was fixed: lift the refusal."""
     dyn, _, q, v, tau, (fd_q, fd_v, _) = problem("four_bar_3d", state)
     check = dyn.createData()
-    pin.constraintDynamics(
-        dyn.model,
-        check.pinocchio,
-        q,
-        v,
-        tau,
-        dyn.rigid_models,
-        check.constraint_datas,
-        check.settings,
-    )
+    pinocchio_constraint_dynamics(dyn, check, q, v, tau)
     ddq_dq, ddq_dv = pin.computeConstraintDynamicsDerivatives(
         dyn.model, check.pinocchio, dyn.rigid_models, check.constraint_datas, check.settings
     )[:2]
