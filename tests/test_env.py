@@ -326,11 +326,19 @@ def test_play_command_writes_an_mp4(tmp_path, capsys: pytest.CaptureFixture[str]
 def test_straying_from_the_reference_path_ends_the_episode() -> None:
     env = WalkEnv(actuation="simplified")
     env.reset(seed=0, options={"time": 1.0})
-    *_, terminated, _, _ = env.step(np.zeros(12))
-    assert not terminated
+    *_, terminated, _, info = env.step(np.zeros(12))
+    assert not terminated and info["termination"] == ""
     env.data.qpos[1] += 0.6  # sideways, upright: only the path check can end the episode
-    *_, terminated, _, _ = env.step(np.zeros(12))
-    assert terminated
+    *_, terminated, _, info = env.step(np.zeros(12))
+    assert terminated and info["termination"] == "off_path"
+
+
+def test_a_fall_is_named_in_info() -> None:
+    env = WalkEnv(actuation="simplified")
+    env.reset(seed=0, options={"time": 1.0})
+    env.data.qpos[2] -= 0.3  # the base below min_base_height
+    *_, terminated, _, info = env.step(np.zeros(12))
+    assert terminated and info["termination"] == "base_height"
 
 
 def test_share_of_resets_at_the_start() -> None:

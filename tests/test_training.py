@@ -227,6 +227,10 @@ def test_walk_env_simplified_policy_evaluated_on_complete_robot(tmp_path: Path) 
     assert 0.0 < summary["duration_s"] <= summary["target_duration_s"] + 1e-9
     assert summary["peak_torque_ratio"] <= 1.0 + 1e-6
     assert summary["closure_pos_m"] < 0.05
+    assert sum(summary["ends"].values()) == 1
+    ended = result["episodes"][0]["end"]
+    assert ended in ("time", "base_height", "tilt", "off_path", "unstable")
+    assert (ended == "time") == result["episodes"][0]["success"]
     assert (run / "eval_complete.json").is_file()
 
 
@@ -251,6 +255,7 @@ def test_bench_table_and_curves(tmp_path: Path) -> None:
     (row,) = result["rows"]
     assert row["actuation"] == "simplified" and row["init"] == "warm"
     assert 0.0 <= row["success_rate_complete"] <= 1.0
+    assert sum(row["ends_complete"].values()) == 1
     for name in ("bench_rl.json", "bench_rl.md", "learning_curves.png"):
         assert (tmp_path / name).is_file()
     assert "| simplified | warm | 0 |" in format_table(result)

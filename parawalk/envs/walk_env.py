@@ -160,7 +160,9 @@ class WalkEnv(gym.Env):
 
     **Info.** ``reward_terms``, ``critic_obs`` (the 81-dim observation with the privileged
     group), ``time`` (reference time, s), ``phase``, ``closure_pos`` and ``closure_rot`` (largest
-    weld violation, m and rad), ``base_height``, ``unstable`` (after a step).
+    weld violation, m and rad), ``base_height``; after a step, ``unstable`` and ``termination``
+    (why the episode was terminated: ``"unstable"``, ``"base_height"``, ``"tilt"``,
+    ``"off_path"``, or ``""``).
 
     Args:
         actuation: ``"complete"`` or ``"simplified"`` (overrides ``config.actuation``).
@@ -332,14 +334,8 @@ class WalkEnv(gym.Env):
         terms = self._reward_terms(ref, action)
         self._action = action
         reward = float(sum(terms.values()))
-        tilt = np.arccos(np.clip(self._rotation()[2, 2], -1.0, 1.0))
-        off_path = float(np.linalg.norm(d.qpos[:2] - ref.qpos[:2]))
-        terminated = bool(
-            unstable
-            or d.qpos[2] < self.cfg.termination.min_base_height
-            or tilt > self.cfg.termination.max_tilt
-            or off_path > self.cfg.termination.max_base_position_error
-        )
+        termination = self._termination(ref, unstable)
+        terminated = bool(termination)
         truncated = bool(
             self._elapsed * self.dt >= self.cfg.termination.max_episode_s - 1e-9
             or self._time >= self.reference.duration - 1e-9
@@ -347,11 +343,26 @@ class WalkEnv(gym.Env):
         obs = self._observation(ref)
         info = self._info(ref, terms, obs)
         info["unstable"] = unstable
+        info["termination"] = termination
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, truncated, info
 
     # ----- internals -----------------------------------------------------------------------
+    def _termination(self, ref: ReferenceState, unstable: bool) -> str:
+        """Why the episode ends now (``""`` if it goes on): ``"unstable"``, ``"base_height"``,
+        ``"tilt"`` or ``"off_path"``, checked in that order."""
+        term, d = self.cfg.termination, self.data
+        if unstable:
+            return "unstable"
+        if d.qpos[2] < term.min_base_height:
+            return "base_height"
+        if np.arccos(np.clip(self._rotation()[2, 2], -1.0, 1.0)) > term.max_tilt:
+            return "tilt"
+        if np.linalg.norm(d.qpos[:2] - ref.qpos[:2]) > term.max_base_position_error:
+            return "off_path"
+        return ""
+
     def _targets(self, ref: ReferenceState, action: np.ndarray) -> np.ndarray:
         """Position-actuator controls: reference + residual, with the velocity target and the
         feed-forward torque folded in as an offset of kp."""

@@ -11,7 +11,8 @@ would be deployed). The table reports, per cell:
   clearly better than the reference's open loop); wall time includes the warm start's
   preparation;
 * the mean return at the end of the budget;
-* the success rate (full reference walked without falling) and the peak motor torque over its
+* the success rate (full reference walked without falling), the mean time walked, how the
+  evaluation episodes ended (``time``, a fall, ``off_path``) and the peak motor torque over its
   limit, on the complete robot.
 
 Runs live in ``<out>/runs/<actuation>-<init>-s<seed>`` and are resumed when the bench is rerun,
@@ -82,6 +83,7 @@ def run_cell(cfg: BenchConfig, actuation: str, init: str, seed: int, out: Path) 
         "wall_s": curve[-1]["wall_time_s"] if curve else math.nan,
         "success_rate_complete": ev["success_rate"],
         "duration_s_complete": ev["duration_s"],
+        "ends_complete": ev["ends"],
         "peak_motor_torque_ratio": ev["peak_torque_ratio"],
         "run_dir": str(run_dir),
     }
@@ -91,9 +93,9 @@ def format_table(result: dict[str, Any]) -> str:
     """The bench table in Markdown."""
     head = (
         "| model | init | seed | steps to threshold | wall s to threshold | final return "
-        "| wall s | success (complete) | walked s (complete) | peak torque / limit |"
+        "| wall s | success (complete) | walked s (complete) | ends | peak torque / limit |"
     )
-    lines = [head, "|" + "---|" * 10]
+    lines = [head, "|" + "---|" * 11]
     for r in result["rows"]:
         reached = not math.isnan(r["steps_to_threshold"])
         steps = f"{r['steps_to_threshold']:.0f}" if reached else "not reached"
@@ -102,6 +104,7 @@ def format_table(result: dict[str, Any]) -> str:
             f"| {r['actuation']} | {r['init']} | {r['seed']} | {steps} "
             f"| {wall} | {r['final_mean_return']:.1f} | {r['wall_s']:.0f} "
             f"| {100 * r['success_rate_complete']:.0f} % | {r['duration_s_complete']:.2f} "
+            f"| {', '.join(f'{n} {why}' for why, n in r['ends_complete'].items())} "
             f"| {r['peak_motor_torque_ratio']:.2f} |"
         )
     return "\n".join(lines)

@@ -6,6 +6,9 @@ deterministic policy until a fall or the end (``max_episode_s`` or the end of th
 Per episode it measures:
 
 * ``success``: the whole duration walked without falling;
+* ``end``: why the episode ended, ``"time"`` (the full duration) or the environment's
+  ``info["termination"]`` (``"base_height"`` or ``"tilt"``: a fall; ``"off_path"``: more than
+  ``max_base_position_error`` from the reference base; ``"unstable"``);
 * ``joint_rms_rad``: RMS error of the 12 serial joints against the reference;
 * ``base_error_m``: horizontal distance between the base and the reference base at the end;
 * ``speed_mps``: achieved forward speed, next to the reference's;
@@ -99,6 +102,7 @@ def run_episode(
     return {
         "seed": seed,
         "success": bool(not terminated and duration >= horizon - walk.dt),
+        "end": (info.get("termination") or "terminated") if terminated else "time",
         "duration_s": duration,
         "target_duration_s": horizon,
         "joint_rms_rad": float(np.sqrt(np.mean(sq_err))),
@@ -122,7 +126,8 @@ def write_video(path: Path, frames: list[np.ndarray], fps: int) -> None:
 
 
 def summarize(episodes: list[dict[str, Any]]) -> dict[str, float]:
-    """Means over episodes (success as a share), maxima for peaks and violations."""
+    """Means over episodes (success as a share), maxima for peaks and violations, and how many
+    episodes ended for each reason (``ends``)."""
     mean = {
         k: float(np.mean([e[k] for e in episodes]))
         for k in ("success", "duration_s", "joint_rms_rad", "base_error_m", "speed_mps")
@@ -131,9 +136,13 @@ def summarize(episodes: list[dict[str, Any]]) -> dict[str, float]:
         k: float(np.max([e[k] for e in episodes]))
         for k in ("peak_torque_ratio", "rms_torque_ratio", "closure_pos_m", "closure_rot_rad")
     }
+    ends: dict[str, int] = {}
+    for e in episodes:
+        ends[e["end"]] = ends.get(e["end"], 0) + 1
     return {
         "success_rate": mean.pop("success"),
         **mean,
+        "ends": ends,
         "reference_speed_mps": episodes[0]["reference_speed_mps"],
         "target_duration_s": episodes[0]["target_duration_s"],
         **worst,
@@ -201,7 +210,8 @@ def format_summary(result: dict[str, Any]) -> str:
     lines = [
         f"{result['run']}: {result['trained_on']} policy on the {result['robot']} robot, "
         f"{len(result['episodes'])} episodes of up to {s['target_duration_s']:.2f} s",
-        f"  success {100 * s['success_rate']:.0f} %   mean duration {s['duration_s']:.2f} s",
+        f"  success {100 * s['success_rate']:.0f} %   mean duration {s['duration_s']:.2f} s   "
+        f"ends: {', '.join(f'{n} {why}' for why, n in s['ends'].items())}",
         f"  joint RMS error {s['joint_rms_rad']:.3f} rad   base error {s['base_error_m']:.3f} m",
         f"  speed {s['speed_mps']:.3f} m/s (reference {s['reference_speed_mps']:.3f})",
         f"  torque / limit: peak {s['peak_torque_ratio']:.2f}, RMS {s['rms_torque_ratio']:.2f}",
