@@ -234,6 +234,37 @@ def test_walk_env_simplified_policy_evaluated_on_complete_robot(tmp_path: Path) 
     assert (run / "eval_complete.json").is_file()
 
 
+def test_best_policy_is_selected_and_evaluated(tmp_path: Path) -> None:
+    pytest.importorskip("parawalk.envs.walk_env")
+    from parawalk.training.evaluate import evaluate
+
+    cfg = TrainConfig(
+        algo="rsl-rl",
+        actuation="simplified",
+        steps=96,
+        num_envs=2,
+        n_steps=16,
+        hidden=(16,),
+        checkpoint_every=1,
+        select_every=1,
+        select_episodes=1,
+        norm_episodes=1,
+    )
+    run = train(cfg, tmp_path / "run", progress=False)
+    rows = (run / "selection.csv").read_text().splitlines()
+    assert rows[0].startswith("env_steps,duration_s,base_error_m") and len(rows) == 1 + 3
+    best = json.loads((run / "best" / "policy.json").read_text())
+    walked = [float(r.split(",")[1]) for r in rows[1:]]
+    assert best["selection"]["duration_s"] == pytest.approx(max(walked), abs=1e-6)
+    assert best["env_steps"] in [int(r.split(",")[0]) for r in rows[1:]]
+    result = evaluate(run, robot="simplified", seeds=1, video=False)
+    assert result["policy"] == "best" and result["env_steps"] == best["env_steps"]
+    final = evaluate(run, robot="simplified", seeds=1, video=False, which="final")
+    assert final["policy"] == "final" and final["env_steps"] == 96
+    with pytest.raises(ValueError, match="which"):
+        evaluate(run, robot="simplified", seeds=1, video=False, which="last")
+
+
 @pytest.mark.parametrize("algo", ["sb3", "rsl-rl"])
 def test_environments_in_subprocesses(algo: str, tmp_path: Path) -> None:
     cfg = tiny(algo, steps=64, vector_env="async")

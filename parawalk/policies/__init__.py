@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Policy", "export_onnx", "load_policy"]
+__all__ = ["Policy", "export_onnx", "load_policy", "torch_policy"]
 
 
 class Policy:
@@ -57,17 +57,20 @@ def load_policy(path: str | Path) -> Policy:
         meta = json.loads(meta_path.read_text()) if meta_path.is_file() else {}
         return Policy(lambda obs: session.run(None, {"obs": obs})[0], meta)
 
-    import torch
-
     from parawalk.policies.networks import load_policy_net
 
-    net, meta = load_policy_net(path)
+    return torch_policy(*load_policy_net(path))
+
+
+def torch_policy(net: Any, metadata: dict[str, Any]) -> Policy:
+    """A :class:`Policy` evaluating the torch module ``net`` (without gradients)."""
+    import torch
 
     def forward(obs: np.ndarray) -> np.ndarray:
         with torch.no_grad():
             return net(torch.from_numpy(obs)).numpy()
 
-    return Policy(forward, meta)
+    return Policy(forward, metadata)
 
 
 def export_onnx(run_dir_or_ckpt: str | Path, out_path: str | Path, atol: float = 1e-5) -> float:

@@ -13,7 +13,7 @@ would be deployed). The table reports, per cell:
 * the mean return at the end of the budget;
 * the success rate (full reference walked without falling), the mean time walked, how the
   evaluation episodes ended (``time``, a fall, ``off_path``) and the peak motor torque over its
-  limit, on the complete robot.
+  limit, on the complete robot, of the best policy kept during training (and at which step).
 
 Runs live in ``<out>/runs/<actuation>-<init>-s<seed>`` and are resumed when the bench is rerun,
 so an interrupted bench continues where it stopped. ``bench_rl.json`` (table, bench config, the
@@ -45,7 +45,7 @@ class BenchConfig:
     threshold: float = 150.0
     eval_seeds: int = 3
     base: TrainConfig = dataclasses.field(
-        default_factory=lambda: TrainConfig(num_envs=16, n_steps=64, checkpoint_every=5)
+        default_factory=lambda: TrainConfig(num_envs=32, n_steps=128, checkpoint_every=2)
     )
 
 
@@ -72,7 +72,8 @@ def run_cell(cfg: BenchConfig, actuation: str, init: str, seed: int, out: Path) 
         train(train_cfg, run_dir)
     curve = ck.read_progress(run_dir)
     steps, wall = first_reaching(curve, cfg.threshold)
-    ev = evaluate(run_dir, robot="complete", seeds=cfg.eval_seeds, video=False)["summary"]
+    ev_result = evaluate(run_dir, robot="complete", seeds=cfg.eval_seeds, video=False)
+    ev = ev_result["summary"]
     return {
         "actuation": actuation,
         "init": init,
@@ -84,6 +85,8 @@ def run_cell(cfg: BenchConfig, actuation: str, init: str, seed: int, out: Path) 
         "success_rate_complete": ev["success_rate"],
         "duration_s_complete": ev["duration_s"],
         "ends_complete": ev["ends"],
+        "evaluated_policy": ev_result["policy"],
+        "evaluated_policy_env_steps": ev_result["env_steps"],
         "peak_motor_torque_ratio": ev["peak_torque_ratio"],
         "run_dir": str(run_dir),
     }
@@ -93,9 +96,10 @@ def format_table(result: dict[str, Any]) -> str:
     """The bench table in Markdown."""
     head = (
         "| model | init | seed | steps to threshold | wall s to threshold | final return "
-        "| wall s | success (complete) | walked s (complete) | ends | peak torque / limit |"
+        "| wall s | evaluated policy | success (complete) | walked s (complete) | ends "
+        "| peak torque / limit |"
     )
-    lines = [head, "|" + "---|" * 11]
+    lines = [head, "|" + "---|" * 12]
     for r in result["rows"]:
         reached = not math.isnan(r["steps_to_threshold"])
         steps = f"{r['steps_to_threshold']:.0f}" if reached else "not reached"
@@ -103,6 +107,7 @@ def format_table(result: dict[str, Any]) -> str:
         lines.append(
             f"| {r['actuation']} | {r['init']} | {r['seed']} | {steps} "
             f"| {wall} | {r['final_mean_return']:.1f} | {r['wall_s']:.0f} "
+            f"| {r['evaluated_policy']} ({r['evaluated_policy_env_steps']} steps) "
             f"| {100 * r['success_rate_complete']:.0f} % | {r['duration_s_complete']:.2f} "
             f"| {', '.join(f'{n} {why}' for why, n in r['ends_complete'].items())} "
             f"| {r['peak_motor_torque_ratio']:.2f} |"

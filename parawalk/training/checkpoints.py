@@ -28,6 +28,8 @@ from parawalk.utils.io import atomic_open, versions, write_json
 __all__ = ["atomic_open", "versions", "write_json"]  # re-exported for the training modules
 
 CHECKPOINT = "checkpoint.pt"
+#: sub-directory of a run holding the best policy kept by the selection during training
+BEST = "best"
 CONFIG = "config.json"
 PROGRESS = "progress.csv"
 PROGRESS_HEADER = "env_steps,wall_time_s,mean_return,mean_length\n"
@@ -95,6 +97,19 @@ def append_progress(
         f.write(PROGRESS_HEADER)
         f.writelines(kept)
         f.write(f"{env_steps},{wall_time:.3f},{mean_return:.6g},{mean_length:.6g}\n")
+
+
+def append_csv(path: str | Path, row: dict[str, float]) -> None:
+    """Append ``row`` (its first key being ``env_steps``) to a CSV file, atomically; rows at or
+    beyond its ``env_steps``, left by an interrupted run, are dropped first."""
+    path = Path(path)
+    lines = path.read_text().splitlines(keepends=True)[1:] if path.exists() else []
+    kept = [line for line in lines if int(line.split(",")[0]) < row["env_steps"]]
+    with atomic_open(path) as f:
+        f.write(",".join(row) + "\n")
+        f.writelines(kept)
+        f.write(",".join(f"{v:.6g}" if isinstance(v, float) else str(v) for v in row.values()))
+        f.write("\n")
 
 
 def read_progress(run_dir: str | Path) -> list[dict[str, float]]:

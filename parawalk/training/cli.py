@@ -59,6 +59,7 @@ def _eval(args: argparse.Namespace) -> int:
         reset_noise=args.reset_noise,
         randomize=args.randomize,
         video=not args.no_video,
+        which="final" if args.final else "best",
     )
     print(format_summary(result))
     return 0
@@ -117,10 +118,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--reset-noise", type=float, default=0.02, help="joint noise at reset (rad)")
     p.add_argument("--randomize", action="store_true", help="domain randomisation on")
     p.add_argument("--no-video", action="store_true")
+    p.add_argument(
+        "--final",
+        action="store_true",
+        help="evaluate the last policy, not the best one kept during training (<run>/best)",
+    )
     p.set_defaults(func=_eval)
 
     p = subparsers.add_parser("export", help="export a policy to ONNX (checked with onnxruntime)")
-    p.add_argument("run", help="run directory or policy.pt")
+    p.add_argument("run", help="run directory (final policy), <run>/best or a policy.pt")
     p.add_argument("-o", "--output", help="default: <run>/policy.onnx")
     p.set_defaults(func=_export)
 

@@ -71,6 +71,14 @@ class TrainConfig:
             rather than destroying it.
         checkpoint_every: PPO iterations between atomic checkpoints (``--resume`` loses at most
             this many).
+        select_every: PPO iterations between evaluations of the deterministic policy on
+            ``select_episodes`` episodes from the start of the reference, on the training
+            robot (at the next checkpoint); the best policy so far (longest time walked, then
+            smallest distance to the reference base) is kept in ``<run>/best``, since PPO's
+            last policy is not its best. 0 turns the selection off; it needs the walking
+            environment (``env_id`` ``parawalk/Walk-v0``), whose time walked it measures.
+        select_episodes: episodes of each selection evaluation (seeds distinct from
+            ``parawalk eval``'s, so the reported evaluation is not the one that chose).
         device: torch device of the learner (``"cpu"``, ``"cuda"``, ``"cuda:1"``...).
         vector_env: ``"sync"`` (environments stepped in this process) or ``"async"`` (one process
             per environment: the way to use many CPU cores, the simulation being on the CPU).
@@ -104,6 +112,8 @@ class TrainConfig:
     log_std_scratch: float = -0.5
     log_std_warm: float = -2.0
     checkpoint_every: int = 5
+    select_every: int = 10
+    select_episodes: int = 2
     device: str = "cpu"
     vector_env: str = "sync"
     torch_threads: int = 1
@@ -128,6 +138,8 @@ class TrainConfig:
             raise ValueError(f"vector_env must be 'sync' or 'async', not {self.vector_env!r}")
         if min(self.steps, self.num_envs, self.n_steps, self.checkpoint_every) < 1:
             raise ValueError("steps, num_envs, n_steps and checkpoint_every must be positive")
+        if self.select_every < 0 or self.select_episodes < 1:
+            raise ValueError("select_every must be >= 0 and select_episodes >= 1")
         self.hidden = tuple(int(h) for h in self.hidden)
         if isinstance(self.warm, dict):
             self.warm = WarmStartConfig(**self.warm)

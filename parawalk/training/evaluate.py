@@ -16,6 +16,9 @@ Per episode it measures:
   (sampled at the policy rate), per actuator, and their maxima;
 * ``closure_pos_m`` / ``closure_rot_rad``: largest loop-closure violation (complete robot).
 
+The policy is the best one kept by the selection during training (``<run>/best``, see
+:class:`PolicySelector`), unless asked for the final one or the run has none.
+
 A policy trained on the simplified model is evaluated on the complete robot through closed-loop
 inverse kinematics (:class:`~parawalk.training.transfer.SerialPolicyOnComplete`), tracking the
 same motion converted to the complete model, which is how it would be deployed. The first episode
@@ -117,6 +120,44 @@ def run_episode(
     }
 
 
+#: first episode seed of the selection evaluations during training (``parawalk eval`` uses 0..)
+SELECTION_SEED = 1000
+
+
+class PolicySelector:
+    """Scores policies during training, on the training robot, from the start of the reference.
+
+    A policy's score is ``(mean time walked, -mean distance to the reference base at the end)``
+    over ``episodes`` episodes (seeds from :data:`SELECTION_SEED`, joint noise ``reset_noise``):
+    higher is better, compared as a tuple.
+    """
+
+    def __init__(
+        self, cfg: TrainConfig, work_dir: Path, episodes: int, reset_noise: float = 0.02
+    ) -> None:
+        self.env = make_eval_env(cfg, cfg.actuation, work_dir, reset_noise, randomize=False)
+        self.episodes = episodes
+
+    def score(self, policy: Policy) -> dict[str, Any]:
+        eps = [run_episode(self.env, policy, SELECTION_SEED + k) for k in range(self.episodes)]
+        return {
+            "duration_s": float(np.mean([e["duration_s"] for e in eps])),
+            "base_error_m": float(np.mean([e["base_error_m"] for e in eps])),
+            "speed_mps": float(np.mean([e["speed_mps"] for e in eps])),
+            "success_rate": float(np.mean([e["success"] for e in eps])),
+        }
+
+    @staticmethod
+    def better(a: dict[str, Any], b: dict[str, Any] | None) -> bool:
+        """Whether score ``a`` beats ``b`` (``None``: nothing yet)."""
+        if b is None:
+            return True
+        return (a["duration_s"], -a["base_error_m"]) > (b["duration_s"], -b["base_error_m"])
+
+    def close(self) -> None:
+        self.env.close()
+
+
 def write_video(path: Path, frames: list[np.ndarray], fps: int) -> None:
     import imageio.v2 as imageio
 
@@ -157,8 +198,12 @@ def evaluate(
     randomize: bool = False,
     video: bool = True,
     out_dir: str | Path | None = None,
+    which: str = "best",
 ) -> dict[str, Any]:
     """Evaluate the policy of ``run_dir`` on ``robot`` over ``seeds`` episodes.
+
+    ``which="best"`` takes the policy kept by the selection during training (``<run>/best``)
+    when there is one, else the final policy; ``"final"`` the last one.
 
     Writes ``eval_<robot>.json`` (and ``eval_<robot>.mp4``) into ``out_dir`` (default: the run
     directory) and returns the summary and the episodes.
@@ -166,7 +211,10 @@ def evaluate(
     run_dir = Path(run_dir)
     cfg = ck.load_run_config(run_dir)
     out = Path(out_dir) if out_dir is not None else run_dir
-    policy = load_policy(run_dir)
+    if which not in ("best", "final"):
+        raise ValueError(f"which must be 'best' or 'final', not {which!r}")
+    chosen = "best" if which == "best" and (run_dir / ck.BEST / "policy.pt").is_file() else "final"
+    policy = load_policy(run_dir / ck.BEST if chosen == "best" else run_dir)
     env = make_eval_env(cfg, robot, out, reset_noise, randomize)
     episodes = [run_episode(env, policy, seed) for seed in range(seeds)]
     env.close()
@@ -174,6 +222,7 @@ def evaluate(
         "run": str(run_dir),
         "trained_on": cfg.actuation,
         "robot": robot,
+        "policy": chosen,
         "env_steps": policy.metadata.get("env_steps"),
         "reset_noise_rad": reset_noise,
         "randomize": randomize,
@@ -209,7 +258,8 @@ def format_summary(result: dict[str, Any]) -> str:
     s = result["summary"]
     lines = [
         f"{result['run']}: {result['trained_on']} policy on the {result['robot']} robot, "
-        f"{len(result['episodes'])} episodes of up to {s['target_duration_s']:.2f} s",
+        f"{len(result['episodes'])} episodes of up to {s['target_duration_s']:.2f} s, "
+        f"{result['policy']} policy ({result['env_steps']} steps)",
         f"  success {100 * s['success_rate']:.0f} %   mean duration {s['duration_s']:.2f} s   "
         f"ends: {', '.join(f'{n} {why}' for why, n in s['ends'].items())}",
         f"  joint RMS error {s['joint_rms_rad']:.3f} rad   base error {s['base_error_m']:.3f} m",

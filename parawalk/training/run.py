@@ -10,7 +10,10 @@
    :class:`~parawalk.training.rsl_rl_runner.RslRlRunner`), loads the last checkpoint or the warm
    start, and trains to ``cfg.steps`` environment steps;
 4. every ``checkpoint_every`` iterations, atomically writes the learner state, the deployable
-   policy and one learning-curve point.
+   policy and one learning-curve point;
+5. every ``select_every`` iterations (at a checkpoint), scores the deterministic policy from the
+   start of the reference on the training robot and keeps the best so far in ``<run>/best``
+   (:class:`~parawalk.training.evaluate.PolicySelector`; scores in ``selection.csv``).
 
 Wall time in ``progress.csv`` includes the preparation (rollouts, cloning), so warm and scratch
 runs are compared at equal cost.
@@ -34,6 +37,7 @@ from parawalk.training.envs import ObsNormalizer, load_normalizers, save_normali
 ENV_ID = "parawalk/Walk-v0"
 NORMALIZER = "normalizer.npz"
 WARM_START = "warm_start.pt"
+SELECTION = "selection.csv"
 
 
 class Learner(Protocol):
@@ -125,6 +129,46 @@ def policy_net(
     return net
 
 
+class _Selection:
+    """Keeps the best policy of a run in ``<run>/best`` (see ``TrainConfig.select_every``).
+
+    The best score so far is read back from ``best/policy.json`` on resume; every scored policy
+    is a row of ``selection.csv`` (env steps, mean time walked, base error, speed, success).
+    """
+
+    def __init__(self, cfg: TrainConfig, run_dir: Path, env_steps: int) -> None:
+        self.cfg, self.run_dir = cfg, run_dir
+        self.last = env_steps
+        self._selector: Any = None
+        best = run_dir / ck.BEST / "policy.json"
+        self.best = json.loads(best.read_text()).get("selection") if best.is_file() else None
+
+    def consider(self, net: PolicyNet, meta: dict[str, Any]) -> None:
+        """Score ``net`` if ``select_every`` iterations have passed; keep it if it is the best."""
+        from parawalk.policies import torch_policy
+        from parawalk.training.evaluate import PolicySelector
+
+        cfg, steps = self.cfg, meta["env_steps"]
+        if (
+            not cfg.select_every
+            or cfg.env_id != ENV_ID
+            or steps - self.last < cfg.select_every * cfg.batch_size
+        ):
+            return
+        self.last = steps
+        if self._selector is None:
+            self._selector = PolicySelector(cfg, self.run_dir, cfg.select_episodes)
+        score = self._selector.score(torch_policy(net, meta))
+        ck.append_csv(self.run_dir / SELECTION, {"env_steps": steps, **score})
+        if PolicySelector.better(score, self.best):
+            self.best = score
+            save_policy(self.run_dir / ck.BEST, net, {**meta, "selection": score})
+
+    def close(self) -> None:
+        if self._selector is not None:
+            self._selector.close()
+
+
 def _reference(cfg: TrainConfig, run_dir: Path) -> str | None:
     """The run's reference gait: the configured one; for the complete walking robot without a
     shipped complete gait, the shipped simplified walk converted by closed-loop inverse
@@ -201,6 +245,8 @@ def train(
         "seed": cfg.seed,
     }
 
+    selection = _Selection(cfg, run_dir, learner.env_steps)
+
     def on_checkpoint() -> None:
         elapsed = wall + time.perf_counter() - clock
         state = {**learner.state(), "wall_time_s": elapsed}
@@ -210,6 +256,7 @@ def train(
         mean_return, mean_length = learner.episode_stats()
         if not math.isnan(mean_return):
             ck.append_progress(run_dir, learner.env_steps, elapsed, mean_return, mean_length)
+        selection.consider(net, {**meta, "env_steps": learner.env_steps})
 
     if not (run_dir / "policy.pt").exists():
         save_policy(
@@ -232,5 +279,6 @@ def train(
         raise
     finally:
         learner.close()
+        selection.close()
     bar.close()
     return run_dir
