@@ -290,3 +290,16 @@ def test_bench_table_and_curves(tmp_path: Path) -> None:
     for name in ("bench_rl.json", "bench_rl.md", "learning_curves.png"):
         assert (tmp_path / name).is_file()
     assert "| simplified | warm | 0 |" in format_table(result)
+
+
+def test_warm_runs_take_their_own_step_size() -> None:
+    from parawalk.training.rsl_rl_runner import rsl_rl_config
+
+    warm = TrainConfig(init="warm", lr=3e-4, lr_warm=2e-5, desired_kl=0.01, desired_kl_warm=0.002)
+    scratch = TrainConfig(init="scratch", lr=3e-4, lr_warm=2e-5, desired_kl=0.01)
+    assert rsl_rl_config(warm, False)["algorithm"]["learning_rate"] == 2e-5
+    assert rsl_rl_config(warm, False)["algorithm"]["desired_kl"] == 0.002
+    assert rsl_rl_config(scratch, False)["algorithm"]["learning_rate"] == 3e-4
+    assert rsl_rl_config(scratch, False)["algorithm"]["desired_kl"] == 0.01
+    fixed = TrainConfig(init="warm", desired_kl_warm=None)
+    assert rsl_rl_config(fixed, False)["algorithm"]["schedule"] == "fixed"

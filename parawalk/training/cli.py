@@ -33,9 +33,11 @@ def _train(args: argparse.Namespace) -> int:
             return 130
     else:
         options = json.loads(Path(args.config).read_text()) if args.config else {}
-        for key in ("algo", "actuation", "init", "steps", "seed", "num_envs", "n_steps", "lr"):
+        for key in ("algo", "actuation", "init", "steps", "seed", "num_envs", "n_steps"):
             if getattr(args, key) is not None:
                 options[key] = getattr(args, key)
+        if args.lr is not None:  # the learning rate of this run, whichever its start
+            options["lr_warm" if options.get("init") == "warm" else "lr"] = args.lr
         for key in ("device", "reference", "checkpoint_every"):
             if getattr(args, key) is not None:
                 options[key] = getattr(args, key)
@@ -102,7 +104,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int)
     p.add_argument("--num-envs", type=int, help="parallel environments (scale up on big machines)")
     p.add_argument("--n-steps", type=int, help="steps per environment and PPO iteration")
-    p.add_argument("--lr", type=float)
+    p.add_argument("--lr", type=float, help="(initial) PPO learning rate of the run")
     p.add_argument("--device", help="torch device of the learner: cpu, cuda, cuda:1...")
     p.add_argument("--reference", help="reference gait .npz (default: the shipped walk)")
     p.add_argument("--checkpoint-every", type=int, help="PPO iterations between checkpoints")

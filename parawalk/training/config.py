@@ -55,15 +55,24 @@ class TrainConfig:
         seed: seed of the networks, the environments and the sampling.
         num_envs: parallel environments; the main knob for a GPU or a cluster.
         n_steps: steps per environment and per PPO iteration (batch = ``num_envs * n_steps``).
-        lr: Adam learning rate of PPO.
+        lr: Adam learning rate of PPO for a scratch run (the initial one with rsl-rl's
+            adaptive schedule).
+        lr_warm: the same for a warm run: small, so that the first iteration, before the
+            schedule has adapted, does not move the clone by more than the later ones (from
+            3e-4 the first iteration moved it by a KL of 0.06, the next ones by 0.01).
         gamma: discount factor.
         gae_lambda: GAE parameter.
         n_epochs: PPO epochs per iteration.
         num_mini_batches: minibatches per epoch.
         clip_range: PPO ratio clipping.
         entropy_coef: entropy bonus.
-        desired_kl: target KL of rsl-rl's adaptive learning rate (``None``: fixed ``lr``); SB3
-            stops an update early at 1.5 times this value.
+        desired_kl: target KL of rsl-rl's adaptive learning rate for a scratch run (``None``:
+            fixed ``lr``); SB3 stops an update early at 1.5 times this value. rsl-rl lowers the
+            rate only above twice the target, per minibatch, so an iteration moves the policy by
+            a KL of two to five times it.
+        desired_kl_warm: the same for a warm run: smaller, so that PPO refines the warm start
+            instead of leaving it (with 0.01, a complete warm policy walked 8.1 s after 45 000
+            steps and under 4 s after 250 000).
         hidden: hidden layer sizes of the actor and of the critic.
         activation: ``"elu"`` or ``"tanh"``.
         log_std_scratch: initial log std of the actions for a scratch run.
@@ -100,6 +109,7 @@ class TrainConfig:
     num_envs: int = 4
     n_steps: int = 256
     lr: float = 3e-4
+    lr_warm: float = 1e-5
     gamma: float = 0.99
     gae_lambda: float = 0.95
     n_epochs: int = 5
@@ -107,6 +117,7 @@ class TrainConfig:
     clip_range: float = 0.2
     entropy_coef: float = 0.0
     desired_kl: float | None = 0.01
+    desired_kl_warm: float | None = 0.002
     hidden: tuple[int, ...] = (256, 128)
     activation: str = "elu"
     log_std_scratch: float = -0.5
@@ -157,6 +168,16 @@ class TrainConfig:
     @property
     def initial_log_std(self) -> float:
         return self.log_std_warm if self.init == "warm" else self.log_std_scratch
+
+    @property
+    def initial_lr(self) -> float:
+        """This run's (initial) PPO learning rate, ``lr`` or ``lr_warm``."""
+        return self.lr_warm if self.init == "warm" else self.lr
+
+    @property
+    def kl_target(self) -> float | None:
+        """The target KL of this run's PPO updates (``desired_kl`` or ``desired_kl_warm``)."""
+        return self.desired_kl_warm if self.init == "warm" else self.desired_kl
 
     def make_env_kwargs(self) -> dict[str, Any]:
         """Keyword arguments of ``gymnasium.make(env_id, ...)``."""

@@ -52,7 +52,7 @@ class Sb3Runner:
         self.model = PPO(
             "MlpPolicy",
             venv,
-            learning_rate=cfg.lr,
+            learning_rate=cfg.initial_lr,
             n_steps=cfg.n_steps,
             batch_size=max(1, cfg.batch_size // cfg.num_mini_batches),
             n_epochs=cfg.n_epochs,
@@ -60,7 +60,7 @@ class Sb3Runner:
             gae_lambda=cfg.gae_lambda,
             clip_range=cfg.clip_range,
             ent_coef=cfg.entropy_coef,
-            target_kl=cfg.desired_kl,
+            target_kl=cfg.kl_target,
             policy_kwargs=policy_kwargs,
             tensorboard_log=str(run_dir / "tb"),
             seed=cfg.seed,
