@@ -72,7 +72,7 @@ class TrainConfig:
             a KL of two to five times it.
         desired_kl_warm: the same for a warm run: smaller, so that PPO refines the warm start
             instead of leaving it (with 0.01, a complete warm policy walked 8.1 s after 45 000
-            steps and under 4 s after 250 000).
+            steps, then under 4 s at every selection up to 250 000).
         hidden: hidden layer sizes of the actor and of the critic.
         activation: ``"elu"`` or ``"tanh"``.
         log_std_scratch: initial log std of the actions for a scratch run.
