@@ -66,3 +66,18 @@ def test_rsl_rl_adapter_contract() -> None:
     assert "/reward/joint_pos" in extras["log"] and "/closure/max_position_m" in extras["log"]
     assert torch.allclose(obs["policy"][:, 30:42], torch.zeros(3, 12))
     env.close()
+
+
+def test_rsl_rl_adapter_scales_the_learners_rewards_only() -> None:
+    raw = RslRlVecEnv(make_vector_env(2, gait="standing", config=SHORT), seed=0)
+    scaled = RslRlVecEnv(
+        make_vector_env(2, gait="standing", config=SHORT), seed=0, reward_scale=0.1
+    )
+    for _ in range(5):
+        _, r_raw, _, log_raw = raw.step(torch.zeros(2, 12))
+        _, r_scaled, _, log_scaled = scaled.step(torch.zeros(2, 12))
+        assert torch.allclose(r_scaled, 0.1 * r_raw, atol=1e-6)
+    returns = log_raw["log"]["/episode/return"], log_scaled["log"]["/episode/return"]
+    assert returns[0] == pytest.approx(returns[1]) and returns[0] > 1.0  # logged raw
+    raw.close()
+    scaled.close()

@@ -63,8 +63,10 @@ class RslRlVecEnv(VecEnv):
         device: str | torch.device = "cpu",
         cfg: Any = None,
         max_episode_length: int | None = None,
+        reward_scale: float = 1.0,
     ) -> None:
         self.envs = envs
+        self.reward_scale = reward_scale
         self.num_envs = envs.num_envs
         space = envs.single_action_space
         self.num_actions = int(np.prod(space.shape))
@@ -116,7 +118,9 @@ class RslRlVecEnv(VecEnv):
             "time_outs": torch.as_tensor(truncated & ~terminated, device=self.device),
             "log": log,
         }
-        rewards_t = torch.as_tensor(rewards, dtype=torch.float32, device=self.device)
+        rewards_t = torch.as_tensor(
+            self.reward_scale * rewards, dtype=torch.float32, device=self.device
+        )
         return self._obs, rewards_t, torch.as_tensor(ended, device=self.device).long(), extras
 
     def _log(self, info: dict[str, Any]) -> dict[str, Any]:

@@ -61,6 +61,10 @@ class TrainConfig:
             schedule has adapted, does not move the clone by more than the later ones (from
             3e-4 the first iteration moved it by a KL of 0.06, the next ones by 0.01).
         gamma: discount factor.
+        reward_scale: factor on the rewards the learner sees (the logged returns stay raw), so
+            that the critic's targets are of order one: with rewards up to 1.4 per step and
+            ``gamma`` 0.99, raw values reach 100, and a critic sharing the actor's small
+            learning rate (rsl-rl has one optimiser) cannot follow them as the policy improves.
         gae_lambda: GAE parameter.
         n_epochs: PPO epochs per iteration.
         num_mini_batches: minibatches per epoch.
@@ -111,6 +115,7 @@ class TrainConfig:
     lr: float = 3e-4
     lr_warm: float = 1e-5
     gamma: float = 0.99
+    reward_scale: float = 0.1
     gae_lambda: float = 0.95
     n_epochs: int = 5
     num_mini_batches: int = 4
@@ -149,6 +154,8 @@ class TrainConfig:
             raise ValueError(f"vector_env must be 'sync' or 'async', not {self.vector_env!r}")
         if min(self.steps, self.num_envs, self.n_steps, self.checkpoint_every) < 1:
             raise ValueError("steps, num_envs, n_steps and checkpoint_every must be positive")
+        if not self.reward_scale > 0.0:
+            raise ValueError(f"reward_scale must be positive, not {self.reward_scale}")
         if self.select_every < 0 or self.select_episodes < 1:
             raise ValueError("select_every must be >= 0 and select_episodes >= 1")
         self.hidden = tuple(int(h) for h in self.hidden)

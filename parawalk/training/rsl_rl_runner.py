@@ -86,7 +86,9 @@ class RslRlRunner:
         self.cfg, self.run_dir = cfg, run_dir
         envs = make_vector_env(cfg, actor_norm, critic_norm)
         self.action_space = envs.single_action_space
-        self.env = RslRlVecEnv(envs, seed=cfg.seed, device=cfg.device)
+        self.env = RslRlVecEnv(
+            envs, seed=cfg.seed, device=cfg.device, reward_scale=cfg.reward_scale
+        )
         privileged = "critic" in self.env.get_observations()
         learner = self
 
@@ -134,7 +136,8 @@ class RslRlRunner:
         logger = self.runner.logger
         if not logger.rewbuffer:
             return math.nan, math.nan
-        return statistics.mean(logger.rewbuffer), statistics.mean(logger.lenbuffer)
+        scaled = statistics.mean(logger.rewbuffer)  # of the rewards the learner saw
+        return scaled / self.cfg.reward_scale, statistics.mean(logger.lenbuffer)
 
     def learn(self, on_checkpoint: Any, progress: Any) -> None:
         logger = self.runner.logger

@@ -13,6 +13,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 import torch
 from torch import nn
@@ -39,9 +40,12 @@ class Sb3Runner:
 
         self.cfg = cfg
         cls = SubprocVecEnv if cfg.vector_env == "async" else DummyVecEnv
-        venv = cls(
-            [lambda: NormalizeObservation(Monitor(make_env(cfg)), actor_norm)] * cfg.num_envs
-        )
+
+        def env_fn() -> gym.Env:  # Monitor records the raw returns
+            env = NormalizeObservation(Monitor(make_env(cfg)), actor_norm)
+            return gym.wrappers.TransformReward(env, lambda r: cfg.reward_scale * r)
+
+        venv = cls([env_fn] * cfg.num_envs)
         venv.seed(cfg.seed)
         self.action_space = venv.action_space
         policy_kwargs = {

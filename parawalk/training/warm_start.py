@@ -18,6 +18,7 @@ starts from a clone:
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -155,13 +156,15 @@ def discounted_returns(rollouts: Rollouts, gamma: float, tail_values: np.ndarray
 def pretrain_critic(
     rollouts: Rollouts, norm: ObsNormalizer, cfg: TrainConfig, privileged: bool
 ) -> tuple[nn.Sequential, float]:
-    """A critic MLP fitted to the discounted returns of the reference rollouts; and its MSE.
+    """A critic MLP fitted to the discounted returns of the reference rollouts (rewards scaled
+    by ``cfg.reward_scale``, as the learner sees them); and its MSE.
 
     Truncated episodes first continue with the stationary value ``mean reward / (1 - gamma)``,
     then with the fitted critic's value of their final state (one refit). ``privileged``: the
     critic reads the privileged observation (``norm`` must then be its normaliser).
     """
     torch.manual_seed(cfg.seed + 1)
+    rollouts = dataclasses.replace(rollouts, rewards=cfg.reward_scale * rollouts.rewards)
     x, x_final = (norm(v) for v in rollouts.value_inputs(privileged))
     net = mlp(x.shape[1], cfg.hidden, 1, cfg.activation)
     w = cfg.warm
