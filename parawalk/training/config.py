@@ -61,10 +61,11 @@ class TrainConfig:
             schedule has adapted, does not move the clone by more than the later ones (from
             3e-4 the first iteration moved it by a KL of 0.06, the next ones by 0.01).
         gamma: discount factor.
-        reward_scale: factor on the rewards the learner sees (the logged returns stay raw), so
-            that the critic's targets are of order one: with rewards up to 1.4 per step and
-            ``gamma`` 0.99, raw values reach 100, and a critic sharing the actor's small
-            learning rate (rsl-rl has one optimiser) cannot follow them as the policy improves.
+        reward_scale: factor on the rewards the learner sees (the logged returns stay raw).
+            With rewards up to 1.4 per step and ``gamma`` 0.99, raw values reach 100; scaled by
+            0.1 they reach 10, which a critic sharing the actor's small learning rate (rsl-rl
+            has one optimiser) follows with ten times smaller weight changes. (On the bench it
+            did not stop the warm runs' drift to slow walking, see ``docs/training.md``.)
         gae_lambda: GAE parameter.
         n_epochs: PPO epochs per iteration.
         num_mini_batches: minibatches per epoch.
