@@ -203,6 +203,20 @@ def test_cli_train_resume_export(tmp_path: Path) -> None:
     assert (tmp_path / "p.onnx").is_file()
 
 
+def tiny_walk(steps: int, **kw) -> TrainConfig:
+    """A few rsl-rl iterations on the simplified walking robot."""
+    return TrainConfig(
+        algo="rsl-rl",
+        actuation="simplified",
+        steps=steps,
+        num_envs=2,
+        n_steps=16,
+        hidden=(16,),
+        norm_episodes=1,
+        **kw,
+    )
+
+
 def test_walk_env_simplified_policy_evaluated_on_complete_robot(tmp_path: Path) -> None:
     """A simplified-model policy runs on the complete robot through closed-loop IK."""
     pytest.importorskip("parawalk.envs.walk_env")
@@ -211,16 +225,7 @@ def test_walk_env_simplified_policy_evaluated_on_complete_robot(tmp_path: Path) 
 
     if not default_gait_path("simplified").is_file():
         pytest.skip("no shipped simplified walk")
-    cfg = TrainConfig(
-        algo="rsl-rl",
-        actuation="simplified",
-        steps=32,
-        num_envs=2,
-        n_steps=16,
-        hidden=(16,),
-        norm_episodes=1,
-    )
-    run = train(cfg, tmp_path / "run", progress=False)
+    run = train(tiny_walk(steps=32), tmp_path / "run", progress=False)
     result = evaluate(run, robot="complete", seeds=1, video=False)
     summary = result["summary"]
     assert result["trained_on"] == "simplified" and result["robot"] == "complete"
@@ -238,18 +243,7 @@ def test_best_policy_is_selected_and_evaluated(tmp_path: Path) -> None:
     pytest.importorskip("parawalk.envs.walk_env")
     from parawalk.training.evaluate import evaluate
 
-    cfg = TrainConfig(
-        algo="rsl-rl",
-        actuation="simplified",
-        steps=96,
-        num_envs=2,
-        n_steps=16,
-        hidden=(16,),
-        checkpoint_every=1,
-        select_every=1,
-        select_episodes=1,
-        norm_episodes=1,
-    )
+    cfg = tiny_walk(steps=96, checkpoint_every=1, select_every=1, select_episodes=1)
     run = train(cfg, tmp_path / "run", progress=False)
     rows = (run / "selection.csv").read_text().splitlines()
     assert rows[0].startswith("env_steps,duration_s,base_error_m") and len(rows) == 1 + 3

@@ -85,23 +85,22 @@ def load_checkpoint(path: str | Path, device: str = "cpu") -> dict[str, Any]:
 def append_progress(
     run_dir: str | Path, env_steps: int, wall_time: float, mean_return: float, mean_length: float
 ) -> None:
-    """Append one learning-curve point, rewriting the file atomically.
-
-    Points at or beyond ``env_steps`` (left by an interrupted run that is resumed from an
-    earlier checkpoint) are dropped first, so the curve stays monotonic.
-    """
-    path = Path(run_dir) / PROGRESS
-    lines = path.read_text().splitlines(keepends=True)[1:] if path.exists() else []
-    kept = [line for line in lines if int(line.split(",")[0]) < env_steps]
-    with atomic_open(path) as f:
-        f.write(PROGRESS_HEADER)
-        f.writelines(kept)
-        f.write(f"{env_steps},{wall_time:.3f},{mean_return:.6g},{mean_length:.6g}\n")
+    """Append one learning-curve point to ``progress.csv`` (see :func:`append_csv`)."""
+    row = {
+        "env_steps": env_steps,
+        "wall_time_s": wall_time,
+        "mean_return": mean_return,
+        "mean_length": mean_length,
+    }
+    append_csv(Path(run_dir) / PROGRESS, row)
 
 
 def append_csv(path: str | Path, row: dict[str, float]) -> None:
-    """Append ``row`` (its first key being ``env_steps``) to a CSV file, atomically; rows at or
-    beyond its ``env_steps``, left by an interrupted run, are dropped first."""
+    """Append ``row`` (its first key being ``env_steps``) to a CSV file, rewriting it atomically.
+
+    Rows at or beyond its ``env_steps`` (left by an interrupted run that is resumed from an
+    earlier checkpoint) are dropped first, so the file stays monotonic.
+    """
     path = Path(path)
     lines = path.read_text().splitlines(keepends=True)[1:] if path.exists() else []
     kept = [line for line in lines if int(line.split(",")[0]) < row["env_steps"]]

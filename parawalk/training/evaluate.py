@@ -140,12 +140,8 @@ class PolicySelector:
 
     def score(self, policy: Policy) -> dict[str, Any]:
         eps = [run_episode(self.env, policy, SELECTION_SEED + k) for k in range(self.episodes)]
-        return {
-            "duration_s": float(np.mean([e["duration_s"] for e in eps])),
-            "base_error_m": float(np.mean([e["base_error_m"] for e in eps])),
-            "speed_mps": float(np.mean([e["speed_mps"] for e in eps])),
-            "success_rate": float(np.mean([e["success"] for e in eps])),
-        }
+        summary = summarize(eps)
+        return {k: summary[k] for k in ("duration_s", "base_error_m", "speed_mps", "success_rate")}
 
     @staticmethod
     def better(a: dict[str, Any], b: dict[str, Any] | None) -> bool:
