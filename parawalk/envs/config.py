@@ -36,14 +36,16 @@ class RewardConfig:
     #: base height (squared error, m²)
     base_height_weight: float = 0.15
     base_height_sigma: float = 0.05
-    #: base horizontal position (squared distance, m²): wide, so that a robot drifting off the
-    #: reference path still feels which way it is (the feet and CoM terms vanish beyond 0.1 m)
-    base_position_weight: float = 0.2
-    base_position_sigma: float = 0.5
-    #: base horizontal velocity, world frame (squared error, (m/s)²): holds the walking speed
-    #: whatever the accumulated position error (without it a policy walked 0.62 m/s on the
-    #: 0.5 m/s reference, 1.5 m ahead after 10 s)
-    base_velocity_weight: float = 0.2
+    #: base horizontal position (squared distance, m²): the integral of the speed error, so the
+    #: term that holds the walking speed over a whole episode. sigma 0.25 m still reaches the
+    #: off-path termination (0.5 m, where the term is 2 % of its weight). With sigma 0.5 m and
+    #: weight 0.2, being 0.2 m behind cost 0.03 per step, and a policy 7 % slow ended 0.5 m
+    #: behind after 9 to 10 s
+    base_position_weight: float = 0.3
+    base_position_sigma: float = 0.25
+    #: base horizontal velocity, world frame (squared error, (m/s)²): the speed within the gait
+    #: cycle, which the position term sees only once it has accumulated
+    base_velocity_weight: float = 0.1
     base_velocity_sigma: float = 0.25
     #: actuator effort: mean of (actuator force / torque limit)²
     torque_weight: float = 0.05
