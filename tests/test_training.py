@@ -257,6 +257,11 @@ def test_best_policy_is_selected_and_evaluated(tmp_path: Path) -> None:
     assert final["policy"] == "final" and final["env_steps"] == 96
     with pytest.raises(ValueError, match="which"):
         evaluate(run, robot="simplified", seeds=1, video=False, which="last")
+    from parawalk.cli import main
+
+    for flags, steps in (([], best["env_steps"]), (["--final"], 96)):  # export follows eval
+        assert main(["export", str(run), "-o", str(tmp_path / "p.onnx"), *flags]) == 0
+        assert json.loads((tmp_path / "p.json").read_text())["env_steps"] == steps
 
 
 @pytest.mark.parametrize("algo", ["sb3", "rsl-rl"])

@@ -33,6 +33,21 @@ BEST = "best"
 CONFIG = "config.json"
 PROGRESS = "progress.csv"
 PROGRESS_HEADER = "env_steps,wall_time_s,mean_return,mean_length\n"
+POLICIES = ("best", "final")
+
+
+def policy_dir(run_dir: str | Path, which: str = "best") -> tuple[Path, str]:
+    """Where a run's ``which`` policy is, and which one it is (``"best"`` or ``"final"``).
+
+    ``"best"`` is the policy kept by the selection during training (``<run>/best``), or the final
+    one when the run kept none (selection off, or stopped before its first selection).
+    """
+    if which not in POLICIES:
+        raise ValueError(f"which must be one of {', '.join(POLICIES)}, not {which!r}")
+    run_dir = Path(run_dir)
+    if which == "best" and (run_dir / BEST / "policy.pt").is_file():
+        return run_dir / BEST, "best"
+    return run_dir, "final"
 
 
 def init_run_dir(run_dir: str | Path, cfg: TrainConfig) -> Path:

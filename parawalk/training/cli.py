@@ -69,10 +69,14 @@ def _eval(args: argparse.Namespace) -> int:
 
 def _export(args: argparse.Namespace) -> int:
     from parawalk.policies import export_onnx
+    from parawalk.training.checkpoints import CONFIG, policy_dir
 
+    source, chosen = Path(args.run), "given"
+    if (source / CONFIG).is_file():  # a run directory: its best policy, as eval takes it
+        source, chosen = policy_dir(source, "final" if args.final else "best")
     out = args.output or str(Path(args.run) / "policy.onnx")
-    error = export_onnx(args.run, out)
-    print(f"wrote {out} (max |onnxruntime - torch| = {error:.2e})")
+    error = export_onnx(source, out)
+    print(f"wrote {out} from the {chosen} policy (max |onnxruntime - torch| = {error:.2e})")
     return 0
 
 
@@ -128,8 +132,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_eval)
 
     p = subparsers.add_parser("export", help="export a policy to ONNX (checked with onnxruntime)")
-    p.add_argument("run", help="run directory (final policy), <run>/best or a policy.pt")
+    p.add_argument("run", help="run directory (its best policy), <run>/best or a policy.pt")
     p.add_argument("-o", "--output", help="default: <run>/policy.onnx")
+    p.add_argument("--final", action="store_true", help="export a run's last policy, not its best")
     p.set_defaults(func=_export)
 
     p = subparsers.add_parser("bench", help="benchmarks: `bench rl` compares PPO set-ups")

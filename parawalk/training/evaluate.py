@@ -207,10 +207,8 @@ def evaluate(
     run_dir = Path(run_dir)
     cfg = ck.load_run_config(run_dir)
     out = Path(out_dir) if out_dir is not None else run_dir
-    if which not in ("best", "final"):
-        raise ValueError(f"which must be 'best' or 'final', not {which!r}")
-    chosen = "best" if which == "best" and (run_dir / ck.BEST / "policy.pt").is_file() else "final"
-    policy = load_policy(run_dir / ck.BEST if chosen == "best" else run_dir)
+    policy_path, chosen = ck.policy_dir(run_dir, which)
+    policy = load_policy(policy_path)
     env = make_eval_env(cfg, robot, out, reset_noise, randomize)
     episodes = [run_episode(env, policy, seed) for seed in range(seeds)]
     env.close()
