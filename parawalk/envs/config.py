@@ -24,7 +24,7 @@ class RewardConfig:
     #: serial-joint velocities (mean squared error, (rad/s)²)
     joint_vel_weight: float = 0.1
     joint_vel_sigma: float = 2.0
-    #: sole positions in the world (mean squared distance over both feet, m²)
+    #: sole positions relative to the base (mean squared distance over both feet, m²)
     feet_pos_weight: float = 0.2
     feet_pos_sigma: float = 0.05
     #: centre of mass position (squared distance, m²)

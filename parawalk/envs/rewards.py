@@ -26,7 +26,11 @@ def joint_vel(v: np.ndarray, v_ref: np.ndarray, cfg: RewardConfig) -> float:
 
 
 def feet_pos(feet: np.ndarray, feet_ref: np.ndarray, cfg: RewardConfig) -> float:
-    """Sole positions (2 x 3): mean squared distance over the two feet (m²)."""
+    """Sole positions relative to the base (2 x 3): mean squared distance over the two feet (m²).
+
+    Relative, so that the term keeps rewarding foot placement when the base is off the
+    reference path (``base_position`` scores that); in the world frame it vanished beyond 0.1 m.
+    """
     err = float(np.mean(np.sum((feet - feet_ref) ** 2, axis=1)))
     return _kernel(err, cfg.feet_pos_weight, cfg.feet_pos_sigma)
 

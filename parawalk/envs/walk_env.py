@@ -145,7 +145,8 @@ class WalkEnv(gym.Env):
     **Rewards** (:mod:`parawalk.envs.rewards`, weights and widths in
     :class:`~parawalk.envs.config.RewardConfig`), each in ``info["reward_terms"]``, the reward
     being their sum: imitation ``w exp(-err/sigma²)`` of the serial joint positions
-    (``joint_pos``) and velocities (``joint_vel``), sole positions (``feet_pos``), centre of mass
+    (``joint_pos``) and velocities (``joint_vel``), sole positions relative to the base
+    (``feet_pos``), centre of mass
     (``com``), base orientation (``base_orientation``), base height (``base_height``), base
     horizontal position (``base_position``) and velocity (``base_velocity``); minus
     ``torque`` (mean squared torque over limit) and ``action_rate`` (mean squared action change).
@@ -387,7 +388,7 @@ class WalkEnv(gym.Env):
         return {
             "joint_pos": rewards.joint_pos(d.qpos[self._ser_q], ref.qpos[self._ser_q], c),
             "joint_vel": rewards.joint_vel(d.qvel[self._ser_v], ref.qvel[self._ser_v], c),
-            "feet_pos": rewards.feet_pos(self._feet(), ref.feet, c),
+            "feet_pos": rewards.feet_pos(self._feet() - d.qpos[:3], ref.feet - ref.qpos[:3], c),
             "com": rewards.com(d.subtree_com[self._pelvis], ref.com, c),
             "base_orientation": rewards.base_orientation(d.qpos[3:7], ref.qpos[3:7], c),
             "base_height": rewards.base_height(float(d.qpos[2]), float(ref.qpos[2]), c),
