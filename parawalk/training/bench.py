@@ -45,7 +45,9 @@ class BenchConfig:
     threshold: float = 150.0
     eval_seeds: int = 3
     base: TrainConfig = dataclasses.field(
-        default_factory=lambda: TrainConfig(num_envs=32, n_steps=128, checkpoint_every=2)
+        default_factory=lambda: TrainConfig(
+            num_envs=32, n_steps=128, checkpoint_every=2, select_every=6, select_episodes=3
+        )
     )
 
 

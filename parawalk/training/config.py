@@ -93,6 +93,11 @@ class TrainConfig:
             environment (``env_id`` ``parawalk/Walk-v0``), whose time walked it measures.
         select_episodes: episodes of each selection evaluation (seeds distinct from
             ``parawalk eval``'s, so the reported evaluation is not the one that chose).
+        select_robot: robot the selection walks the policy on: ``"complete"``, the one every
+            policy is deployed on (a simplified-model policy through closed-loop inverse
+            kinematics, as ``parawalk eval`` runs it), or ``"simplified"`` for a simplified run
+            scored on its own model. (A simplified warm policy walked about 2 s on its own model
+            at every selection and 9.75 s on the complete robot at the end.)
         device: torch device of the learner (``"cpu"``, ``"cuda"``, ``"cuda:1"``...).
         vector_env: ``"sync"`` (environments stepped in this process) or ``"async"`` (one process
             per environment: the way to use many CPU cores, the simulation being on the CPU).
@@ -131,6 +136,7 @@ class TrainConfig:
     checkpoint_every: int = 5
     select_every: int = 10
     select_episodes: int = 2
+    select_robot: str = "complete"
     device: str = "cpu"
     vector_env: str = "sync"
     torch_threads: int = 1
@@ -159,6 +165,11 @@ class TrainConfig:
             raise ValueError(f"reward_scale must be positive, not {self.reward_scale}")
         if self.select_every < 0 or self.select_episodes < 1:
             raise ValueError("select_every must be >= 0 and select_episodes >= 1")
+        selectable = ACTUATIONS if self.actuation == "simplified" else ("complete",)
+        if self.select_robot not in selectable:
+            raise ValueError(
+                f"a {self.actuation} policy cannot be selected on the {self.select_robot!r} robot"
+            )
         self.hidden = tuple(int(h) for h in self.hidden)
         if isinstance(self.warm, dict):
             self.warm = WarmStartConfig(**self.warm)

@@ -125,7 +125,7 @@ SELECTION_SEED = 1000
 
 
 class PolicySelector:
-    """Scores policies during training, on the training robot, from the start of the reference.
+    """Scores policies during training, on ``cfg.select_robot``, from the start of the reference.
 
     A policy's score is ``(mean time walked, -mean distance to the reference base at the end)``
     over ``episodes`` episodes (seeds from :data:`SELECTION_SEED`, joint noise ``reset_noise``):
@@ -135,7 +135,7 @@ class PolicySelector:
     def __init__(
         self, cfg: TrainConfig, work_dir: Path, episodes: int, reset_noise: float = 0.02
     ) -> None:
-        self.env = make_eval_env(cfg, cfg.actuation, work_dir, reset_noise, randomize=False)
+        self.env = make_eval_env(cfg, cfg.select_robot, work_dir, reset_noise, randomize=False)
         self.episodes = episodes
 
     def score(self, policy: Policy) -> dict[str, Any]:

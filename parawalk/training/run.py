@@ -12,7 +12,8 @@
 4. every ``checkpoint_every`` iterations, atomically writes the learner state, the deployable
    policy and one learning-curve point;
 5. every ``select_every`` iterations (at a checkpoint), scores the deterministic policy from the
-   start of the reference on the training robot and keeps the best so far in ``<run>/best``
+   start of the reference on ``select_robot`` (the complete one by default) and keeps the best
+   so far in ``<run>/best``
    (:class:`~parawalk.training.evaluate.PolicySelector`; scores in ``selection.csv``).
 
 Wall time in ``progress.csv`` includes the preparation (rollouts, cloning), so warm and scratch
