@@ -302,3 +302,16 @@ def test_warm_runs_take_their_own_step_size() -> None:
     assert rsl_rl_config(scratch, False)["algorithm"]["desired_kl"] == 0.01
     fixed = TrainConfig(init="warm", desired_kl_warm=None)
     assert rsl_rl_config(fixed, False)["algorithm"]["schedule"] == "fixed"
+
+
+def test_selection_walks_the_deployment_robot(tmp_path: Path) -> None:
+    """A simplified run is selected on the complete robot unless told otherwise."""
+    pytest.importorskip("parawalk.envs.walk_env")
+    from parawalk.training.evaluate import PolicySelector
+
+    for robot in ("complete", "simplified"):
+        selector = PolicySelector(tiny_walk(steps=16, select_robot=robot), tmp_path, episodes=1)
+        assert selector.env.unwrapped.cfg.actuation == robot
+        selector.close()
+    with pytest.raises(ValueError, match="cannot be selected on"):
+        TrainConfig(actuation="complete", select_robot="simplified")
