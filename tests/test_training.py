@@ -232,6 +232,7 @@ def test_walk_env_simplified_policy_evaluated_on_complete_robot(tmp_path: Path) 
     assert 0.0 < summary["duration_s"] <= summary["target_duration_s"] + 1e-9
     assert summary["peak_torque_ratio"] <= 1.0 + 1e-6
     assert summary["closure_pos_m"] < 0.05
+    assert 0.0 <= summary["reference_speed_mps"] < summary["nominal_speed_mps"]  # from rest
     assert sum(summary["ends"].values()) == 1
     ended = result["episodes"][0]["end"]
     assert ended in ("time", "base_height", "tilt", "off_path", "unstable")

@@ -12,8 +12,9 @@ would be deployed). The table reports, per cell:
   start's preparation;
 * the mean return at the end of the budget;
 * the success rate (full reference walked without falling), the mean time walked, how the
-  evaluation episodes ended (``time``, a fall, ``off_path``) and the peak motor torque over its
-  limit, on the complete robot, of the best policy kept during training (and at which step).
+  evaluation episodes ended (``time``, a fall, ``off_path``), the mean forward speed next to the
+  reference's over the same time, and the peak motor torque over its limit, on the complete
+  robot, of the best policy kept during training (and at which step).
 
 Runs live in ``<out>/runs/<actuation>-<init>-s<seed>`` and are resumed when the bench is rerun,
 so an interrupted bench continues where it stopped. ``bench_rl.json`` (table, bench config, the
@@ -87,6 +88,8 @@ def run_cell(cfg: BenchConfig, actuation: str, init: str, seed: int, out: Path) 
         "success_rate_complete": ev["success_rate"],
         "duration_s_complete": ev["duration_s"],
         "ends_complete": ev["ends"],
+        "speed_mps_complete": ev["speed_mps"],
+        "reference_speed_mps_complete": ev["reference_speed_mps"],
         "evaluated_policy": ev_result["policy"],
         "evaluated_policy_env_steps": ev_result["env_steps"],
         "peak_motor_torque_ratio": ev["peak_torque_ratio"],
@@ -99,9 +102,9 @@ def format_table(result: dict[str, Any]) -> str:
     head = (
         "| model | init | seed | steps to threshold | wall s to threshold | final return "
         "| wall s | evaluated policy | success (complete) | walked s (complete) | ends "
-        "| peak torque / limit |"
+        "| speed (reference) m/s | peak torque / limit |"
     )
-    lines = [head, "|" + "---|" * 12]
+    lines = [head, "|" + "---|" * 13]
     for r in result["rows"]:
         reached = not math.isnan(r["steps_to_threshold"])
         steps = f"{r['steps_to_threshold']:.0f}" if reached else "not reached"
@@ -112,6 +115,7 @@ def format_table(result: dict[str, Any]) -> str:
             f"| {r['evaluated_policy']} ({r['evaluated_policy_env_steps']} steps) "
             f"| {100 * r['success_rate_complete']:.0f} % | {r['duration_s_complete']:.2f} "
             f"| {', '.join(f'{n} {why}' for why, n in r['ends_complete'].items())} "
+            f"| {r['speed_mps_complete']:.3f} ({r['reference_speed_mps_complete']:.3f}) "
             f"| {r['peak_motor_torque_ratio']:.2f} |"
         )
     return "\n".join(lines)

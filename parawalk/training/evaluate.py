@@ -11,7 +11,9 @@ Per episode it measures:
   ``max_base_position_error`` from the reference base; ``"unstable"``);
 * ``joint_rms_rad``: RMS error of the 12 serial joints against the reference;
 * ``base_error_m``: horizontal distance between the base and the reference base at the end;
-* ``speed_mps``: achieved forward speed, next to the reference's;
+* ``speed_mps``: achieved mean forward speed, next to the reference's over the same span
+  (``reference_speed_mps``: the walk starts from rest, so it is below the OCP's nominal speed,
+  ``nominal_speed_mps``);
 * ``peak_torque_ratio`` / ``rms_torque_ratio``: largest and RMS actuator torque over its limit
   (sampled at the policy rate), per actuator, and their maxima;
 * ``closure_pos_m`` / ``closure_rot_rad``: largest loop-closure violation (complete robot).
@@ -80,7 +82,7 @@ def run_episode(
     """One evaluation episode from the start of the reference; its metrics."""
     walk = env.unwrapped
     obs, info = env.reset(seed=seed, options={"time": 0.0})
-    x0 = walk.data.qpos[:2].copy()
+    x0, x0_ref = walk.data.qpos[:2].copy(), walk.reference_state().qpos[:2].copy()
     limits = walk.model.actuator_forcerange[:, 1]
     sq_err, peak, sq_tau, closure_pos, closure_rot = [], np.zeros(walk.model.nu), 0.0, 0.0, 0.0
     steps, terminated = 0, False
@@ -111,7 +113,8 @@ def run_episode(
         "joint_rms_rad": float(np.sqrt(np.mean(sq_err))),
         "base_error_m": float(np.linalg.norm(walk.data.qpos[:2] - ref_end.qpos[:2])),
         "speed_mps": float((walk.data.qpos[0] - x0[0]) / duration),
-        "reference_speed_mps": float(walk.reference.speed),
+        "reference_speed_mps": float((ref_end.qpos[0] - x0_ref[0]) / duration),
+        "nominal_speed_mps": float(walk.reference.speed),
         "peak_torque_ratio": float(peak.max()),
         "rms_torque_ratio": float(rms.max()),
         "peak_torque_ratio_per_actuator": peak.tolist(),
@@ -167,7 +170,14 @@ def summarize(episodes: list[dict[str, Any]]) -> dict[str, float]:
     episodes ended for each reason (``ends``)."""
     mean = {
         k: float(np.mean([e[k] for e in episodes]))
-        for k in ("success", "duration_s", "joint_rms_rad", "base_error_m", "speed_mps")
+        for k in (
+            "success",
+            "duration_s",
+            "joint_rms_rad",
+            "base_error_m",
+            "speed_mps",
+            "reference_speed_mps",
+        )
     }
     worst = {
         k: float(np.max([e[k] for e in episodes]))
@@ -180,7 +190,7 @@ def summarize(episodes: list[dict[str, Any]]) -> dict[str, float]:
         "success_rate": mean.pop("success"),
         **mean,
         "ends": ends,
-        "reference_speed_mps": episodes[0]["reference_speed_mps"],
+        "nominal_speed_mps": episodes[0]["nominal_speed_mps"],
         "target_duration_s": episodes[0]["target_duration_s"],
         **worst,
     }
@@ -257,7 +267,8 @@ def format_summary(result: dict[str, Any]) -> str:
         f"  success {100 * s['success_rate']:.0f} %   mean duration {s['duration_s']:.2f} s   "
         f"ends: {', '.join(f'{n} {why}' for why, n in s['ends'].items())}",
         f"  joint RMS error {s['joint_rms_rad']:.3f} rad   base error {s['base_error_m']:.3f} m",
-        f"  speed {s['speed_mps']:.3f} m/s (reference {s['reference_speed_mps']:.3f})",
+        f"  speed {s['speed_mps']:.3f} m/s (reference {s['reference_speed_mps']:.3f} over the "
+        f"same time, nominal {s['nominal_speed_mps']:.3f})",
         f"  torque / limit: peak {s['peak_torque_ratio']:.2f}, RMS {s['rms_torque_ratio']:.2f}",
         f"  closure violation {1e3 * s['closure_pos_m']:.3f} mm, {s['closure_rot_rad']:.2e} rad",
     ]
