@@ -316,3 +316,14 @@ def test_selection_walks_the_deployment_robot(tmp_path: Path) -> None:
         selector.close()
     with pytest.raises(ValueError, match="cannot be selected on"):
         TrainConfig(actuation="complete", select_robot="simplified")
+
+
+def test_rsl_rl_critic_keeps_its_own_learning_rate(tmp_path: Path) -> None:
+    """With ``critic_lr_warm`` the critic's Adam rate stays fixed under the adaptive schedule."""
+    cfg = tiny("rsl-rl", init="warm", critic_lr_warm=1e-3)
+    run = train(cfg, tmp_path / "run", progress=False)
+    actor, critic = ck.load_checkpoint(run)["optimizer_state_dict"]["param_groups"]
+    assert critic["lr"] == 1e-3 and critic["fixed_lr"] == 1e-3
+    assert 1e-5 <= actor["lr"] <= 1e-2 and actor["lr"] != 1e-3  # rsl-rl's adaptive rate
+    train(run_dir=run, resume=True, steps=512, progress=False)  # both groups load back
+    assert ck.load_checkpoint(run)["optimizer_state_dict"]["param_groups"][1]["lr"] == 1e-3

@@ -60,6 +60,13 @@ class TrainConfig:
         lr_warm: the same for a warm run: small, so that the first iteration, before the
             schedule has adapted, does not move the clone by more than the later ones (from
             3e-4 the first iteration moved it by a KL of 0.06, the next ones by 0.01).
+        critic_lr: fixed Adam learning rate of rsl-rl's critic in a scratch run; ``None``: the
+            critic shares PPO's (adaptive) rate with the actor, as rsl-rl does. (Stable-Baselines3
+            has one optimiser and one rate for its policy and value networks: not used there.)
+        critic_lr_warm: the same for a warm run. The actor's rate is small there (``lr_warm``,
+            adapted to a small KL), and a critic sharing it lags behind the improving policy:
+            on the complete robot its value loss grew five- to sevenfold, and the policy collapsed
+            after 13 to 25 iterations in every such run; with its own rate of 1e-3 it did not.
         gamma: discount factor.
         reward_scale: factor on the rewards the learner sees (the logged returns stay raw).
             With rewards up to 1.4 per step and ``gamma`` 0.99, raw values reach 100; scaled by
@@ -120,6 +127,8 @@ class TrainConfig:
     n_steps: int = 256
     lr: float = 3e-4
     lr_warm: float = 1e-5
+    critic_lr: float | None = None
+    critic_lr_warm: float | None = 1e-3
     gamma: float = 0.99
     reward_scale: float = 0.1
     gae_lambda: float = 0.95
@@ -192,6 +201,11 @@ class TrainConfig:
     def initial_lr(self) -> float:
         """This run's (initial) PPO learning rate, ``lr`` or ``lr_warm``."""
         return self.lr_warm if self.init == "warm" else self.lr
+
+    @property
+    def critic_rate(self) -> float | None:
+        """This run's fixed critic learning rate (``critic_lr`` or ``critic_lr_warm``), if any."""
+        return self.critic_lr_warm if self.init == "warm" else self.critic_lr
 
     @property
     def kl_target(self) -> float | None:

@@ -71,6 +71,22 @@ def rsl_rl_config(cfg: TrainConfig, privileged_critic: bool) -> dict[str, Any]:
     }
 
 
+class CriticRateAdam(torch.optim.Adam):
+    """Adam whose parameter groups may hold a ``fixed_lr``, used instead of their ``lr``.
+
+    rsl-rl's PPO has one optimiser for the actor and the critic, and its adaptive schedule writes
+    one learning rate, set by the actor's KL divergence, into every group; a critic group with a
+    ``fixed_lr`` keeps its own rate.
+    """
+
+    @torch.no_grad()
+    def step(self, closure: Any = None) -> Any:
+        for group in self.param_groups:
+            if group.get("fixed_lr") is not None:
+                group["lr"] = group["fixed_lr"]
+        return super().step(closure)
+
+
 class RslRlRunner:
     """rsl-rl PPO driven by a :class:`TrainConfig`."""
 
@@ -101,6 +117,15 @@ class RslRlRunner:
         with self._console():
             self.runner = Runner(
                 self.env, rsl_rl_config(cfg, privileged), str(run_dir / "tb"), cfg.device
+            )
+        if cfg.critic_rate is not None:
+            alg = self.runner.alg
+            alg.optimizer = CriticRateAdam(
+                [
+                    {"params": list(alg.actor.parameters())},
+                    {"params": list(alg.critic.parameters()), "fixed_lr": cfg.critic_rate},
+                ],
+                lr=cfg.initial_lr,
             )
         self.iterations = 0
         self._on_checkpoint: Any = None
