@@ -39,8 +39,8 @@ class RewardConfig:
     #: base horizontal position (squared distance, m²): the integral of the speed error, so the
     #: term that holds the walking speed over a whole episode. sigma 0.25 m still reaches the
     #: off-path termination (0.5 m, where the term is 2 % of its weight). With sigma 0.5 m and
-    #: weight 0.2, being 0.2 m behind cost 0.03 per step, and a policy 7 % slow ended 0.5 m
-    #: behind after 9 to 10 s
+    #: weight 0.2, being 0.2 m behind cost 0.03 per step, and a policy 3 % slower than the
+    #: reference ended 0.5 m behind after 9 to 10 s
     base_position_weight: float = 0.3
     base_position_sigma: float = 0.25
     #: base horizontal velocity, world frame (squared error, (m/s)²): the speed within the gait

@@ -65,7 +65,7 @@ class TrainConfig:
             has one optimiser and one rate for its policy and value networks: not used there.)
         critic_lr_warm: the same for a warm run. The actor's rate is small there (``lr_warm``,
             adapted to a small KL), and a critic sharing it lags behind the improving policy:
-            on the complete robot its value loss grew five- to sevenfold, and the policy collapsed
+            on the complete robot its value loss grew four- to sevenfold, and the policy collapsed
             after 13 to 25 iterations in every such run; with its own rate of 1e-3 it did not.
         gamma: discount factor.
         reward_scale: factor on the rewards the learner sees (the logged returns stay raw).
@@ -83,8 +83,8 @@ class TrainConfig:
             rate only above twice the target, per minibatch, so an iteration moves the policy by
             a KL of two to five times it.
         desired_kl_warm: the same for a warm run: smaller, so that PPO refines the warm start
-            instead of leaving it (with 0.01, a complete warm policy walked 8.1 s after 45 000
-            steps, then under 4 s at every selection up to 250 000).
+            instead of leaving it (an iteration moved the policy by a KL of 0.025 to 0.03 with
+            0.01, about 0.01 with 0.002).
         hidden: hidden layer sizes of the actor and of the critic.
         activation: ``"elu"`` or ``"tanh"``.
         log_std_scratch: initial log std of the actions for a scratch run.
