@@ -327,3 +327,7 @@ def test_rsl_rl_critic_keeps_its_own_learning_rate(tmp_path: Path) -> None:
     assert 1e-5 <= actor["lr"] <= 1e-2 and actor["lr"] != 1e-3  # rsl-rl's adaptive rate
     train(run_dir=run, resume=True, steps=512, progress=False)  # both groups load back
     assert ck.load_checkpoint(run)["optimizer_state_dict"]["param_groups"][1]["lr"] == 1e-3
+    options = json.loads((run / "config.json").read_text())
+    (run / "config.json").write_text(json.dumps({**options, "critic_lr_warm": None}))
+    with pytest.raises(ValueError, match="critic had its own learning rate"):
+        train(run_dir=run, resume=True, steps=768, progress=False)

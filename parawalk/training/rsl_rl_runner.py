@@ -153,6 +153,13 @@ class RslRlRunner:
         return {**self.runner.alg.save(), "iterations": self.iterations}
 
     def load_state(self, state: dict[str, Any]) -> None:
+        saved = len(state["optimizer_state_dict"]["param_groups"])
+        if saved != len(self.runner.alg.optimizer.param_groups):
+            shared = "shared PPO's learning rate" if saved == 1 else "had its own learning rate"
+            raise ValueError(
+                f"this checkpoint's critic {shared}, and the run's config says otherwise: set "
+                "critic_lr / critic_lr_warm in its config.json back to what trained it"
+            )
         self.runner.alg.load(state, None, strict=True)
         self.iterations = int(state["iterations"])
         self.runner.current_learning_iteration = self.iterations
