@@ -146,9 +146,9 @@ class WalkEnv(gym.Env):
     :class:`~parawalk.envs.config.RewardConfig`), each in ``info["reward_terms"]``, the reward
     being their sum: imitation ``w exp(-err/sigma²)`` of the serial joint positions
     (``joint_pos``) and velocities (``joint_vel``), sole positions relative to the base
-    (``feet_pos``), centre of mass
-    (``com``), base orientation (``base_orientation``), base height (``base_height``), base
-    horizontal position (``base_position``) and velocity (``base_velocity``); minus
+    (``feet_pos``), centre of mass (``com``), base orientation (``base_orientation``), base height
+    (``base_height``), base horizontal position (``base_position``) and velocity
+    (``base_velocity``); minus
     ``torque`` (mean squared torque over limit) and ``action_rate`` (mean squared action change).
 
     **Episode end.** Terminated when the base falls below ``min_base_height`` (0.35 m), tilts more
