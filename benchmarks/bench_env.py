@@ -2,7 +2,7 @@
 actions.
 
 Run: ``python benchmarks/bench_env.py [--steps 1000] [--repeat 3] [--closure-steps 10000]
-[--json out.json]``
+[--open-loop-episodes 32] [--json out.json]``
 
 For each actuation it reports, in the same process and on the same model (throughputs: best of
 ``--repeat`` interleaved runs, against the load of a shared machine):
@@ -12,7 +12,10 @@ For each actuation it reports, in the same process and on the same model (throug
   ``mj_step(model, data, nstep=frame_skip)`` call per policy step);
 - the Python overhead: env wall time over raw ``mj_step`` wall time on that trajectory;
 - two environments in an ``AsyncVectorEnv`` (one process each, two cores): env steps/s;
-- (complete model) the largest weld violation over ``--closure-steps`` random-action steps.
+- (complete model) the largest weld violation over ``--closure-steps`` random-action steps;
+- the reference's open loop: mean return and duration of ``--open-loop-episodes`` episodes of
+  zero residual action from random reset times (the baseline of ``parawalk bench rl``'s
+  threshold).
 """
 
 from __future__ import annotations
@@ -93,6 +96,20 @@ def vector_steps(actuation: str, steps: int, num_envs: int = 2) -> float:
         envs.close()
 
 
+def open_loop(env: WalkEnv, episodes: int) -> tuple[float, float]:
+    """Mean return and duration (s) of zero-action episodes from random reset times (seeds 0..)."""
+    returns, durations = [], []
+    for seed in range(episodes):
+        env.reset(seed=seed)
+        total, steps, done = 0.0, 0, False
+        while not done:
+            _, reward, terminated, truncated, _ = env.step(np.zeros(env.action_space.shape))
+            total, steps, done = total + reward, steps + 1, terminated or truncated
+        returns.append(total)
+        durations.append(steps * env.dt)
+    return float(np.mean(returns)), float(np.mean(durations))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=1000, help="env steps per throughput run")
@@ -100,6 +117,7 @@ def main() -> None:
         "--repeat", type=int, default=3, help="throughput runs; the best of each is kept"
     )
     parser.add_argument("--closure-steps", type=int, default=10_000)
+    parser.add_argument("--open-loop-episodes", type=int, default=32)
     parser.add_argument("--json", type=Path, help="also write the numbers here")
     args = parser.parse_args()
 
@@ -129,6 +147,9 @@ def main() -> None:
                 closure_rot_max_rad=run["closure_rot"],
                 non_finite_steps=run["bad"],
             )
+        row["open_loop_return"], row["open_loop_duration_s"] = open_loop(
+            env, args.open_loop_episodes
+        )
         results[actuation] = row
         print(f"{actuation}:")
         for key, value in row.items():

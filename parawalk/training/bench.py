@@ -7,9 +7,9 @@ would be deployed). The table reports, per cell:
 * environment steps and wall time until the mean training-episode return first reaches
   ``threshold`` (the reward is at most 1.4 per step at 50 Hz; tracking the shipped reference
   with a zero residual from random reset times earns about 98 on the complete robot and 77 on
-  the simplified one, falling after 1.9 s and 1.5 s on average (32 episodes), so the default 150
-  asks for clearly better than the reference's open loop); wall time includes the warm
-  start's preparation;
+  the simplified one, falling after 1.9 s and 1.5 s on average (32 episodes,
+  ``benchmarks/bench_env.py``), so the default 150 asks for clearly better than the
+  reference's open loop); wall time includes the warm start's preparation;
 * the mean return at the end of the budget;
 * the success rate (full reference walked without falling), the mean time walked, how the
   evaluation episodes ended (``time``, a fall, ``off_path``), the mean forward speed next to the

@@ -70,9 +70,8 @@ class TrainConfig:
         gamma: discount factor.
         reward_scale: factor on the rewards the learner sees (the logged returns stay raw).
             With rewards up to 1.4 per step and ``gamma`` 0.99, raw values reach 100; scaled by
-            0.1 they reach 10, which a critic sharing the actor's small learning rate (rsl-rl
-            has one optimiser) follows with ten times smaller weight changes. (On the bench it
-            did not stop the warm runs' drift to slow walking, see ``docs/training.md``.)
+            0.1 they reach 10. (Alone it did not stop the complete warm runs' collapse; the
+            critic's own learning rate, ``critic_lr_warm``, did: see ``docs/training.md``.)
         gae_lambda: GAE parameter.
         n_epochs: PPO epochs per iteration.
         num_mini_batches: minibatches per epoch.
