@@ -160,10 +160,13 @@ def test_privileged_observation_layout() -> None:
     assert obs[POLICY_OBS] == pytest.approx(env.data.qpos[2], abs=1e-6)
     assert np.allclose(obs[0:3], [0.0, 0.0, -1.0], atol=0.1)
     assert np.allclose(obs[42:44] ** 2 @ np.ones(2), 1.0, atol=1e-6)
-    for _ in range(5):
+    # The crouched robot settles with a slow bounce: over it, the mean normal force is the weight.
+    normal = []
+    for _ in range(30):
         obs, *_ = env.step(np.zeros(12))
+        normal.append(obs[-6:].reshape(2, 3)[:, 2].sum())
     weight = env.robot.mass * 9.81
-    assert obs[-6:].reshape(2, 3)[:, 2].sum() == pytest.approx(weight, rel=0.05)
+    assert np.mean(normal[5:]) == pytest.approx(weight, rel=0.03)
 
 
 def test_base_velocity_and_path_offset_observed() -> None:
@@ -336,7 +339,7 @@ def test_straying_from_the_reference_path_ends_the_episode() -> None:
 def test_a_fall_is_named_in_info() -> None:
     env = WalkEnv(actuation="simplified")
     env.reset(seed=0, options={"time": 1.0})
-    env.data.qpos[2] -= 0.3  # the base below min_base_height
+    env.data.qpos[2] = env.cfg.termination.min_base_height - 0.1  # the base below the limit
     *_, terminated, _, info = env.step(np.zeros(12))
     assert terminated and info["termination"] == "base_height"
 

@@ -115,7 +115,7 @@ def test_shipped_gaits(variant: str) -> None:
     # straight ahead: no turn, no sideways drift, the feet kept apart
     yaw = [pin.rpy.matrixToRpy(pin.Quaternion(q[3:7]).toRotationMatrix())[2] for q in gait.q]
     assert np.degrees(np.abs(yaw)).max() < 2.0
-    assert np.abs(gait.q[:, 1]).max() < 0.06
+    assert np.abs(gait.q[:, 1]).max() < 0.09  # lateral sway inside the feet (at +-0.125 m)
     assert (gait.feet[:, 0, 1] - gait.feet[:, 1, 1]).min() > 0.15
     metrics = gait.metadata["metrics"]
     assert metrics["friction_ok"] and metrics["cop_ok"] and metrics["torque_ratio"] < 1.0

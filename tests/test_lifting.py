@@ -42,12 +42,21 @@ def test_lifting_reproduces_serial_motion() -> None:
 def test_unreachable_configuration_is_reported() -> None:
     robot = load_variant("complete")
     traj = {k: np.array(v, copy=True) for k, v in _simplified_walk().items() if k != "costs"}
-    traj["serial_q"][8:, 3] = -0.3  # left knee hyper-extended past the linkage's range
+    traj["serial_q"][8:, 3] = 0.2  # left knee straighter than the four-bar's dead centre (0.307)
     lifted = lift(robot, traj)
     assert lifted.unreachable and lifted.unreachable[0][0] == 8
     assert lifted.lifted_nodes == 7 and lifted.n_intervals == 32 and not lifted.feasible
     assert "7/32 intervals lifted" in lifted.report()
     assert "unreachable, first at node 8" in lifted.report()
+    # Where the motion leaves the linkage's range: which node, which joint, by how much.
+    first = lifted.range_violations[0]
+    assert (first.node, first.joint, first.value) == (8, "left_knee", pytest.approx(0.2))
+    assert first.limit == pytest.approx(0.307, abs=0.005)
+    assert first.excess == pytest.approx(first.limit - 0.2, abs=1e-6)
+    assert {r.joint for r in lifted.range_violations} == {"left_knee"}
+    assert [r.node for r in lifted.range_violations] == list(range(8, 33))
+    assert "node 8: left_knee at 0.200 rad" in lifted.report()
+    assert lifted.status()["max_range_excess"] == pytest.approx(first.excess, abs=1e-3)
 
 
 def test_complete_state_and_ratio() -> None:
@@ -57,9 +66,9 @@ def test_complete_state_and_ratio() -> None:
     nq = robot.model.nq
     np.testing.assert_allclose(x[:nq], robot.q0, atol=1e-8)
     np.testing.assert_allclose(x[nq + robot.serial_v], 0.1)
-    np.testing.assert_allclose(knee_ratio(robot, robot.q0), 1.46, atol=0.05)
+    np.testing.assert_allclose(knee_ratio(robot, robot.q0), 1.36, atol=0.01)
     bad = serial.copy()
-    bad[3] = -0.3
+    bad[3] = 0.2
     with pytest.raises(ClosureError):
         complete_state(robot, bad, np.zeros(12), robot.q0[:7], np.zeros(6))
 

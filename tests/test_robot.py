@@ -3,6 +3,9 @@ is consistent, the simplified variant is the complete one frozen, and bad input 
 
 from __future__ import annotations
 
+import csv
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pinocchio as pin
@@ -92,14 +95,17 @@ def test_closure_residuals_agree_with_mujoco(complete):
 
 def test_nominal_configuration_is_closed_and_standing(complete, simplified):
     assert np.max(np.abs(complete.closure_residual(complete.q0))) < 1e-10
-    assert complete.q0[2] == pytest.approx(0.575, abs=2e-3)
+    # The reference's initial pose of its "0.575 m" walk: base at 0.5725 m, CoM at 0.432 m.
+    assert complete.q0[2] == pytest.approx(0.5725, abs=5e-4)
+    com = pin.centerOfMass(complete.model, complete.model.createData(), complete.q0)
+    assert com[2] == pytest.approx(0.432, abs=1e-3)
     data = complete.model.createData()
     pin.framesForwardKinematics(complete.model, data, complete.q0)
     for f in complete.feet_frame_ids:
         assert abs(data.oMf[f].translation[2]) < 1e-9
         np.testing.assert_allclose(data.oMf[f].rotation, np.eye(3), atol=1e-9)  # flat feet
     knee = complete.q0[complete.q_index(["left_knee", "right_knee"])]
-    np.testing.assert_allclose(knee, 0.49)
+    np.testing.assert_allclose(knee, 1.272419)  # flexion: 0.7834 - (-0.489) in the URDF's values
     np.testing.assert_allclose(
         simplified.q0[simplified.q_index(simplified.serial_joints)],
         complete.q0[complete.q_index(complete.serial_joints)],
@@ -191,34 +197,83 @@ def test_transmission_jacobian_matches_finite_differences(complete):
     np.testing.assert_allclose(T[[0, 1, 2], [0, 1, 2]], 1.0)  # hip motors are serial joints
 
 
-def test_knee_reduction_ratio_varies_like_the_reference(complete):
-    """Knee ratio dq_motor/dq_knee: about 1.46 at the nominal flexion, about 2.5 near
-    extension (the crank/rod dead centre lies just past it), about 1.1 at +25 deg of flexion.
-    The reference robot: 1.3 to 1.5 over the walking range, 0.84 to 2.46 within +-25 deg."""
-    angles = np.array([0.05, 0.3, 0.49, 0.7, 0.93])
-    ratios, motors = complete.reduction_ratios("knee", angles)
-    assert motors == ["left_knee_motor"]
-    r = ratios[:, 0]
-    assert r[2] == pytest.approx(1.46, abs=0.03)
-    assert r[0] > 2.4
-    assert 1.0 < r[-1] < 1.3
-    assert np.all(np.diff(r) < 0)  # monotonically lower as the knee flexes
-    np.testing.assert_allclose(
-        complete.reduction_ratios("knee", angles, side="right")[0][:, 0], r, rtol=1e-8
-    )
+REFERENCE = Path(__file__).parent / "data" / "battobot_reference"
 
 
-def test_ankle_reduction_ratios(complete):
-    """Both ankle motors share pitch (same sign) and split roll (opposite signs)."""
-    pitch, _ = complete.reduction_ratios("ankle_pitch", np.array([-0.25, 0.0]))
-    roll, _ = complete.reduction_ratios("ankle_roll", np.array([0.0]))
-    assert np.all(pitch > 0.9) and np.all(pitch < 1.5)
-    assert roll[0, 0] > 1.0 and roll[0, 1] < -1.0
+def reference_curve(name: str) -> list[list[str]]:
+    """Rows of a reference CSV measured on the reference URDF (comment lines dropped)."""
+    with open(REFERENCE / name) as fh:
+        rows = [r for r in csv.reader(fh) if not r[0].startswith("#")]
+    return rows[1:]
+
+
+def test_knee_reduction_ratio_is_the_references(complete):
+    """Knee ratio dq_motor/dq_knee over flexion 0.40-2.00 rad equals the reference URDF's within
+    2 %, on both legs (the reference: 2.45 at 0.47, 1.36 at the nominal 1.27, 1.34 at 1.45)."""
+    rows = reference_curve("knee_ratio.csv")
+    flexion = np.array([float(r[0]) for r in rows])
+    reference = np.array([float(r[1]) for r in rows])
+    assert flexion[0] == pytest.approx(0.40) and flexion[-1] == pytest.approx(2.00)
+    for side in ("left", "right"):
+        ratios, motors = complete.reduction_ratios("knee", flexion, side=side)
+        assert motors == [f"{side}_knee_motor"]
+        np.testing.assert_allclose(ratios[:, 0], reference, rtol=0.02)
+    nominal = complete.reduction_ratios("knee", np.array([1.272419]))[0][0, 0]
+    assert nominal == pytest.approx(1.36, abs=0.01)
+
+
+def knee_limit(robot, inside: float, outside: float) -> float:
+    """The flexion between ``inside`` (the loop closes) and ``outside`` (it does not) where the
+    knee loop stops closing, by bisection with continuation from the closed side."""
+    serial = robot.q0[robot.q_index(robot.serial_joints)].copy()
+    knee = robot.serial_joints.index("left_knee")
+    q = robot.q0
+    for a in np.linspace(serial[knee], inside, 20):
+        serial[knee] = a
+        q = robot.inverse_kinematics(serial, q)
+    while abs(outside - inside) > 1e-4:
+        middle = 0.5 * (inside + outside)
+        serial[knee] = middle
+        try:
+            q = robot.inverse_kinematics(serial, q)
+            inside = middle
+        except ClosureError:
+            outside = middle
+    return inside
+
+
+def test_knee_dead_centres_are_the_references(complete):
+    """The four-bar stops the leg at the reference's dead centres: flexion 0.307 and 2.102."""
+    header = (REFERENCE / "knee_ratio.csv").read_text().splitlines()[1]
+    low, high = (float(x) for x in header.split(":")[1].split())
+    assert knee_limit(complete, 0.40, 0.20) == pytest.approx(low, abs=0.02)
+    assert knee_limit(complete, 2.00, 2.30) == pytest.approx(high, abs=0.02)
+    assert (low, high) == pytest.approx((0.307, 2.102), abs=1e-3)
+
+
+@pytest.mark.parametrize("joint", ["ankle_pitch", "ankle_roll"])
+def test_ankle_reduction_ratios_are_the_references(complete, joint):
+    """Both ankle motors' ratios equal the reference URDF's within 2 % over the ankle's walking
+    range: pitch -1.0 to -0.2 rad (roll 0), roll -0.3 to 0.3 rad (pitch nominal). The motors
+    share pitch (same sign) and split roll (opposite signs)."""
+    rows = [r for r in reference_curve("ankle_ratios.csv") if r[0] == joint]
+    angles = np.array([float(r[1]) for r in rows])
+    reference = np.array([[float(r[2]), float(r[3])] for r in rows])
+    q0 = complete.q0
+    if joint == "ankle_roll":  # the reference sweeps roll at the nominal pitch, roll at 0
+        assert q0[complete.q_index(["left_ankle_roll"])][0] == pytest.approx(0.0, abs=1e-12)
+    ratios, motors = complete.reduction_ratios(joint, angles)
+    assert motors == ["left_ankle_motor_a", "left_ankle_motor_b"]
+    np.testing.assert_allclose(ratios, reference, rtol=0.02)
+    if joint == "ankle_pitch":
+        assert np.all(ratios > 0.8)
+    else:
+        assert np.all(ratios[:, 0] > 1.0) and np.all(ratios[:, 1] < -1.0)
 
 
 def test_outside_the_linkage_range_is_an_error(complete):
     s = complete.q0[complete.q_index(complete.serial_joints)].copy()
-    s[3] = -0.3  # knee hyper-extended past the four-bar's dead centre (-0.12 rad)
+    s[3] = 0.2  # knee straighter than the four-bar's dead centre (flexion 0.307)
     with pytest.raises(ClosureError, match="no closed configuration"):
         complete.inverse_kinematics(s)
 

@@ -26,6 +26,7 @@ Example::
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import crocoddyl
@@ -43,6 +44,56 @@ LIFT_MAX_ITER = 100
 SINGULAR_RATIO = 5.0
 
 
+@dataclass(frozen=True)
+class RangeViolation:
+    """A node whose serial configuration a linkage cannot reach: the joint the linkage drives,
+    its value there, the edge of the feasible range on the way from the last reachable node, and
+    how far past it the node lies (rad)."""
+
+    node: int
+    joint: str
+    value: float
+    limit: float
+    excess: float
+
+    def __str__(self) -> str:
+        return (
+            f"node {self.node}: {self.joint} at {self.value:.3f} rad, {self.excess:.3f} rad past "
+            f"the linkage's range (edge at {self.limit:.3f})"
+        )
+
+
+def range_violation(
+    robot: Robot,
+    node: int,
+    reachable: np.ndarray,
+    target: np.ndarray,
+    q_guess: np.ndarray,
+    open_closures: tuple[str, ...],
+    tol: float = 1e-5,
+) -> list[RangeViolation]:
+    """Where a serial configuration ``target`` leaves the linkages' range: bisection on the
+    segment from a reachable serial configuration, then, for each serial joint of the open
+    linkages, its value at ``target``, at the edge, and the difference."""
+    lo, hi, q = 0.0, 1.0, q_guess
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        try:
+            q = robot.inverse_kinematics(reachable + mid * (target - reachable), q)
+            lo = mid
+        except ClosureError:
+            hi = mid
+    edge = reachable + lo * (target - reachable)
+    joints = [j for c in open_closures for j in robot.linkage_joints(c)]
+    out = []
+    for j in dict.fromkeys(joints):
+        i = robot.serial_joints.index(j)
+        excess = abs(float(target[i] - edge[i]))
+        if excess > 0.0:
+            out.append(RangeViolation(node, j, float(target[i]), float(edge[i]), excess))
+    return out
+
+
 @dataclass
 class LiftingResult:
     """A lifted trajectory and its feasibility on the complete model.
@@ -55,6 +106,8 @@ class LiftingResult:
         serial_q_error, serial_v_error: (N+1,) max abs error of the serial joints (rad, rad/s).
         unreachable: nodes whose simplified serial configuration has no closed configuration
             of the linkages, with the message of the failure.
+        range_violations: for each unreachable node, where the motion leaves the linkage's
+            feasible range: :class:`RangeViolation` per serial joint of the open linkages.
         knee_ratio: (N+1, 2) knee reduction ratio dq_motor/dq_knee (left, right) of the
             simplified serial configurations (nan where unreachable).
         torque_ratio: (N, 12) |motor torque| / limit.
@@ -76,6 +129,7 @@ class LiftingResult:
     solver_failures: list[int] = field(default_factory=list)
     solve_time: float = 0.0
     tolerance: float = 1e-3
+    range_violations: list[RangeViolation] = field(default_factory=list)
 
     @property
     def max_tracking_error(self) -> float:
@@ -104,6 +158,8 @@ class LiftingResult:
             "feasible": self.feasible,
             "lifted_nodes": self.lifted_nodes,
             "unreachable_nodes": [k for k, _ in self.unreachable],
+            "range_violations": [dataclasses.asdict(r) for r in self.range_violations],
+            "max_range_excess": max((r.excess for r in self.range_violations), default=0.0),
             "max_serial_q_error": self.max_tracking_error,
             "max_serial_v_error": float(np.nanmax(self.serial_v_error)),
             "max_knee_ratio": float(np.nanmax(self.knee_ratio)),
@@ -130,6 +186,11 @@ class LiftingResult:
                 f"  linkage range: {len(self.unreachable)} nodes unreachable, first at "
                 f"node {k} ({msg})"
             )
+            if self.range_violations:
+                first = self.range_violations[0]
+                worst = max(self.range_violations, key=lambda r: r.excess)
+                lines.append(f"    first: {first}")
+                lines.append(f"    worst: {worst}")
         lines.append(
             f"  knee reduction ratio up to {s['max_knee_ratio']:.2f}"
             + (" (near the singularity)" if self.near_singular else "")
@@ -211,8 +272,6 @@ class _OneStep:
         armature: float,
         closure_gains: tuple[float, float],
     ) -> None:
-        import dataclasses
-
         from parawalk.dynamics import KinematicConstraint
         from parawalk.ocp.action_model import DifferentialActionModelClosedLoopFwdDynamics
         from parawalk.ocp.actuation import ActuationModelJointSelection
@@ -334,14 +393,18 @@ def lift(
     # Reachability and reduction ratio of every simplified configuration.
     unreachable: list[tuple[int, str]] = []
     ratio = np.full((n + 1, 2), np.nan)
-    q_guess = robot.q0.copy()
+    violations: list[RangeViolation] = []
+    q_guess, last_reachable = robot.q0.copy(), robot.q0[robot.q_index(robot.serial_joints)]
     for k in range(n + 1):
         try:
             x = complete_state(robot, sq[k], sv[k], qs[k, :7], vs[k, :6], q_guess)
         except ClosureError as exc:
             unreachable.append((k, str(exc)))
+            violations += range_violation(
+                robot, k, last_reachable, sq[k], q_guess, exc.open_closures
+            )
             continue
-        q_guess = x[: robot.model.nq]
+        q_guess, last_reachable = x[: robot.model.nq], sq[k]
         ratio[k] = knee_ratio(robot, q_guess)
 
     weights = {"force": force_weight, "velocity": velocity_weight, "position": position_weight}
@@ -410,4 +473,5 @@ def lift(
         solver_failures=failures,
         solve_time=time.perf_counter() - start,
         tolerance=tolerance,
+        range_violations=violations,
     )

@@ -15,7 +15,13 @@ import pinocchio as pin
 
 
 class ClosureError(RuntimeError):
-    """No closed configuration exists for the request (outside the linkage's range)."""
+    """No closed configuration exists for the request (outside the linkage's range).
+
+    ``open_closures`` names the closures that stayed open (empty when unknown)."""
+
+    def __init__(self, message: str, open_closures: Sequence[str] = ()) -> None:
+        super().__init__(message)
+        self.open_closures = tuple(open_closures)
 
 
 def closure_residual(
@@ -89,9 +95,15 @@ def project(
         dq = np.zeros(model.nv)
         dq[free] = -np.linalg.lstsq(jac[:, free], res, rcond=1e-10)[0]
         q = pin.integrate(model, q, dq)
+    res = closure_residual(model, data, closures, q)
+    still_open = [
+        c.name for k, c in enumerate(closures) if not np.all(np.abs(res[6 * k : 6 * k + 6]) < tol)
+    ]
     raise ClosureError(
         f"no closed configuration found: closure residual {err:.3g} after {max_iter} iterations "
-        "(the fixed joints are outside the linkage's range, or at a singularity)"
+        f"(the fixed joints are outside the linkage's range, or at a singularity; open: "
+        f"{', '.join(still_open)})",
+        still_open,
     )
 
 

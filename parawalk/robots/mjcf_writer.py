@@ -21,11 +21,21 @@ Vec3 = tuple[float, float, float]
 
 @dataclass
 class Inertial:
-    """Mass, centre of mass (body frame) and principal inertia (aligned with the body frame)."""
+    """Mass, centre of mass (body frame) and inertia about the centre of mass: ``diaginertia``
+    (principal axes aligned with the body frame) or, when given, the full tensor ``fullinertia``
+    (body frame, as MJCF orders it: ixx iyy izz ixy ixz iyz)."""
 
     mass: float
     com: Vec3
     diaginertia: Vec3
+    fullinertia: tuple[float, float, float, float, float, float] | None = None
+
+    @staticmethod
+    def full(mass: float, com: Vec3, inertia: np.ndarray) -> Inertial:
+        """Inertial from a full 3x3 tensor about the centre of mass (body frame)."""
+        t = np.asarray(inertia, dtype=float)
+        six = (t[0, 0], t[1, 1], t[2, 2], t[0, 1], t[0, 2], t[1, 2])
+        return Inertial(mass, com, (t[0, 0], t[1, 1], t[2, 2]), tuple(float(x) for x in six))
 
     @staticmethod
     def box(mass: float, size: Vec3, com: Vec3 = (0.0, 0.0, 0.0)) -> Inertial:
@@ -286,13 +296,12 @@ def _write_body(parent: ET.Element, body: Body, frozen: dict[str, np.ndarray]) -
         attrs["quat"] = _fmt(quat)
     el = ET.SubElement(parent, "body", **attrs)
     ine = body.inertial
-    ET.SubElement(
-        el,
-        "inertial",
-        pos=_fmt(ine.com),
-        mass=f"{ine.mass:.10g}",
-        diaginertia=_fmt(ine.diaginertia),
+    inertia = (
+        {"fullinertia": _fmt(ine.fullinertia)}
+        if ine.fullinertia is not None
+        else {"diaginertia": _fmt(ine.diaginertia)}
     )
+    ET.SubElement(el, "inertial", pos=_fmt(ine.com), mass=f"{ine.mass:.10g}", **inertia)
     if joint is not None:
         if joint.kind == "free":
             ET.SubElement(el, "freejoint", name=joint.name)

@@ -154,6 +154,18 @@ class Robot:
         q[self.q_index(self.serial_joints)] = serial_positions
         return self.project(q, hold="serial")
 
+    def linkage_joints(self, closure: str) -> list[str]:
+        """Serial joints that a closure's linkage drives: those on the kinematic path between the
+        closure's two joints (for a knee four-bar, the knee; for an ankle rod, ankle pitch and
+        roll)."""
+        match = [c for c in self.closures if c.name == closure]
+        if not match:
+            raise KeyError(f"no closure {closure!r} in {self.name}/{self.variant}")
+        c = match[0]
+        a, b = set(self.model.supports[c.joint1_id]), set(self.model.supports[c.joint2_id])
+        path = a ^ b
+        return [n for n in self.serial_joints if self.joint_id(n) in path]
+
     def transmission_jacobian(self, q: np.ndarray) -> np.ndarray:
         """d(serial-joint velocities)/d(motor velocities) at a closed configuration (12 x 12)."""
         return clk.transmission_jacobian(
@@ -168,7 +180,8 @@ class Robot:
         ``joint`` is ``"knee"`` (one ratio: knee motor over knee) or ``"ankle_pitch"`` /
         ``"ankle_roll"`` (two ratios: each ankle motor over that joint, the other ankle joint
         held). The other serial joints stay at their nominal values; the sweep follows the
-        closure manifold by continuation from the nominal pose.
+        closure manifold by continuation from the nominal pose; angles where the linkage cannot
+        close (past a dead centre) get NaN.
 
         Returns the ratios (len(angles) x n) and the motor names of the columns.
         """
@@ -197,7 +210,10 @@ class Robot:
             s = serial.copy()
             s[row] = angles[i]
             nearest = min(guesses, key=lambda a: abs(a - angles[i]), default=None)
-            q = self.inverse_kinematics(s, None if nearest is None else guesses[nearest])
+            try:
+                q = self.inverse_kinematics(s, None if nearest is None else guesses[nearest])
+            except clk.ClosureError:
+                continue  # outside the linkage's range: the ratio stays NaN
             guesses[angles[i]] = q
             T = self.transmission_jacobian(q)
             block = np.linalg.inv(T[np.ix_(block_rows, cols)])  # d motor / d serial

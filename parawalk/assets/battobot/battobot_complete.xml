@@ -14,186 +14,186 @@
   </asset>
   <worldbody>
     <body name="pelvis" pos="0 0 0">
-      <inertial pos="0 0 0.05" mass="8.163" diaginertia="0.0745554 0.0307473 0.0786369" />
+      <inertial pos="-6e-06 0.000161 0.083143" mass="8.162824" fullinertia="0.10446963 0.0507058 0.06394393 1e-07 2.72e-06 0.0001622" />
       <freejoint name="root_joint" />
-      <geom name="pelvis_geom" type="box" size="0.07 0.16 0.06" rgba="0.75 0.75 0.78 1" pos="0 0 0.04" />
-      <body name="left_hip_yaw_link" pos="0 0.125 -0.051">
-        <inertial pos="0 0 -0.03" mass="2.641" diaginertia="0.002200833333 0.002200833333 0.002817066667" />
+      <geom name="pelvis_geom" type="box" size="0.08 0.15 0.08" rgba="0.75 0.75 0.78 1" pos="0 0 0.08" />
+      <body name="left_hip_yaw_link" pos="0 0.125 -0.05125">
+        <inertial pos="-0.091206 6e-05 -0.131236" mass="2.640798" fullinertia="0.00463022 0.00571727 0.00364993 -7.98e-06 -0.00127198 -2.974e-05" />
         <joint name="left_hip_yaw" type="hinge" axis="0 0 1" range="-0.6 0.6" armature="0.001" />
         <geom name="left_hip_yaw_geom" type="box" size="0.04 0.035 0.025" rgba="0.2 0.2 0.22 1" pos="0 0 -0.025" />
-        <body name="left_hip_roll_link" pos="0 0 -0.052">
-          <inertial pos="0 0 -0.02" mass="2.251" diaginertia="0.002401066667 0.002719958333 0.002719958333" />
-          <joint name="left_hip_roll" type="hinge" axis="1 0 0" range="-0.4 0.5" armature="0.001" />
-          <geom name="left_hip_roll_geom" type="box" size="0.045 0.04 0.035" rgba="0.2 0.2 0.22 1" pos="0 0 -0.015" />
-          <body name="left_thigh" pos="0 0 -0.03">
-            <inertial pos="0 0 -0.06" mass="1.66" diaginertia="0.004883166667 0.004675666667 0.001563166667" />
-            <joint name="left_hip_pitch" type="hinge" axis="0 1 0" range="-1.6 0.8" armature="0.001" />
-            <geom name="left_thigh_geom" type="capsule" size="0.035" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 0 -0.17" />
-            <geom name="left_knee_motor_geom" type="cylinder" size="0.035" rgba="0.2 0.2 0.22 1" fromto="-0.02 0.025 -0.02 -0.02 0.065 -0.02" />
-            <body name="left_shin" pos="0 0 -0.17">
-              <inertial pos="0 0 -0.08" mass="1.45" diaginertia="0.008325416667 0.007987083333 0.001208333333" />
-              <joint name="left_knee" type="hinge" axis="0 1 0" range="0 1.8" />
+        <body name="left_hip_roll_link" pos="-0.048 0 -0.1385">
+          <inertial pos="0.074705 0.053389 4.1e-05" mass="2.251209" fullinertia="0.00286994 0.00238824 0.00319869 -0.00033416 5e-07 5.3e-06" />
+          <joint name="left_hip_roll" type="hinge" axis="1 0 0" range="-0.5236 0.5236" armature="0.001" />
+          <geom name="left_hip_roll_geom" type="box" size="0.045 0.04 0.035" rgba="0.2 0.2 0.22 1" pos="0.04 0 0" />
+          <body name="left_thigh" pos="0.0775 0.01 0">
+            <inertial pos="-0.000473 -0.060279 -0.015623" mass="1.65953" fullinertia="0.00429054 0.00400607 0.00115859 3.04e-05 -3.997e-05 0.00103469" />
+            <joint name="left_hip_pitch" type="hinge" axis="0 1 0" range="-1.6 1.4742" armature="0.001" />
+            <geom name="left_thigh_geom" type="capsule" size="0.035" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 0.0065 -0.17" />
+            <body name="left_shin" pos="0 0.0065 -0.17">
+              <inertial pos="0.002787 -0.016265 -0.089602" mass="1.45034" fullinertia="0.00738657 0.0075066 0.00055592 -9.05e-06 -0.00054652 -7.784e-05" />
+              <joint name="left_knee" type="hinge" axis="0 1 0" range="-0.351 2.3" />
               <geom name="left_shin_geom" type="capsule" size="0.03" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 0 -0.25" />
-              <geom name="left_knee_lever_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0.045 0 0.0624 0.045 0.036" />
+              <geom name="left_knee_lever_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 -0.03 0 0.039998 -0.03 0.06" />
               <body name="left_ankle" pos="0 0 -0.25">
-                <inertial pos="0 0 0" mass="0.07" diaginertia="7.583333333e-06 7.583333333e-06 1.05e-05" />
-                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.4" />
-                <body name="left_foot" pos="0 0 -0.02">
-                  <inertial pos="0.02 0 -0.0075" mass="0.303" diaginertia="0.00025818125 0.00101568125 0.0012625" />
-                  <joint name="left_ankle_roll" type="hinge" axis="1 0 0" range="-0.3 0.3" />
-                  <geom name="left_foot_geom" type="box" size="0.1 0.05 0.0075" rgba="0.3 0.35 0.4 1" pos="0.02 0 -0.0075" class="collision" />
-                  <site name="left_sole" pos="0.02 0 -0.015" size="0.01" />
-                  <body name="left_ankle_rod_a_lower" pos="-0.04 0.036 -0.01">
-                    <inertial pos="0 0 0.06125" mass="0.025" diaginertia="3.148802083e-05 3.148802083e-05 4.5e-07" />
+                <inertial pos="-0.001604 -0.018104 -0.01" mass="0.070022" fullinertia="1.559e-05 1.559e-05 1.151e-05 1.8e-07 -1.12e-06 1.12e-06" />
+                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" range="-1.3 0.35" />
+                <body name="left_foot" pos="0.0165 -0.0165 -0.02">
+                  <inertial pos="-0.035241 0 -0.011915" mass="0.30331" fullinertia="0.00018808 0.00039207 0.0005294 0 -1.181e-05 0" />
+                  <joint name="left_ankle_roll" type="hinge" axis="1 0 0" range="-0.4 0.4" />
+                  <geom name="left_foot_geom" type="box" size="0.07 0.048 0.01" rgba="0.3 0.35 0.4 1" pos="-0.0211 0 -0.013" class="collision" />
+                  <site name="left_sole" pos="-0.015 0 -0.023" size="0.01" />
+                  <body name="left_ankle_rod_a_lower" pos="-0.083643 0.036 -0.01">
+                    <inertial pos="0 0 0.0612475" mass="0.025932" diaginertia="3.265924708e-05 3.265924708e-05 4.66776e-07" />
                     <joint name="left_ankle_rod_a_ball" type="ball" armature="1e-05" />
-                    <geom name="left_ankle_rod_a_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.1225" />
+                    <geom name="left_ankle_rod_a_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.122495" />
                   </body>
-                  <body name="left_ankle_rod_b_lower" pos="-0.04 -0.036 -0.01">
-                    <inertial pos="0 0 0.04125" mass="0.02" diaginertia="1.152375e-05 1.152375e-05 3.6e-07" />
+                  <body name="left_ankle_rod_b_lower" pos="-0.083643 -0.036 -0.01">
+                    <inertial pos="0 0 0.0412475" mass="0.01745" diaginertia="1.005327222e-05 1.005327222e-05 3.141e-07" />
                     <joint name="left_ankle_rod_b_ball" type="ball" armature="1e-05" />
-                    <geom name="left_ankle_rod_b_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.0825" />
+                    <geom name="left_ankle_rod_b_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.082495" />
                   </body>
                 </body>
               </body>
-              <body name="left_knee_rod_cross" pos="0.0624 0.045 0.036">
+              <body name="left_knee_rod_cross" pos="0.039998 -0.03 0.06">
                 <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
                 <joint name="left_knee_rod_u1" type="hinge" axis="0 1 0" armature="1e-05" />
                 <body name="left_knee_rod_lower" pos="0 0 0">
-                  <inertial pos="0 0 0.0455" mass="0.035" diaginertia="2.446791667e-05 2.446791667e-05 6.3e-07" />
+                  <inertial pos="0 0 0.05468722" mass="0.051571" diaginertia="5.187513192e-05 5.187513192e-05 9.28278e-07" />
                   <joint name="left_knee_rod_u2" type="hinge" axis="1 0 0" armature="1e-05" />
-                  <geom name="left_knee_rod_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.091" />
+                  <geom name="left_knee_rod_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.10937444" />
                 </body>
               </body>
-              <body name="left_ankle_crank_a" pos="-0.01 0.036 -0.035">
-                <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
-                <joint name="left_ankle_motor_a" type="hinge" axis="0 1 0" range="-1.35 1.2" armature="0.001" />
-                <geom name="left_ankle_crank_a_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
-                <geom name="left_ankle_motor_a_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
-                <body name="left_ankle_rod_a_cross" pos="-0.03 0 0">
+              <body name="left_ankle_crank_a" pos="0 0.001 -0.051">
+                <inertial pos="-0.008851 0.008493 0.001541" mass="0.030021" fullinertia="2.59e-06 7.43e-06 7.28e-06 1.59e-06 8.5e-07 -2.8e-07" />
+                <joint name="left_ankle_motor_a" type="hinge" axis="0 1 0" range="-1.9199 1.9199" armature="0.001" />
+                <geom name="left_ankle_crank_a_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.029551 0.024 0.00517" />
+                <geom name="left_ankle_crank_a_motor_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
+                <body name="left_ankle_rod_a_cross" pos="-0.029551 0.024 0.00517">
                   <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
                   <joint name="left_ankle_rod_a_u1" type="hinge" axis="0 1 0" armature="1e-05" />
                   <body name="left_ankle_rod_a_upper" pos="0 0 0">
-                    <inertial pos="0 0 -0.06125" mass="0.025" diaginertia="3.148802083e-05 3.148802083e-05 4.5e-07" />
+                    <inertial pos="0 0 -0.0612475" mass="0.020932" diaginertia="2.636215332e-05 2.636215332e-05 3.76776e-07" />
                     <joint name="left_ankle_rod_a_u2" type="hinge" axis="1 0 0" armature="1e-05" />
-                    <geom name="left_ankle_rod_a_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.1225" />
+                    <geom name="left_ankle_rod_a_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.122495" />
                   </body>
                 </body>
               </body>
-              <body name="left_ankle_crank_b" pos="-0.01 -0.036 -0.115">
-                <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
-                <joint name="left_ankle_motor_b" type="hinge" axis="0 1 0" range="-1.35 1.2" armature="0.001" />
-                <geom name="left_ankle_crank_b_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
-                <geom name="left_ankle_motor_b_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
-                <body name="left_ankle_rod_b_cross" pos="-0.03 0 0">
+              <body name="left_ankle_crank_b" pos="0 -0.034 -0.131946">
+                <inertial pos="-0.008097 -0.008493 -0.003893" mass="0.030021" fullinertia="3.39e-06 7.43e-06 6.49e-06 -1.46e-06 -1.95e-06 -7e-07" />
+                <joint name="left_ankle_motor_b" type="hinge" axis="0 1 0" range="-1.9199 1.9199" armature="0.001" />
+                <geom name="left_ankle_crank_b_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.027027 -0.024 -0.013021" />
+                <geom name="left_ankle_crank_b_motor_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
+                <body name="left_ankle_rod_b_cross" pos="-0.027027 -0.024 -0.013021">
                   <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
                   <joint name="left_ankle_rod_b_u1" type="hinge" axis="0 1 0" armature="1e-05" />
                   <body name="left_ankle_rod_b_upper" pos="0 0 0">
-                    <inertial pos="0 0 -0.04125" mass="0.02" diaginertia="1.152375e-05 1.152375e-05 3.6e-07" />
+                    <inertial pos="0 0 -0.0412475" mass="0.01245" diaginertia="7.172678463e-06 7.172678463e-06 2.241e-07" />
                     <joint name="left_ankle_rod_b_u2" type="hinge" axis="1 0 0" armature="1e-05" />
-                    <geom name="left_ankle_rod_b_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.0825" />
+                    <geom name="left_ankle_rod_b_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.082495" />
                   </body>
                 </body>
               </body>
             </body>
-            <body name="left_knee_crank" pos="-0.02 0.045 -0.02">
-              <inertial pos="0.025 0 0" mass="0.135" diaginertia="5.0625e-06 3.065625e-05 3.065625e-05" />
-              <joint name="left_knee_motor" type="hinge" axis="0 1 0" range="-1.55 0.9" armature="0.001" />
-              <geom name="left_knee_crank_geom" type="capsule" size="0.01" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0.05 0 0" />
-              <body name="left_knee_rod_upper" pos="0.05 0 0">
-                <inertial pos="0 0 -0.0455" mass="0.035" diaginertia="2.446791667e-05 2.446791667e-05 6.3e-07" />
+            <body name="left_knee_crank" pos="0 -0.051 0">
+              <inertial pos="0.016977 0.010903 0.010351" mass="0.135043" fullinertia="0.00016635 0.00032076 0.00020443 -2.993e-05 -3.721e-05 -1.847e-05" />
+              <joint name="left_knee_motor" type="hinge" axis="0 1 0" range="-1.6 2.2" armature="0.001" />
+              <geom name="left_knee_crank_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0.042409 0.038 0.026485" />
+              <geom name="left_knee_crank_motor_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
+              <body name="left_knee_rod_upper" pos="0.042409 0.038 0.026485">
+                <inertial pos="0 0 -0.03895528" mass="0.042984" diaginertia="2.21297943e-05 2.21297943e-05 7.73712e-07" />
                 <joint name="left_knee_rod_ball" type="ball" armature="1e-05" />
-                <geom name="left_knee_rod_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.091" />
+                <geom name="left_knee_rod_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.07791056" />
               </body>
             </body>
           </body>
         </body>
       </body>
-      <body name="right_hip_yaw_link" pos="0 -0.125 -0.051">
-        <inertial pos="0 0 -0.03" mass="2.641" diaginertia="0.002200833333 0.002200833333 0.002817066667" />
+      <body name="right_hip_yaw_link" pos="0 -0.125 -0.05125">
+        <inertial pos="-0.091206 -6e-05 -0.131236" mass="2.640798" fullinertia="0.00463022 0.00571727 0.00364993 7.98e-06 -0.00127198 2.974e-05" />
         <joint name="right_hip_yaw" type="hinge" axis="0 0 1" range="-0.6 0.6" armature="0.001" />
         <geom name="right_hip_yaw_geom" type="box" size="0.04 0.035 0.025" rgba="0.2 0.2 0.22 1" pos="0 0 -0.025" />
-        <body name="right_hip_roll_link" pos="0 0 -0.052">
-          <inertial pos="0 0 -0.02" mass="2.251" diaginertia="0.002401066667 0.002719958333 0.002719958333" />
-          <joint name="right_hip_roll" type="hinge" axis="1 0 0" range="-0.4 0.5" armature="0.001" />
-          <geom name="right_hip_roll_geom" type="box" size="0.045 0.04 0.035" rgba="0.2 0.2 0.22 1" pos="0 0 -0.015" />
-          <body name="right_thigh" pos="0 0 -0.03">
-            <inertial pos="0 0 -0.06" mass="1.66" diaginertia="0.004883166667 0.004675666667 0.001563166667" />
-            <joint name="right_hip_pitch" type="hinge" axis="0 1 0" range="-1.6 0.8" armature="0.001" />
-            <geom name="right_thigh_geom" type="capsule" size="0.035" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 0 -0.17" />
-            <geom name="right_knee_motor_geom" type="cylinder" size="0.035" rgba="0.2 0.2 0.22 1" fromto="-0.02 -0.065 -0.02 -0.02 -0.025 -0.02" />
-            <body name="right_shin" pos="0 0 -0.17">
-              <inertial pos="0 0 -0.08" mass="1.45" diaginertia="0.008325416667 0.007987083333 0.001208333333" />
-              <joint name="right_knee" type="hinge" axis="0 1 0" range="0 1.8" />
-              <geom name="right_shin_geom" type="capsule" size="0.03" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 0 -0.25" />
-              <geom name="right_knee_lever_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 -0.045 0 0.0624 -0.045 0.036" />
-              <body name="right_ankle" pos="0 0 -0.25">
-                <inertial pos="0 0 0" mass="0.07" diaginertia="7.583333333e-06 7.583333333e-06 1.05e-05" />
-                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" range="-0.7 0.4" />
-                <body name="right_foot" pos="0 0 -0.02">
-                  <inertial pos="0.02 0 -0.0075" mass="0.303" diaginertia="0.00025818125 0.00101568125 0.0012625" />
-                  <joint name="right_ankle_roll" type="hinge" axis="1 0 0" range="-0.3 0.3" />
-                  <geom name="right_foot_geom" type="box" size="0.1 0.05 0.0075" rgba="0.3 0.35 0.4 1" pos="0.02 0 -0.0075" class="collision" />
-                  <site name="right_sole" pos="0.02 0 -0.015" size="0.01" />
-                  <body name="right_ankle_rod_a_lower" pos="-0.04 -0.036 -0.01">
-                    <inertial pos="0 0 0.06125" mass="0.025" diaginertia="3.148802083e-05 3.148802083e-05 4.5e-07" />
+        <body name="right_hip_roll_link" pos="-0.048 -0 -0.1385">
+          <inertial pos="0.074705 -0.053389 4.1e-05" mass="2.251209" fullinertia="0.00286994 0.00238824 0.00319869 0.00033416 5e-07 -5.3e-06" />
+          <joint name="right_hip_roll" type="hinge" axis="1 0 0" range="-0.5236 0.5236" armature="0.001" />
+          <geom name="right_hip_roll_geom" type="box" size="0.045 0.04 0.035" rgba="0.2 0.2 0.22 1" pos="0.04 0 0" />
+          <body name="right_thigh" pos="0.0775 -0.01 0">
+            <inertial pos="-0.000473 0.060279 -0.015623" mass="1.65953" fullinertia="0.00429054 0.00400607 0.00115859 -3.04e-05 -3.997e-05 -0.00103469" />
+            <joint name="right_hip_pitch" type="hinge" axis="0 1 0" range="-1.6 1.4742" armature="0.001" />
+            <geom name="right_thigh_geom" type="capsule" size="0.035" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 -0.0065 -0.17" />
+            <body name="right_shin" pos="0 -0.0065 -0.17">
+              <inertial pos="0.002787 0.016265 -0.089602" mass="1.45034" fullinertia="0.00738657 0.0075066 0.00055592 9.05e-06 -0.00054652 7.784e-05" />
+              <joint name="right_knee" type="hinge" axis="0 1 0" range="-0.351 2.3" />
+              <geom name="right_shin_geom" type="capsule" size="0.03" rgba="0.75 0.75 0.78 1" fromto="0 0 0 0 -0 -0.25" />
+              <geom name="right_knee_lever_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0.03 0 0.039998 0.03 0.06" />
+              <body name="right_ankle" pos="0 -0 -0.25">
+                <inertial pos="-0.001604 0.018104 -0.01" mass="0.070022" fullinertia="1.559e-05 1.559e-05 1.151e-05 -1.8e-07 -1.12e-06 -1.12e-06" />
+                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" range="-1.3 0.35" />
+                <body name="right_foot" pos="0.0165 0.0165 -0.02">
+                  <inertial pos="-0.035241 0 -0.011915" mass="0.30331" fullinertia="0.00018808 0.00039207 0.0005294 0 -1.181e-05 0" />
+                  <joint name="right_ankle_roll" type="hinge" axis="1 0 0" range="-0.4 0.4" />
+                  <geom name="right_foot_geom" type="box" size="0.07 0.048 0.01" rgba="0.3 0.35 0.4 1" pos="-0.0211 0 -0.013" class="collision" />
+                  <site name="right_sole" pos="-0.015 0 -0.023" size="0.01" />
+                  <body name="right_ankle_rod_a_lower" pos="-0.083643 -0.036 -0.01">
+                    <inertial pos="0 0 0.0612475" mass="0.025932" diaginertia="3.265924708e-05 3.265924708e-05 4.66776e-07" />
                     <joint name="right_ankle_rod_a_ball" type="ball" armature="1e-05" />
-                    <geom name="right_ankle_rod_a_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.1225" />
+                    <geom name="right_ankle_rod_a_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.122495" />
                   </body>
-                  <body name="right_ankle_rod_b_lower" pos="-0.04 0.036 -0.01">
-                    <inertial pos="0 0 0.04125" mass="0.02" diaginertia="1.152375e-05 1.152375e-05 3.6e-07" />
+                  <body name="right_ankle_rod_b_lower" pos="-0.083643 0.036 -0.01">
+                    <inertial pos="0 0 0.0412475" mass="0.01745" diaginertia="1.005327222e-05 1.005327222e-05 3.141e-07" />
                     <joint name="right_ankle_rod_b_ball" type="ball" armature="1e-05" />
-                    <geom name="right_ankle_rod_b_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.0825" />
+                    <geom name="right_ankle_rod_b_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.082495" />
                   </body>
                 </body>
               </body>
-              <body name="right_knee_rod_cross" pos="0.0624 -0.045 0.036">
+              <body name="right_knee_rod_cross" pos="0.039998 0.03 0.06">
                 <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
                 <joint name="right_knee_rod_u1" type="hinge" axis="0 1 0" armature="1e-05" />
                 <body name="right_knee_rod_lower" pos="0 0 0">
-                  <inertial pos="0 0 0.0455" mass="0.035" diaginertia="2.446791667e-05 2.446791667e-05 6.3e-07" />
+                  <inertial pos="0 0 0.05468722" mass="0.051571" diaginertia="5.187513192e-05 5.187513192e-05 9.28278e-07" />
                   <joint name="right_knee_rod_u2" type="hinge" axis="1 0 0" armature="1e-05" />
-                  <geom name="right_knee_rod_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.091" />
+                  <geom name="right_knee_rod_lower_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 0.10937444" />
                 </body>
               </body>
-              <body name="right_ankle_crank_a" pos="-0.01 -0.036 -0.035">
-                <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
-                <joint name="right_ankle_motor_a" type="hinge" axis="0 1 0" range="-1.35 1.2" armature="0.001" />
-                <geom name="right_ankle_crank_a_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
-                <geom name="right_ankle_motor_a_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
-                <body name="right_ankle_rod_a_cross" pos="-0.03 0 0">
+              <body name="right_ankle_crank_a" pos="0 -0.001 -0.051">
+                <inertial pos="-0.008851 -0.008493 0.001541" mass="0.030021" fullinertia="2.59e-06 7.43e-06 7.28e-06 -1.59e-06 8.5e-07 2.8e-07" />
+                <joint name="right_ankle_motor_a" type="hinge" axis="0 1 0" range="-1.9199 1.9199" armature="0.001" />
+                <geom name="right_ankle_crank_a_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.029551 -0.024 0.00517" />
+                <geom name="right_ankle_crank_a_motor_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
+                <body name="right_ankle_rod_a_cross" pos="-0.029551 -0.024 0.00517">
                   <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
                   <joint name="right_ankle_rod_a_u1" type="hinge" axis="0 1 0" armature="1e-05" />
                   <body name="right_ankle_rod_a_upper" pos="0 0 0">
-                    <inertial pos="0 0 -0.06125" mass="0.025" diaginertia="3.148802083e-05 3.148802083e-05 4.5e-07" />
+                    <inertial pos="0 0 -0.0612475" mass="0.020932" diaginertia="2.636215332e-05 2.636215332e-05 3.76776e-07" />
                     <joint name="right_ankle_rod_a_u2" type="hinge" axis="1 0 0" armature="1e-05" />
-                    <geom name="right_ankle_rod_a_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.1225" />
+                    <geom name="right_ankle_rod_a_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.122495" />
                   </body>
                 </body>
               </body>
-              <body name="right_ankle_crank_b" pos="-0.01 0.036 -0.115">
-                <inertial pos="-0.015 0 0" mass="0.03" diaginertia="5e-07 2.5e-06 2.5e-06" />
-                <joint name="right_ankle_motor_b" type="hinge" axis="0 1 0" range="-1.35 1.2" armature="0.001" />
-                <geom name="right_ankle_crank_b_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.03 0 0" />
-                <geom name="right_ankle_motor_b_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
-                <body name="right_ankle_rod_b_cross" pos="-0.03 0 0">
+              <body name="right_ankle_crank_b" pos="0 0.034 -0.131946">
+                <inertial pos="-0.008097 0.008493 -0.003893" mass="0.030021" fullinertia="3.39e-06 7.43e-06 6.49e-06 1.46e-06 -1.95e-06 7e-07" />
+                <joint name="right_ankle_motor_b" type="hinge" axis="0 1 0" range="-1.9199 1.9199" armature="0.001" />
+                <geom name="right_ankle_crank_b_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 -0.027027 0.024 -0.013021" />
+                <geom name="right_ankle_crank_b_motor_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
+                <body name="right_ankle_rod_b_cross" pos="-0.027027 0.024 -0.013021">
                   <inertial pos="0 0 0" mass="0.005" diaginertia="1.875e-07 1.875e-07 1.875e-07" />
                   <joint name="right_ankle_rod_b_u1" type="hinge" axis="0 1 0" armature="1e-05" />
                   <body name="right_ankle_rod_b_upper" pos="0 0 0">
-                    <inertial pos="0 0 -0.04125" mass="0.02" diaginertia="1.152375e-05 1.152375e-05 3.6e-07" />
+                    <inertial pos="0 0 -0.0412475" mass="0.01245" diaginertia="7.172678463e-06 7.172678463e-06 2.241e-07" />
                     <joint name="right_ankle_rod_b_u2" type="hinge" axis="1 0 0" armature="1e-05" />
-                    <geom name="right_ankle_rod_b_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.0825" />
+                    <geom name="right_ankle_rod_b_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.082495" />
                   </body>
                 </body>
               </body>
             </body>
-            <body name="right_knee_crank" pos="-0.02 -0.045 -0.02">
-              <inertial pos="0.025 0 0" mass="0.135" diaginertia="5.0625e-06 3.065625e-05 3.065625e-05" />
-              <joint name="right_knee_motor" type="hinge" axis="0 1 0" range="-1.55 0.9" armature="0.001" />
-              <geom name="right_knee_crank_geom" type="capsule" size="0.01" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0.05 0 0" />
-              <body name="right_knee_rod_upper" pos="0.05 0 0">
-                <inertial pos="0 0 -0.0455" mass="0.035" diaginertia="2.446791667e-05 2.446791667e-05 6.3e-07" />
+            <body name="right_knee_crank" pos="0 0.051 0">
+              <inertial pos="0.016977 -0.010903 0.010351" mass="0.135043" fullinertia="0.00016635 0.00032076 0.00020443 2.993e-05 -3.721e-05 1.847e-05" />
+              <joint name="right_knee_motor" type="hinge" axis="0 1 0" range="-1.6 2.2" armature="0.001" />
+              <geom name="right_knee_crank_geom" type="capsule" size="0.008" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0.042409 -0.038 0.026485" />
+              <geom name="right_knee_crank_motor_geom" type="cylinder" size="0.022" rgba="0.2 0.2 0.22 1" fromto="0 -0.015 0 0 0.015 0" />
+              <body name="right_knee_rod_upper" pos="0.042409 -0.038 0.026485">
+                <inertial pos="0 0 -0.03895528" mass="0.042984" diaginertia="2.21297943e-05 2.21297943e-05 7.73712e-07" />
                 <joint name="right_knee_rod_ball" type="ball" armature="1e-05" />
-                <geom name="right_knee_rod_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.091" />
+                <geom name="right_knee_rod_upper_geom" type="capsule" size="0.006" rgba="0.85 0.45 0.15 1" fromto="0 0 0 0 0 -0.07791056" />
               </body>
             </body>
           </body>
@@ -202,12 +202,12 @@
     </body>
   </worldbody>
   <equality>
-    <weld name="left_knee_rod_lock" body1="left_knee_rod_upper" body2="left_knee_rod_lower" anchor="0 0 0.091" relpose="0 0 -0.091 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
-    <weld name="left_ankle_rod_a_lock" body1="left_ankle_rod_a_upper" body2="left_ankle_rod_a_lower" anchor="0 0 0.1225" relpose="0 0 -0.1225 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
-    <weld name="left_ankle_rod_b_lock" body1="left_ankle_rod_b_upper" body2="left_ankle_rod_b_lower" anchor="0 0 0.0825" relpose="0 0 -0.0825 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
-    <weld name="right_knee_rod_lock" body1="right_knee_rod_upper" body2="right_knee_rod_lower" anchor="0 0 0.091" relpose="0 0 -0.091 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
-    <weld name="right_ankle_rod_a_lock" body1="right_ankle_rod_a_upper" body2="right_ankle_rod_a_lower" anchor="0 0 0.1225" relpose="0 0 -0.1225 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
-    <weld name="right_ankle_rod_b_lock" body1="right_ankle_rod_b_upper" body2="right_ankle_rod_b_lower" anchor="0 0 0.0825" relpose="0 0 -0.0825 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="left_knee_rod_lock" body1="left_knee_rod_upper" body2="left_knee_rod_lower" anchor="0 0 0.10937444" relpose="0 0 -0.07791056 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="left_ankle_rod_a_lock" body1="left_ankle_rod_a_upper" body2="left_ankle_rod_a_lower" anchor="0 0 0.122495" relpose="0 0 -0.122495 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="left_ankle_rod_b_lock" body1="left_ankle_rod_b_upper" body2="left_ankle_rod_b_lower" anchor="0 0 0.082495" relpose="0 0 -0.082495 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="right_knee_rod_lock" body1="right_knee_rod_upper" body2="right_knee_rod_lower" anchor="0 0 0.10937444" relpose="0 0 -0.07791056 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="right_ankle_rod_a_lock" body1="right_ankle_rod_a_upper" body2="right_ankle_rod_a_lower" anchor="0 0 0.122495" relpose="0 0 -0.122495 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
+    <weld name="right_ankle_rod_b_lock" body1="right_ankle_rod_b_upper" body2="right_ankle_rod_b_lower" anchor="0 0 0.082495" relpose="0 0 -0.082495 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
   </equality>
   <actuator>
     <position name="left_hip_yaw" joint="left_hip_yaw" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
@@ -242,6 +242,6 @@
     <framepos name="right_sole_pos" objtype="site" objname="right_sole" />
   </sensor>
   <keyframe>
-    <key name="home" qpos="0 0 0.5753555611525063 1 0 0 0 0 0 -0.23999999999999999 0.48999999999999999 -0.25 0 0.99393645309128564 3.7776317941961668e-17 0.10995602401103124 -4.179075986449699e-18 0.99469621850758549 -7.1793962872769499e-18 0.10285637018050851 7.4239979708363259e-19 -0.76913340318253731 1.2410716236729578e-17 -0.30718017390280811 0.27753778512940935 7.601355487211537e-17 -0.30898183815421071 0.26505903697747463 -1.4435370356206963e-17 -0.57883701301036439 0.98879321307527956 6.135833757646174e-18 0.14929159981815709 -9.2641194416356371e-19 0 0 -0.23999999999999999 0.48999999999999999 -0.25 0 0.99393645309128564 3.7776317941961668e-17 0.10995602401103124 -4.179075986449699e-18 0.99469621850758549 -7.1793962872769499e-18 0.10285637018050851 7.4239979708363259e-19 -0.76913340318253731 1.2410716236729578e-17 -0.30718017390280811 0.27753778512940935 7.601355487211537e-17 -0.30898183815421071 0.26505903697747463 -1.4435370356206963e-17 -0.57883701301036439 0.98879321307527956 6.135833757646174e-18 0.14929159981815709 -9.2641194416356371e-19" />
+    <key name="home" qpos="0 0 0.57249250561155784 1 0 0 0 0 0 -0.68492900000000001 1.272419 -0.58748999999999996 0 0.94822970118021899 -0.010645170501828912 0.31738685931079247 0.0035630999832615808 0.94403788262930022 0.015739292112901943 0.32941552405404362 -0.0054921176946531461 -1.3759223921998873 -0.056093698920745026 -0.76262040386766983 0.82111777470743652 -0.022451782125065517 -0.11051641245859693 0.19449234842374444 0.033341530709172881 0.65043616436539431 0.92941866932126493 -0.026074102716338761 -0.36795994019843442 -0.010322823925237378 0 0 -0.68492900000000001 1.272419 -0.58748999999999996 0 0.94822970118021899 0.010645170501828954 0.31738685931079252 -0.0035630999832615947 0.94403788262930022 -0.015739292112901947 0.32941552405404356 0.0054921176946531418 -1.3759223921998873 0.056093698920745005 -0.76262040386766983 0.82111777470743652 0.022451782125065604 -0.11051641245859693 0.19449234842374422 -0.033341530709172881 0.65043616436539431 0.92941866932126482 0.026074102716338747 -0.36795994019843448 0.01032282392523738" />
   </keyframe>
 </mujoco>

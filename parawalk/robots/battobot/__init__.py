@@ -26,6 +26,7 @@ from parawalk.robots.battobot.description import (
     ROBOT_NAME,
     SERIAL_JOINTS,
     build_robot,
+    linkage_rods,
 )
 from parawalk.robots.mjcf_writer import Actuator, write_mjcf
 
@@ -57,7 +58,7 @@ def generate(out_dir: Path = ASSET_DIR) -> dict[str, str]:
         for side in SIDES:
             for joint, value in NOMINAL_SERIAL.items():
                 q[robot.q_index([f"{side}_{joint}"])] = value
-        q = robot.project(q, hold="serial")
+        q = close_loops(robot, q)
         data = robot.model.createData()
         pin.framesForwardKinematics(robot.model, data, q)
         q[2] = -min(data.oMf[f].translation[2] for f in robot.feet_frame_ids)
@@ -90,6 +91,34 @@ def generate(out_dir: Path = ASSET_DIR) -> dict[str, str]:
     for variant, text in texts.items():
         (out_dir / VARIANT_FILES[variant].name).write_text(text)
     return texts
+
+
+def close_loops(robot, q: np.ndarray) -> np.ndarray:
+    """Close every loop at the serial pose of ``q``: each motor first turns its crank until the
+    rod's two end joints lie one rod length apart (Newton from the motor's zero, the reference
+    CAD's crank), then the passive joints align the rod halves (projection, serial joints and
+    motors held)."""
+    from parawalk.robots import closed_loop_kinematics as clk
+
+    model, data = robot.model, robot.model.createData()
+    q = np.array(q, dtype=float)
+
+    def gap(i: int, ia: int, ib: int, angle: float) -> float:
+        q[i] = angle
+        pin.forwardKinematics(model, data, q)
+        return float(np.linalg.norm(data.oMi[ia].translation - data.oMi[ib].translation))
+
+    for motor, end_a, end_b, length in linkage_rods():
+        joints = robot.q_index([motor])[0], robot.joint_id(end_a), robot.joint_id(end_b)
+        angle, h = 0.0, 1e-7
+        for _ in range(50):
+            g = gap(*joints, angle) - length
+            if abs(g) < 1e-14:
+                break
+            angle -= float(np.clip(g * h / (gap(*joints, angle + h) - length - g), -0.2, 0.2))
+        q[joints[0]] = angle
+    held = np.concatenate([robot.base_v, robot.serial_v, robot.motor_v])
+    return clk.project(model, robot.closures, q, held)[0]
 
 
 def _fictive_actuators(robot, q: np.ndarray, motors: list[Actuator]) -> list[Actuator]:
