@@ -125,3 +125,55 @@ def test_comparison_resumes_finished_cases(tmp_path: Path) -> None:
     write_json(tmp_path / "cases" / f"{case.name}.json", record)
     gait_file.unlink()
     assert finished_record(case, tmp_path) is None
+
+
+def _record(study: str, variant: str, converged: bool = True, com: float = 0.45, **case) -> dict:
+    from parawalk.ocp.compare import Case
+
+    c = Case(study, variant, **case)
+    metrics = {"com_height_mean": com, "com_height_max": com + 0.02, "knee_min": 0.6}
+    record = {
+        "case": dataclasses.asdict(c),
+        "name": c.name,
+        "solver": {
+            "converged": converged,
+            "stop": 1e-4 if converged else 0.5,
+            "cost": 1.0,
+            "iterations": 10,
+            "solve_time": 1.0,
+        },
+        "metrics": {**metrics, "distance": 1.6, "torque_ratio": 0.5},
+        "knee_ratio": [[1.4, 1.4]],
+        "knee_torque": [[20.0, 20.0]],
+        "motor_peak": [10.0] * 12,
+        "motor_limits": [48.0] * 12,
+        "costs": {},
+    }
+    if variant == "simplified":
+        record["lifting"] = {"feasible": True, "max_range_excess": 0.0}
+    return record
+
+
+def test_unconverged_cases_are_marked_and_left_out_of_the_findings() -> None:
+    from parawalk.ocp.compare import findings, summary_markdown
+
+    records = [
+        _record("reference", "complete", com=0.44),
+        _record("reference", "simplified", com=0.46),
+        _record("com_weight", "complete", com_weight=0.0, com=0.45),
+        _record("com_weight", "simplified", com_weight=0.0, com=0.50),
+        # an unconverged case with an absurd CoM: shown, marked, never used as a result
+        _record("com_weight", "simplified", converged=False, com_weight=10.0, com=9.0),
+    ]
+    text = "\n".join(findings(records))
+    assert "40.0 mm (simplified) vs 10.0 mm (complete)" in text  # 9.0 m is not in the span
+    results = {
+        "robot": "battobot",
+        "quick": False,
+        "versions": {},
+        "wall_time": 1.0,
+        "cases": records,
+    }
+    table = summary_markdown(results, {})
+    assert "**no** (stop 5.0e-01)" in table and "| 9.000 |" in table
+    assert table.count("| yes |") == 4

@@ -287,6 +287,9 @@ def test_bench_table_and_curves(tmp_path: Path) -> None:
     assert row["actuation"] == "simplified" and row["init"] == "warm"
     assert 0.0 <= row["success_rate_complete"] <= 1.0
     assert sum(row["ends_complete"].values()) == 1
+    # deployed on the complete robot: the knee stays short of the four-bar's dead centre (0.307)
+    assert 0.28 < row["knee_flexion_min_rad"] < 1.3
+    assert 0.0 < row["knee_motor_torque_peak_nm"] <= 88.0 and row["knee_motor_speed_peak_radps"] > 0
     for name in ("bench_rl.json", "bench_rl.md", "learning_curves.png"):
         assert (tmp_path / name).is_file()
     assert "| simplified | warm | 0 |" in format_table(result)

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from parawalk.robots.battobot.description import KNEE_DEAD_CENTRES
 from parawalk.utils.io import atomic_open, write_json
 
 COM_WEIGHTS = (0.0, 10.0, 100.0, 250.0, 500.0, 1000.0, 2500.0, 5000.0, 10000.0)
@@ -278,9 +279,16 @@ def _ok(records: list[dict]) -> list[dict]:
     return [r for r in records if "error" not in r]
 
 
+def _converged(records: list[dict]) -> list[dict]:
+    """The cases whose OCP converged: the only ones the findings use as results."""
+    return [r for r in _ok(records) if r["solver"]["converged"]]
+
+
 def _select(records: list[dict], study: str, variant: str) -> list[dict]:
     return [
-        r for r in _ok(records) if r["case"]["study"] == study and r["case"]["variant"] == variant
+        r
+        for r in _converged(records)
+        if r["case"]["study"] == study and r["case"]["variant"] == variant
     ]
 
 
@@ -375,7 +383,17 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
         ("stairs", "stair_height", "stair height (m)", False),
     ):
         data = {v: _sweep(records, study, v, key) for v in colors}
-        if not any(data.values()):
+        unconverged = {
+            v: [
+                r
+                for r in _ok(records)
+                if r["case"]["study"] == study
+                and r["case"]["variant"] == v
+                and not r["solver"]["converged"]
+            ]
+            for v in colors
+        }
+        if not any(data.values()) and not any(unconverged.values()):
             continue
         fig, axes = plt.subplots(1, 2, figsize=(10, 4))
         for v, recs in data.items():
@@ -395,6 +413,20 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
                 axes[1].plot(
                     bad, [0.0] * len(bad), "x", color="red", ms=10, label="lifting infeasible"
                 )
+        for v, recs in unconverged.items():
+            if recs:  # marked where they would be, never drawn as results
+                x = np.array([r["case"][key] for r in recs], dtype=float)
+                xp = np.where(x > 0, x, 1.0) if log else x
+                for ax in axes:
+                    ax.plot(
+                        xp,
+                        [ax.get_ylim()[0]] * len(xp),
+                        "s",
+                        mfc="none",
+                        color=colors[v],
+                        ms=9,
+                        label=f"{v}: OCP not converged",
+                    )
         for ax in axes:
             if log:
                 ax.set_xscale("log")
@@ -442,6 +474,8 @@ def findings(records: list[dict]) -> list[str]:
         knee_c = [_knee_peak(r) for r in sweeps["complete"]]
         ratio_s = max(_ratio_max(r) for r in sweeps["simplified"])
         ratio_c = max(_ratio_max(r) for r in sweeps["complete"])
+        flex_s = min(r["metrics"]["knee_min"] for r in sweeps["simplified"])
+        flex_c = min(r["metrics"]["knee_min"] for r in sweeps["complete"])
         verdict = (
             "reproduces"
             if np.nanmax(knee_s) > 1.1 * np.nanmax(knee_c) and ratio_s > ratio_c
@@ -450,9 +484,10 @@ def findings(records: list[dict]) -> list[str]:
         out.append(
             f"3. Knee motor: peak torque of the lifted simplified solutions "
             f"{np.nanmax(knee_s):.1f} Nm vs {np.nanmax(knee_c):.1f} Nm for the complete "
-            f"ones; largest knee reduction ratio used {ratio_s:.2f} vs {ratio_c:.2f}. "
-            f"Finding 3 (the simplified model drives the knee toward its singularity and a "
-            f"torque peak) **{verdict}**."
+            f"ones; largest knee reduction ratio used {ratio_s:.2f} vs {ratio_c:.2f}; "
+            f"straightest knee {flex_s:.3f} vs {flex_c:.3f} rad (dead centre "
+            f"{KNEE_DEAD_CENTRES[0]:.3f}). Finding 3 (the simplified model drives the knee "
+            f"toward its singularity and a torque peak) **{verdict}**."
         )
     speeds = {v: _sweep(records, "speed", v, "speed") for v in ("complete", "simplified")}
     if all(len(r) > 1 for r in speeds.values()):
@@ -469,6 +504,11 @@ def findings(records: list[dict]) -> list[str]:
             if r["case"]["speed"] in by_speed
         ]
         infeasible = [r["case"]["speed"] for r in speeds["simplified"] if not _lift_ok(r)]
+        excess = {
+            r["case"]["speed"]: r["lifting"].get("max_range_excess", 0.0)
+            for r in speeds["simplified"]
+            if r["lifting"].get("max_range_excess", 0.0) > 0.0
+        }
         effort = max(_peak_motor(r) for r in speeds["complete"])
         ok = slope(speeds["complete"]) < 0 and slope(speeds["simplified"]) < 0 and all(higher)
         verdict = (
@@ -480,8 +520,9 @@ def findings(records: list[dict]) -> list[str]:
             f"4. Speed sweep: CoM height slope {1e3 * slope(speeds['simplified']):.1f} mm "
             f"per m/s (simplified) and {1e3 * slope(speeds['complete']):.1f} (complete); "
             f"simplified higher at {sum(higher)}/{len(higher)} speeds; lifting infeasible "
-            f"at speeds {infeasible}; complete peak motor torque at most "
-            f"{100 * effort:.0f} % of a limit. Finding 4 **{verdict}**."
+            f"at speeds {infeasible} (past the linkage's range by "
+            f"{ {k: round(v, 3) for k, v in excess.items()} } rad); complete peak motor "
+            f"torque at most {100 * effort:.0f} % of a limit. Finding 4 **{verdict}**."
         )
     stairs = {v: _sweep(records, "stairs", v, "stair_height") for v in ("complete", "simplified")}
     if all(stairs.values()):
@@ -537,9 +578,13 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
         f"Robot {results['robot']}; {'quick' if results['quick'] else 'full'} set; "
         f"versions {results['versions']}; wall time {results['wall_time']:.0f} s.",
         "",
-        "| case | variant | CoM mean (m) | CoM max (m) | peak motor / limit | knee ratio max "
-        "| cost | feasible | converged | iterations | solve time (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "Only converged cases are results: an unconverged one is marked in the table and in the "
+        "figures, and left out of the findings. The knee four-bar's dead centres are at flexion "
+        f"{KNEE_DEAD_CENTRES[0]:.3f} and {KNEE_DEAD_CENTRES[1]:.3f} rad.",
+        "",
+        "| case | variant | CoM mean (m) | CoM max (m) | knee min (rad) | peak motor / limit "
+        "| knee ratio max | cost | feasible | converged | iterations | solve time (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in records:
         c = r["case"]
@@ -547,17 +592,19 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
             f" h={c['stair_height']:.3f}" if c["stair_height"] else ""
         )
         if "error" in r:
-            lines.append(f"| {label} | {c['variant']} | error: {r['error']} |||||||||")
+            lines.append(f"| {label} | {c['variant']} | error: {r['error']} ||||||||||")
             continue
         m, s = r["metrics"], r["solver"]
         if c["variant"] == "simplified":
             feasible = "lifted" if _lift_ok(r) else "lifting: NO"
         else:
             feasible = "yes" if m["torque_ratio"] <= 1.0 else "torque > limit"
+        converged = "yes" if s["converged"] else f"**no** (stop {s['stop']:.1e})"
         lines.append(
             f"| {label} | {c['variant']} | {m['com_height_mean']:.3f} | {m['com_height_max']:.3f}"
-            f" | {_peak_motor(r):.2f} | {_ratio_max(r):.2f} | {s['cost']:.2f} | {feasible} | "
-            f"{'yes' if s['converged'] else 'no'} | {s['iterations']} | {s['solve_time']:.0f} |"
+            f" | {m['knee_min']:.3f} | {_peak_motor(r):.2f} | {_ratio_max(r):.2f} | "
+            f"{s['cost']:.2f} | {feasible} | {converged} | {s['iterations']} | "
+            f"{s['solve_time']:.0f} |"
         )
     lines += [
         "",

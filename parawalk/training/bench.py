@@ -13,8 +13,9 @@ would be deployed). The table reports, per cell:
 * the mean return at the end of the budget;
 * the success rate (full reference walked without falling), the mean time walked, how the
   evaluation episodes ended (``time``, a fall, ``off_path``), the mean forward speed next to the
-  reference's over the same time, and the peak motor torque over its limit, on the complete
-  robot, of the best policy kept during training (and at which step).
+  reference's over the same time, the peak motor torque over its limit, the straightest knee
+  (against the four-bar's dead centre) and the knee motors' peak torque and speed, on the
+  complete robot, of the best policy kept during training (and at which step).
 
 Runs live in ``<out>/runs/<actuation>-<init>-s<seed>`` and are resumed when the bench is rerun,
 so an interrupted bench continues where it stopped. ``bench_rl.json`` (table, bench config, the
@@ -41,6 +42,8 @@ class BenchConfig:
     algo: str = "rsl-rl"
     steps: int = 20_000
     seeds: int = 1
+    #: seeds of the warm-start cells (default: ``seeds``); warm starts are the cells compared most
+    warm_seeds: int | None = None
     actuations: tuple[str, ...] = ("simplified", "complete")
     inits: tuple[str, ...] = ("scratch", "warm")
     threshold: float = 150.0
@@ -93,6 +96,9 @@ def run_cell(cfg: BenchConfig, actuation: str, init: str, seed: int, out: Path) 
         "evaluated_policy": ev_result["policy"],
         "evaluated_policy_env_steps": ev_result["env_steps"],
         "peak_motor_torque_ratio": ev["peak_torque_ratio"],
+        "knee_flexion_min_rad": ev["knee_flexion_min_rad"],
+        "knee_motor_torque_peak_nm": ev["knee_motor_torque_peak_nm"],
+        "knee_motor_speed_peak_radps": ev["knee_motor_speed_peak_radps"],
         "run_dir": str(run_dir),
     }
 
@@ -102,9 +108,9 @@ def format_table(result: dict[str, Any]) -> str:
     head = (
         "| model | init | seed | steps to threshold | wall s to threshold | final return "
         "| wall s | evaluated policy | success (complete) | walked s (complete) | ends "
-        "| speed (reference) m/s | peak torque / limit |"
+        "| speed (reference) m/s | peak torque / limit | knee min (rad) | knee motor Nm, rad/s |"
     )
-    lines = [head, "|" + "---|" * 13]
+    lines = [head, "|" + "---|" * 15]
     for r in result["rows"]:
         reached = not math.isnan(r["steps_to_threshold"])
         steps = f"{r['steps_to_threshold']:.0f}" if reached else "not reached"
@@ -116,7 +122,8 @@ def format_table(result: dict[str, Any]) -> str:
             f"| {100 * r['success_rate_complete']:.0f} % | {r['duration_s_complete']:.2f} "
             f"| {', '.join(f'{n} {why}' for why, n in r['ends_complete'].items())} "
             f"| {r['speed_mps_complete']:.3f} ({r['reference_speed_mps_complete']:.3f}) "
-            f"| {r['peak_motor_torque_ratio']:.2f} |"
+            f"| {r['peak_motor_torque_ratio']:.2f} | {r['knee_flexion_min_rad']:.3f} "
+            f"| {r['knee_motor_torque_peak_nm']:.1f}, {r['knee_motor_speed_peak_radps']:.1f} |"
         )
     return "\n".join(lines)
 
@@ -163,7 +170,7 @@ def run_bench(cfg: BenchConfig, out: str | Path) -> dict[str, Any]:
         run_cell(cfg, actuation, init, seed, out)
         for actuation in cfg.actuations
         for init in cfg.inits
-        for seed in range(cfg.seeds)
+        for seed in range((cfg.warm_seeds or cfg.seeds) if init == "warm" else cfg.seeds)
     ]
     bench = dataclasses.asdict(cfg)
     result = {"bench": bench, "rows": rows, "versions": ck.versions()}

@@ -87,6 +87,7 @@ def _bench(args: argparse.Namespace) -> int:
         algo=args.algo,
         steps=args.steps,
         seeds=args.seeds,
+        warm_seeds=args.warm_seeds,
         actuations=tuple(args.actuations),
         inits=tuple(args.inits),
         eval_seeds=args.eval_seeds,
@@ -142,6 +143,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--algo", choices=ALGOS, default="rsl-rl")
     p.add_argument("--steps", type=int, default=20_000, help="environment steps per run")
     p.add_argument("--seeds", type=int, default=1)
+    p.add_argument(
+        "--warm-seeds", type=int, default=None, help="seeds of the warm cells (default: --seeds)"
+    )
     p.add_argument("--actuations", nargs="+", choices=ACTUATIONS, default=list(ACTUATIONS))
     p.add_argument("--inits", nargs="+", choices=INITS, default=list(INITS))
     p.add_argument(

@@ -16,7 +16,11 @@ Per episode it measures:
   ``nominal_speed_mps``);
 * ``peak_torque_ratio`` / ``rms_torque_ratio``: largest and RMS actuator torque over its limit
   (sampled at the policy rate), per actuator, and their maxima;
-* ``closure_pos_m`` / ``closure_rot_rad``: largest loop-closure violation (complete robot).
+* ``closure_pos_m`` / ``closure_rot_rad``: largest loop-closure violation (complete robot);
+* ``knee_flexion_min_rad``: the straightest knee (the four-bar's dead centre lies at
+  ``robots.battobot.description.KNEE_DEAD_CENTRES[0]``), and on the complete robot
+  ``knee_motor_torque_peak_nm`` / ``knee_motor_speed_peak_radps``: the knee motors' largest
+  torque and speed (NaN on the simplified model, which has no knee motor).
 
 The policy is the best one kept by the selection during training (``<run>/best``, see
 :class:`PolicySelector`), unless asked for the final one or the run has none.
@@ -85,6 +89,10 @@ def run_episode(
     x0, x0_ref = walk.data.qpos[:2].copy(), walk.reference_state().qpos[:2].copy()
     limits = walk.model.actuator_forcerange[:, 1]
     sq_err, peak, sq_tau, closure_pos, closure_rot = [], np.zeros(walk.model.nu), 0.0, 0.0, 0.0
+    knees = walk.serial_qpos_index[[n.endswith("_knee") for n in walk.robot.serial_joints]]
+    knee_motors = [i for i, n in enumerate(walk.robot.actuated_joints) if n.endswith("knee_motor")]
+    knee_dofs = [walk.model.jnt_dofadr[walk.model.actuator_trnid[a, 0]] for a in knee_motors]
+    flexion_min, knee_torque, knee_speed = np.inf, 0.0, 0.0
     steps, terminated = 0, False
     horizon = min(walk.cfg.termination.max_episode_s, walk.reference.duration)
     while True:
@@ -97,6 +105,12 @@ def run_episode(
         sq_tau = sq_tau + ratio**2
         closure_pos = max(closure_pos, float(info["closure_pos"]))
         closure_rot = max(closure_rot, float(info["closure_rot"]))
+        flexion_min = min(flexion_min, float(walk.data.qpos[knees].min()))
+        if knee_motors:
+            knee_torque = max(
+                knee_torque, float(np.abs(walk.data.actuator_force[knee_motors]).max())
+            )
+            knee_speed = max(knee_speed, float(np.abs(walk.data.qvel[knee_dofs]).max()))
         if frames is not None:
             frames.append(env.render())
         if terminated or truncated:
@@ -120,6 +134,9 @@ def run_episode(
         "peak_torque_ratio_per_actuator": peak.tolist(),
         "closure_pos_m": closure_pos,
         "closure_rot_rad": closure_rot,
+        "knee_flexion_min_rad": flexion_min,
+        "knee_motor_torque_peak_nm": knee_torque if knee_motors else float("nan"),
+        "knee_motor_speed_peak_radps": knee_speed if knee_motors else float("nan"),
     }
 
 
@@ -181,8 +198,16 @@ def summarize(episodes: list[dict[str, Any]]) -> dict[str, float]:
     }
     worst = {
         k: float(np.max([e[k] for e in episodes]))
-        for k in ("peak_torque_ratio", "rms_torque_ratio", "closure_pos_m", "closure_rot_rad")
+        for k in (
+            "peak_torque_ratio",
+            "rms_torque_ratio",
+            "closure_pos_m",
+            "closure_rot_rad",
+            "knee_motor_torque_peak_nm",
+            "knee_motor_speed_peak_radps",
+        )
     }
+    worst["knee_flexion_min_rad"] = float(np.min([e["knee_flexion_min_rad"] for e in episodes]))
     ends: dict[str, int] = {}
     for e in episodes:
         ends[e["end"]] = ends.get(e["end"], 0) + 1

@@ -278,6 +278,9 @@ MOTOR_RANGES = {
     "ankle_motor_b": (-1.9199, 1.9199),
 }
 
+#: knee flexions (rad) of the four-bar's dead centres: the leg cannot straighten or fold further
+KNEE_DEAD_CENTRES = (0.307, 2.102)
+
 SERIAL_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 MOTORS = ("hip_yaw", "hip_roll", "hip_pitch", "knee_motor", "ankle_motor_a", "ankle_motor_b")
 
