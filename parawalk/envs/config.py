@@ -78,7 +78,7 @@ class SimConfig:
 class TerminationConfig:
     """Early termination (a fall) and truncation (episode time)."""
 
-    #: terminate when the base is lower than this (m); nominal 0.575
+    #: terminate when the base is lower than this (m); nominal 0.5725, walking 0.56 to 0.63
     min_base_height: float = 0.35
     #: terminate when the base z axis tilts more than this from the vertical (rad)
     max_tilt: float = 0.8

@@ -6,10 +6,11 @@ would be deployed). The table reports, per cell:
 
 * environment steps and wall time until the mean training-episode return first reaches
   ``threshold`` (the reward is at most 1.4 per step at 50 Hz; tracking the shipped reference
-  with a zero residual from random reset times earns about 98 on the complete robot and 77 on
-  the simplified one, falling after 1.9 s and 1.5 s on average (32 episodes,
-  ``benchmarks/bench_env.py``), so the default 150 asks for clearly better than the
-  reference's open loop); wall time includes the warm start's preparation;
+  with a zero residual from random reset times earns about 170 on the complete robot and 94 on
+  the simplified one, falling after 2.9 s and 1.8 s on average (32 episodes,
+  ``benchmarks/bench_env.py``), so the default 250, about 1.5 times the better of the two, asks
+  for clearly better than the reference's open loop); wall time includes the warm start's
+  preparation;
 * the mean return at the end of the budget;
 * the success rate (full reference walked without falling), the mean time walked, how the
   evaluation episodes ended (``time``, a fall, ``off_path``), the mean forward speed next to the
@@ -46,7 +47,7 @@ class BenchConfig:
     warm_seeds: int | None = None
     actuations: tuple[str, ...] = ("simplified", "complete")
     inits: tuple[str, ...] = ("scratch", "warm")
-    threshold: float = 150.0
+    threshold: float = 250.0
     eval_seeds: int = 3
     base: TrainConfig = dataclasses.field(
         default_factory=lambda: TrainConfig(

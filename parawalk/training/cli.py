@@ -152,7 +152,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--threshold",
         type=float,
         default=None,
-        help="tracking-return threshold (default: BenchConfig's, 150)",
+        help="tracking-return threshold (default: BenchConfig's, 250)",
     )
     p.add_argument("--eval-seeds", type=int, default=3)
     p.add_argument("--out", default="results/bench_rl")

@@ -35,10 +35,10 @@ the unclosed pose of its CAD), each universal joint's 5 g cross taken from its r
 Actuator classes (peak torque, no-load speed), sized for the crouched walk of this robot:
 
 - hip yaw, hip roll: 48 Nm, 23 rad/s (small loads in walking);
-- hip pitch and knee motor: 88 Nm, 20 rad/s. The crouched posture loads the knee: the static knee
-  torque is about 17 Nm in double support and 35 Nm in single support at the nominal pose, so about
-  26 Nm of knee motor through the 1.36 ratio, and the complete walking OCP asks up to about 50 Nm;
-  an 88 Nm class keeps the walk within limits with margin for the dynamics;
+- hip pitch and knee motor: 88 Nm, 20 rad/s. The crouched posture loads the knee: standing in
+  double support at the nominal pose takes 15.6 Nm at the knee, 11.5 Nm of knee motor through the
+  1.36 ratio, about twice that on one leg, and the complete 0.5 m/s walking OCP asks up to 47 Nm of
+  the knee motor; an 88 Nm class keeps the walk within limits with margin for the dynamics;
 - ankle motors: 36 Nm, 25 rad/s (two per ankle, each through a 1.2 to 1.6 rod reduction).
 
 The PD gains of the position actuators (kp, kd) are the simulator's defaults; environments may
