@@ -249,7 +249,8 @@ def test_knee_dead_centres_are_the_references(complete):
     assert knee_limit(complete, 0.40, 0.20) == pytest.approx(low, abs=0.02)
     assert knee_limit(complete, 2.00, 2.30) == pytest.approx(high, abs=0.02)
     assert (low, high) == pytest.approx((0.307, 2.102), abs=1e-3)
-    assert battobot.description.KNEE_DEAD_CENTRES == pytest.approx((low, high), abs=1e-3)
+    dead_centres = battobot.description.KNEE_DEAD_CENTRES
+    assert dead_centres == pytest.approx((low, high), abs=1e-3)
 
 
 @pytest.mark.parametrize("joint", ["ankle_pitch", "ankle_roll"])
