@@ -88,7 +88,7 @@ def closure_violation(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float
 
 
 class WalkEnv(gym.Env):
-    """BattoBot-like parallel biped imitating an optimal-control gait (``parawalk/Walk-v0``).
+    """BattoBot parallel biped imitating an optimal-control gait (``parawalk/Walk-v0``).
 
     The robot is simulated in MuJoCo with its six leg-linkage loops closed by ``weld`` equality
     constraints (the complete model) or with the loops frozen (the simplified, serial model).
