@@ -106,6 +106,16 @@ def test_warm_start_from_solution() -> None:
         solve(wp.problem, (first.xs[:-2], first.us))
 
 
+def test_a_failed_backward_pass_is_not_converged() -> None:
+    """FDDP leaves its stopping criterion at 0 when the backward pass fails from the start (seen
+    on the complete stairs walks from the quasi-static guess): not a converged solution."""
+    wp = WalkingProblem(load_variant("simplified"), Gait(**TINY))
+    xs, us = wp.initial_guess()
+    result = solve(wp.problem, (xs, [np.full_like(u, np.nan) for u in us]))
+    assert result.stop == 0.0 and result.iterations == 0
+    assert not result.converged
+
+
 def test_comparison_resumes_finished_cases(tmp_path: Path) -> None:
     from parawalk.ocp.compare import Case, _worker, finished_record
     from parawalk.utils.io import write_json

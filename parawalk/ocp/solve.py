@@ -88,7 +88,8 @@ class SolveResult:
 
     Attributes:
         xs, us: state (N+1) and control (N) trajectories.
-        converged: the stopping criterion fell below the threshold.
+        converged: FDDP reported convergence: the stopping criterion fell below the threshold
+            (a run whose backward pass failed, or that stopped at ``max_iter``, did not).
         iterations: FDDP iterations done.
         cost: total cost of the solution.
         stop: final value of the stopping criterion.
@@ -169,12 +170,14 @@ def solve(
     if verbose:
         solver.setCallbacks([ProgressCallback(stream, label)])
     start = time.perf_counter()
-    solver.solve(xs, us, max_iter, False)
+    # FDDP says whether it converged: a backward pass that fails at the largest regularisation
+    # returns False with the stopping criterion never computed (left at 0).
+    converged = bool(solver.solve(xs, us, max_iter, False))
     elapsed = time.perf_counter() - start
     return SolveResult(
         xs=np.array(solver.xs),
         us=np.array(solver.us),
-        converged=bool(solver.stop <= th_stop),
+        converged=converged and bool(solver.stop <= th_stop) and bool(np.isfinite(solver.cost)),
         iterations=int(solver.iter),
         cost=float(solver.cost),
         stop=float(solver.stop),
