@@ -8,7 +8,8 @@ Studies (each on both variants; every simplified solution is lifted onto the com
 * ``stairs``: stairs of increasing height (single support 0.5 s, double support 0.1 s).
 
 :func:`run_comparison` solves the cases in parallel processes (the reference first: the
-complete-model sweeps on the same contact pattern are warm-started from its solution), writes
+complete-model sweeps on the same contact pattern are warm-started from its solution; the stairs
+of each model are solved in order of height, each from the solution below it), writes
 each trajectory as a reference-gait file under ``cases/``, PNG figures, ``results.json`` and
 ``summary.md`` (a table and, for each of the paper's findings 1-6, whether it reproduces, with
 the numbers). ``quick=True`` runs a reduced set on a 4-step walk.
@@ -70,6 +71,13 @@ class Case:
         """Same contact pattern as the reference walk (its solution is a valid warm start)."""
         return self.stair_height == 0.0
 
+    @property
+    def chain(self) -> tuple[str, str] | None:
+        """Stairs cases of one variant form a chain, solved in order of height, each case
+        warm-started from the one below (continuation: from the quasi-static guess the backward
+        pass fails at 0.08 m and above); ``None`` for the other cases."""
+        return (self.study, self.variant) if self.stair_height > 0.0 else None
+
 
 def cases(quick: bool = False) -> list[Case]:
     """All cases of the comparison, the two reference walks first."""
@@ -106,7 +114,10 @@ def cases(quick: bool = False) -> list[Case]:
 
 
 def run_case(case: Case, folder: str, warm: str | None = None) -> dict:
-    """Solve one case (and lift it when simplified); write its gait file; return its record."""
+    """Solve one case (and lift it when simplified); write its gait file; return its record.
+
+    ``warm`` is a gait file whose solution starts the solver when it has the case's number of
+    nodes (a solution of the same contact pattern)."""
     from parawalk.ocp.lifting import knee_ratio, lift
     from parawalk.ocp.problem import CostWeights, WalkingProblem
     from parawalk.ocp.solve import gait_metrics, solve_gait
@@ -115,7 +126,7 @@ def run_case(case: Case, folder: str, warm: str | None = None) -> dict:
     robot = load("battobot", case.variant)
     weights = CostWeights(com_height=case.com_weight)
     init = None
-    if warm is not None and case.warm_startable:
+    if warm is not None:
         from parawalk.gaits import ReferenceGait
 
         ref = ReferenceGait.load(warm)
@@ -211,6 +222,17 @@ def _worker(args: tuple[Case, str, str | None]) -> dict:
     return record
 
 
+def _chain_worker(args: tuple[list[Case], str]) -> list[dict]:
+    """Solve a chain of cases in order, each warm-started from the previous one's solution."""
+    chain, folder = args
+    records, warm = [], None
+    for case in chain:
+        record = _worker((case, folder, warm))
+        records.append(record)
+        warm = record.get("file")
+    return records
+
+
 def run_comparison(
     folder: str | Path = "results/compare",
     quick: bool = False,
@@ -241,12 +263,18 @@ def run_comparison(
     with ctx.Pool(jobs, maxtasksperchild=1) as pool:
         refs = pool.map(_worker, [(c, str(folder), None) for c in all_cases[:2]])
         warm = refs[0].get("file")
+        flat = [c for c in all_cases[2:] if c.chain is None]
         rest = pool.map(
             _worker,
-            [(c, str(folder), warm if c.variant == "complete" else None) for c in all_cases[2:]],
+            [(c, str(folder), warm if c.variant == "complete" else None) for c in flat],
             chunksize=1,
         )
-    records = refs + rest
+        chains: dict[tuple[str, str], list[Case]] = {}
+        for c in sorted(all_cases[2:], key=lambda c: c.stair_height):
+            if c.chain is not None:
+                chains.setdefault(c.chain, []).append(c)
+        chained = pool.map(_chain_worker, [(ch, str(folder)) for ch in chains.values()])
+    records = refs + rest + [r for ch in chained for r in ch]
     results = {
         "robot": "battobot",
         "quick": quick,
