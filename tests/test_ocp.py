@@ -137,11 +137,15 @@ def test_comparison_resumes_finished_cases(tmp_path: Path) -> None:
     assert finished_record(case, tmp_path) is None
 
 
-def _record(study: str, variant: str, converged: bool = True, com: float = 0.45, **case) -> dict:
+def _record(
+    study: str, variant: str, converged: bool = True, com: float = 0.45, loops=0.0, **case
+) -> dict:
     from parawalk.ocp.compare import Case
 
     c = Case(study, variant, **case)
     metrics = {"com_height_mean": com, "com_height_max": com + 0.02, "knee_min": 0.6}
+    if variant == "complete":
+        metrics["closure_residual_max"] = loops
     record = {
         "case": dataclasses.asdict(c),
         "name": c.name,
@@ -174,6 +178,8 @@ def test_unconverged_cases_are_marked_and_left_out_of_the_findings() -> None:
         _record("com_weight", "simplified", com_weight=0.0, com=0.50),
         # an unconverged case with an absurd CoM: shown, marked, never used as a result
         _record("com_weight", "simplified", converged=False, com_weight=10.0, com=9.0),
+        # a complete solution whose loops drifted open is not the robot's either
+        _record("com_weight", "complete", com_weight=10.0, com=7.0, loops=0.2),
     ]
     text = "\n".join(findings(records))
     assert "40.0 mm (simplified) vs 10.0 mm (complete)" in text  # 9.0 m is not in the span
@@ -186,4 +192,5 @@ def test_unconverged_cases_are_marked_and_left_out_of_the_findings() -> None:
     }
     table = summary_markdown(results, {})
     assert "**no** (stop 5.0e-01)" in table and "| 9.000 |" in table
-    assert table.count("| yes |") == 4
+    assert "**loops open** (0.20)" in table
+    assert table.count("| yes |") == 5  # the loops-open case did converge

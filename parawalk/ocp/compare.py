@@ -38,6 +38,9 @@ QUICK_SPEEDS = (0.3, 0.7)
 QUICK_STAIR_HEIGHTS = (0.05,)
 SPEED_STUDY_WEIGHT = 500.0
 REFERENCE_WEIGHT = 1000.0
+#: largest loop-closure residual (log6 norm) of a complete-model solution that counts as closed;
+#: the reference walk reaches 1.2e-3
+CLOSURE_TOL = 1e-2
 
 
 @dataclass(frozen=True)
@@ -307,9 +310,15 @@ def _ok(records: list[dict]) -> list[dict]:
     return [r for r in records if "error" not in r]
 
 
+def _loops_open(record: dict) -> bool:
+    """A complete-model solution whose loop closures drifted open past ``CLOSURE_TOL``."""
+    return record["metrics"].get("closure_residual_max", 0.0) > CLOSURE_TOL
+
+
 def _converged(records: list[dict]) -> list[dict]:
-    """The cases whose OCP converged: the only ones the findings use as results."""
-    return [r for r in _ok(records) if r["solver"]["converged"]]
+    """The cases that are results: the OCP converged and, on the complete model, its loops stayed
+    closed (Baumgarte gains hold them softly; a solution that opens them is not the robot's)."""
+    return [r for r in _ok(records) if r["solver"]["converged"] and not _loops_open(r)]
 
 
 def _select(records: list[dict], study: str, variant: str) -> list[dict]:
@@ -411,13 +420,14 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
         ("stairs", "stair_height", "stair height (m)", False),
     ):
         data = {v: _sweep(records, study, v, key) for v in colors}
+        results = {id(r) for r in _converged(records)}
         unconverged = {
             v: [
                 r
                 for r in _ok(records)
                 if r["case"]["study"] == study
                 and r["case"]["variant"] == v
-                and not r["solver"]["converged"]
+                and id(r) not in results
             ]
             for v in colors
         }
@@ -453,7 +463,7 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
                         mfc="none",
                         color=colors[v],
                         ms=9,
-                        label=f"{v}: OCP not converged",
+                        label=f"{v}: not converged or loops open",
                     )
         for ax in axes:
             if log:
@@ -606,8 +616,9 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
         f"Robot {results['robot']}; {'quick' if results['quick'] else 'full'} set; "
         f"versions {results['versions']}; wall time {results['wall_time']:.0f} s.",
         "",
-        "Only converged cases are results: an unconverged one is marked in the table and in the "
-        "figures, and left out of the findings. The knee four-bar's dead centres are at flexion "
+        "Only converged cases whose loops stayed closed (closure residual at most "
+        f"{CLOSURE_TOL:g}) are results: the others are marked in the table and in the figures, "
+        "and left out of the findings. The knee four-bar's dead centres are at flexion "
         f"{KNEE_DEAD_CENTRES[0]:.3f} and {KNEE_DEAD_CENTRES[1]:.3f} rad.",
         "",
         "| case | variant | CoM mean (m) | CoM max (m) | knee min (rad) | peak motor / limit "
@@ -625,6 +636,8 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
         m, s = r["metrics"], r["solver"]
         if c["variant"] == "simplified":
             feasible = "lifted" if _lift_ok(r) else "lifting: NO"
+        elif _loops_open(r):
+            feasible = f"**loops open** ({m['closure_residual_max']:.2f})"
         else:
             feasible = "yes" if m["torque_ratio"] <= 1.0 else "torque > limit"
         converged = "yes" if s["converged"] else f"**no** (stop {s['stop']:.1e})"
