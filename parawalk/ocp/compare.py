@@ -70,11 +70,6 @@ class Case:
         return Gait(speed=self.speed, n_steps=self.n_steps)
 
     @property
-    def warm_startable(self) -> bool:
-        """Same contact pattern as the reference walk (its solution is a valid warm start)."""
-        return self.stair_height == 0.0
-
-    @property
     def chain(self) -> tuple[str, str] | None:
         """Stairs cases of one variant form a chain, solved in order of height, each case
         warm-started from the one below (continuation: from the quasi-static guess the backward
@@ -315,7 +310,7 @@ def _loops_open(record: dict) -> bool:
     return record["metrics"].get("closure_residual_max", 0.0) > CLOSURE_TOL
 
 
-def _converged(records: list[dict]) -> list[dict]:
+def _results(records: list[dict]) -> list[dict]:
     """The cases that are results: the OCP converged and, on the complete model, its loops stayed
     closed (Baumgarte gains hold them softly; a solution that opens them is not the robot's)."""
     return [r for r in _ok(records) if r["solver"]["converged"] and not _loops_open(r)]
@@ -324,7 +319,7 @@ def _converged(records: list[dict]) -> list[dict]:
 def _select(records: list[dict], study: str, variant: str) -> list[dict]:
     return [
         r
-        for r in _converged(records)
+        for r in _results(records)
         if r["case"]["study"] == study and r["case"]["variant"] == variant
     ]
 
@@ -420,8 +415,8 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
         ("stairs", "stair_height", "stair height (m)", False),
     ):
         data = {v: _sweep(records, study, v, key) for v in colors}
-        results = {id(r) for r in _converged(records)}
-        unconverged = {
+        results = {id(r) for r in _results(records)}
+        left_out = {
             v: [
                 r
                 for r in _ok(records)
@@ -431,7 +426,7 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
             ]
             for v in colors
         }
-        if not any(data.values()) and not any(unconverged.values()):
+        if not any(data.values()) and not any(left_out.values()):
             continue
         fig, axes = plt.subplots(1, 2, figsize=(10, 4))
         for v, recs in data.items():
@@ -451,7 +446,7 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
                 axes[1].plot(
                     bad, [0.0] * len(bad), "x", color="red", ms=10, label="lifting infeasible"
                 )
-        for v, recs in unconverged.items():
+        for v, recs in left_out.items():
             if recs:  # marked where they would be, never drawn as results
                 x = np.array([r["case"][key] for r in recs], dtype=float)
                 xp = np.where(x > 0, x, 1.0) if log else x
