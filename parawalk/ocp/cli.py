@@ -58,7 +58,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--quick",
         action="store_true",
-        help="a reduced set: 4-step walks, 12 cases (about 25 min on 2 busy cores)",
+        help="a reduced set: 4-step walks, 12 cases (about 14 min on 2 cores)",
     )
     p.add_argument("-o", "--output", default="results/compare", help="output folder")
     p.add_argument("--jobs", type=int, default=None, help="parallel processes (default: cores)")

@@ -80,7 +80,7 @@ class Case:
 def cases(quick: bool = False) -> list[Case]:
     """All cases of the comparison, the two reference walks first."""
     n_steps = 4 if quick else 8
-    max_iter = 40 if quick else 200
+    max_iter = 200  # the reference cap; at 40 most 4-step walks of the BattoBot stopped unconverged
     weights = QUICK_COM_WEIGHTS if quick else COM_WEIGHTS
     speeds = QUICK_SPEEDS if quick else SPEEDS
     stairs = QUICK_STAIR_HEIGHTS if quick else STAIR_HEIGHTS
