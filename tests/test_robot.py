@@ -215,7 +215,7 @@ def test_knee_reduction_ratio_is_the_references(complete):
     reference = np.array([float(r[1]) for r in rows])
     assert flexion[0] == pytest.approx(0.40) and flexion[-1] == pytest.approx(2.00)
     for side in ("left", "right"):
-        ratios, motors = complete.reduction_ratios("knee", flexion, side=side)
+        ratios, motors = complete.reduction_ratios("knee", flexion, leg=side)
         assert motors == [f"{side}_knee_motor"]
         np.testing.assert_allclose(ratios[:, 0], reference, rtol=0.02)
     nominal = complete.reduction_ratios("knee", np.array([1.272419]))[0][0, 0]

@@ -26,22 +26,42 @@ import pinocchio as pin
 from parawalk.robots import battobot
 from parawalk.robots.closed_loop_kinematics import ClosureError
 from parawalk.robots.robot import Robot
+from parawalk.robots.spec import VARIANTS, Linkage, RobotCfg
 
+#: the robots, by name: each is a folder exporting ``ROBOT_CFG``, ``VARIANT_FILES`` and
+#: ``generate`` (see ``docs/robots.md``)
 ROBOTS = {"battobot": battobot}
-VARIANTS = ("complete", "simplified")
+DEFAULT_ROBOT = "battobot"
 
-__all__ = ["ROBOTS", "VARIANTS", "ClosureError", "Robot", "load", "load_from_file"]
+__all__ = [
+    "DEFAULT_ROBOT",
+    "ROBOTS",
+    "VARIANTS",
+    "ClosureError",
+    "Linkage",
+    "Robot",
+    "RobotCfg",
+    "load",
+    "load_from_file",
+    "robot_cfg",
+]
 
 
-def load(name: str = "battobot", variant: str = "complete") -> Robot:
+def robot_cfg(name: str) -> RobotCfg:
+    """The spec of a registered robot (``ValueError`` listing the robots if unknown)."""
+    if name not in ROBOTS:
+        raise ValueError(f"unknown robot {name!r}; available robots: {', '.join(sorted(ROBOTS))}")
+    return ROBOTS[name].ROBOT_CFG
+
+
+def load(name: str = DEFAULT_ROBOT, variant: str = "complete") -> Robot:
     """Load a robot variant.
 
     Raises:
         ValueError: unknown robot or variant (the message lists the valid ones).
         FileNotFoundError: the variant's MJCF asset is missing (the message names the file).
     """
-    if name not in ROBOTS:
-        raise ValueError(f"unknown robot {name!r}; available robots: {', '.join(sorted(ROBOTS))}")
+    robot_cfg(name)
     if variant not in VARIANTS:
         raise ValueError(f"unknown variant {variant!r}; available variants: {', '.join(VARIANTS)}")
     return load_from_file(ROBOTS[name].VARIANT_FILES[variant], name, variant)
@@ -58,7 +78,7 @@ def load_from_file(path: str | Path, name: str, variant: str, q0: str | None = "
     except ValueError as exc:
         raise ValueError(f"malformed robot file {path}: {exc}") from exc
     model, constraints = pin.buildModelAndLegacyConstraintsFromMJCF(str(path))
-    module = ROBOTS[name]
+    cfg = robot_cfg(name)
 
     closures = []
     for i in range(mj_model.neq):
@@ -88,8 +108,8 @@ def load_from_file(path: str | Path, name: str, variant: str, q0: str | None = "
     ]
     torque = np.abs(mj_model.actuator_forcerange[:, 1]).copy()
     velocity = np.array([mj_model.numeric(f"velocity_limit:{n}").data[0] for n in act_names])
-    serial = module.serial_joints()
-    motors = [j for j in module.motor_joints() if model.existJointName(j)]
+    serial = cfg.serial_joint_names
+    motors = [j for j in cfg.motor_names if model.existJointName(j)]
     loop = [
         n
         for n in model.names[1:]
@@ -104,6 +124,7 @@ def load_from_file(path: str | Path, name: str, variant: str, q0: str | None = "
     model.lowerVelocityLimit = -model.upperVelocityLimit
 
     robot = Robot(
+        cfg=cfg,
         name=name,
         variant=variant,
         mjcf_path=path,
@@ -114,7 +135,7 @@ def load_from_file(path: str | Path, name: str, variant: str, q0: str | None = "
         serial_joints=serial,
         motor_joints=motors if variant == "complete" else [],
         loop_joints=loop,
-        feet_frames=list(module.FEET_FRAMES),
+        feet_frames=cfg.feet_frames,
         torque_limits=torque,
         velocity_limits=velocity,
         q0=pin.neutral(model),

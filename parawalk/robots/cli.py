@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from parawalk.robots import Robot
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
@@ -31,8 +33,12 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def plot_reduction_ratios(robot, path: Path) -> None:
-    """The paper's Fig. 3 (knee ratio against knee angle) beside the ankle's ratios."""
+def plot_reduction_ratios(robot: Robot, path: Path) -> None:
+    """The paper's Fig. 3 for every linkage of the robot: each motor's reduction ratio against
+    each joint it drives (first leg), over the joint's range, with the nominal pose and the
+    linkage's dead centres."""
+    import io
+
     import matplotlib
 
     matplotlib.use("Agg")
@@ -41,30 +47,28 @@ def plot_reduction_ratios(robot, path: Path) -> None:
 
     from parawalk.utils.io import atomic_write_bytes
 
+    leg = robot.cfg.legs[0]
     lo, hi = (robot.model.lowerPositionLimit, robot.model.upperPositionLimit)
-    nominal = {
-        j: robot.q0[robot.q_index([f"left_{j}"])][0] for j in ("knee", "ankle_pitch", "ankle_roll")
-    }
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
-    for ax, joint in zip(axes, ("knee", "ankle_pitch", "ankle_roll"), strict=True):
-        iq = robot.q_index([f"left_{joint}"])[0]
+    sweeps = [(link, joint) for link in robot.cfg.linkages for joint in link.joints]
+    fig, axes = plt.subplots(1, len(sweeps), figsize=(4.3 * len(sweeps), 3.8), squeeze=False)
+    for ax, (link, joint) in zip(axes[0], sweeps, strict=True):
+        iq = robot.q_index([f"{leg}_{joint}"])[0]
         angles = np.linspace(lo[iq], hi[iq], 91)
-        ratios, motors = robot.reduction_ratios(joint, angles)
+        ratios, motors = robot.reduction_ratios(joint, angles, leg=leg)
         for k, m in enumerate(motors):
-            ax.plot(angles, ratios[:, k], label=m.removeprefix("left_"))
-        ax.axvline(nominal[joint], color="k", ls=":", lw=1, label="nominal")
+            ax.plot(angles, ratios[:, k], label=m.removeprefix(f"{leg}_"))
+        ax.axvline(robot.q0[iq], color="k", ls=":", lw=1, label="nominal")
+        if joint == link.joints[0]:
+            for x in link.dead_centres:
+                ax.axvline(x, color="tab:red", ls="--", lw=0.8)
         ax.axhline(0.0, color="0.7", lw=0.5)
         ax.set_xlabel(f"{joint} angle (rad)")
         ax.set_ylabel(f"dq_motor / dq_{joint}")
+        ax.set_title(f"{link.name} linkage, {joint} sweep")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    axes[0].set_title("knee four-bar (knee extends toward the left)")
-    axes[1].set_title("ankle rods, pitch sweep")
-    axes[2].set_title("ankle rods, roll sweep")
-    fig.suptitle(f"{robot.name}: reduction ratios of the parallel linkages (left leg)")
+    fig.suptitle(f"{robot.name}: reduction ratios of the parallel linkages ({leg} leg)")
     fig.tight_layout()
-    import io
-
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
     plt.close(fig)

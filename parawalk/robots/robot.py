@@ -20,6 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from parawalk.robots import closed_loop_kinematics as clk
+from parawalk.robots.spec import RobotCfg
 
 
 @dataclass
@@ -27,7 +28,8 @@ class Robot:
     """A robot variant as seen by Pinocchio and MuJoCo, with its names, indices and limits.
 
     Attributes:
-        name: robot name (``"battobot"``).
+        cfg: the robot's spec (legs, joints, linkages), from its folder.
+        name: robot name (``cfg.name``).
         variant: ``"complete"`` (tree + closures, actuated on the motors) or ``"simplified"``
             (serial chain, loop joints frozen, fictive actuators on the serial joints).
         mjcf_path: the MJCF file both engines were built from.
@@ -36,14 +38,16 @@ class Robot:
         mj_model: MuJoCo model.
         actuated_joints: names of the joints that carry actuators (the 12 motors for
             ``complete``, the 12 serial joints for ``simplified``), in actuator order.
-        serial_joints: hip yaw/roll/pitch, knee, ankle pitch/roll of each leg.
-        motor_joints: the 12 physical motors (the three hip motors are also serial joints).
+        serial_joints: the serial joints, leg by leg (``cfg.serial_joint_names``).
+        motor_joints: the physical motors, leg by leg (empty for ``simplified``); a motor may
+            also be a serial joint (BattoBot's hip motors).
         loop_joints: joints that are neither serial nor base (linkage motors, passive joints).
         feet_frames: sole frames, left then right.
         torque_limits, velocity_limits: per actuated joint.
         q0: nominal closed configuration (Pinocchio convention).
     """
 
+    cfg: RobotCfg
     name: str
     variant: str
     mjcf_path: Path
@@ -173,35 +177,32 @@ class Robot:
         )
 
     def reduction_ratios(
-        self, joint: str, angles: np.ndarray, side: str = "left"
+        self, joint: str, angles: np.ndarray, leg: str | None = None
     ) -> tuple[np.ndarray, list[str]]:
-        """Reduction ratios dq_motor/dq_joint along a sweep of one serial joint.
+        """Reduction ratios dq_motor/dq_joint along a sweep of one leg-local serial joint.
 
-        ``joint`` is ``"knee"`` (one ratio: knee motor over knee) or ``"ankle_pitch"`` /
-        ``"ankle_roll"`` (two ratios: each ankle motor over that joint, the other ankle joint
-        held). The other serial joints stay at their nominal values; the sweep follows the
-        closure manifold by continuation from the nominal pose; angles where the linkage cannot
-        close (past a dead centre) get NaN.
+        ``joint`` is a joint that a linkage of :attr:`cfg` drives (BattoBot: ``"knee"``, one
+        ratio, or ``"ankle_pitch"`` / ``"ankle_roll"``, one per ankle motor, the other ankle
+        joint held); ``leg`` defaults to the first leg. The other serial joints stay at their
+        nominal values; the sweep follows the closure manifold by continuation from the nominal
+        pose; angles where the linkage cannot close (past a dead centre) get NaN.
 
-        Returns the ratios (len(angles) x n) and the motor names of the columns.
+        Returns the ratios (len(angles) x n motors of the linkage) and the motor names.
         """
         if not self.closures:
             raise ValueError("reduction ratios need the complete variant (closures)")
-        linkage = {
-            "knee": ["knee_motor"],
-            "ankle_pitch": ["ankle_motor_a", "ankle_motor_b"],
-            "ankle_roll": ["ankle_motor_a", "ankle_motor_b"],
-        }
-        if joint not in linkage:
-            raise ValueError(f"unknown linkage joint {joint!r}; choose from {sorted(linkage)}")
-        target = f"{side}_{joint}"
-        motors = [f"{side}_{m}" for m in linkage[joint]]
+        driven = [j for link in self.cfg.linkages for j in link.joints]
+        if joint not in driven:
+            raise ValueError(f"unknown linkage joint {joint!r}; choose from {sorted(driven)}")
+        leg = leg or self.cfg.legs[0]
+        if leg not in self.cfg.legs:
+            raise ValueError(f"unknown leg {leg!r}; the legs: {', '.join(self.cfg.legs)}")
+        link = self.cfg.linkage_of(joint)
+        target = f"{leg}_{joint}"
+        motors = [f"{leg}_{m}" for m in link.motors]
         row = self.serial_joints.index(target)
         cols = [self.motor_joints.index(m) for m in motors]
-        block_rows = [
-            self.serial_joints.index(f"{side}_{j}")
-            for j in (["knee"] if joint == "knee" else ["ankle_pitch", "ankle_roll"])
-        ]
+        block_rows = [self.serial_joints.index(f"{leg}_{j}") for j in link.joints]
         serial = self.q0[self.q_index(self.serial_joints)].copy()
         order = np.argsort(np.abs(np.asarray(angles) - serial[row]))
         ratios = np.full((len(angles), len(motors)), np.nan)

@@ -20,6 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from parawalk.robots.battobot.description import (
+    KNEE_DEAD_CENTRES,
     MOTORS,
     NOMINAL_SERIAL,
     PD_GAINS,
@@ -29,19 +30,30 @@ from parawalk.robots.battobot.description import (
     linkage_rods,
 )
 from parawalk.robots.mjcf_writer import Actuator, write_mjcf
+from parawalk.robots.spec import VARIANTS, Linkage, RobotCfg
 
 ASSET_DIR = Path(__file__).resolve().parents[2] / "assets" / ROBOT_NAME
 SIDES = ("left", "right")
-FEET_FRAMES = [f"{s}_sole" for s in SIDES]
-VARIANT_FILES = {v: ASSET_DIR / f"{ROBOT_NAME}_{v}.xml" for v in ("complete", "simplified")}
+VARIANT_FILES = {v: ASSET_DIR / f"{ROBOT_NAME}_{v}.xml" for v in VARIANTS}
 
-
-def serial_joints() -> list[str]:
-    return [f"{s}_{j}" for s in SIDES for j in SERIAL_JOINTS]
-
-
-def motor_joints() -> list[str]:
-    return [f"{s}_{j}" for s in SIDES for j in MOTORS]
+#: BattoBot as data (see :class:`parawalk.robots.spec.RobotCfg`)
+ROBOT_CFG = RobotCfg(
+    name=ROBOT_NAME,
+    base_body="pelvis",
+    legs=SIDES,
+    foot_frame="sole",
+    serial_joints=SERIAL_JOINTS,
+    motors=MOTORS,
+    linkages=(
+        Linkage("knee", motors=("knee_motor",), joints=("knee",), dead_centres=KNEE_DEAD_CENTRES),
+        Linkage(
+            "ankle", motors=("ankle_motor_a", "ankle_motor_b"), joints=("ankle_pitch", "ankle_roll")
+        ),
+    ),
+    # hip yaw, roll, pitch, knee, ankle pitch, roll: the reference OCP's importances
+    ocp_joint_q=(20.0, 3.0, 1.0, 4.0, 1.0, 1.0),
+    ocp_joint_v=(10.0, 3.0, 1.0, 2.0, 1.0, 1.0),
+)
 
 
 def generate(out_dir: Path = ASSET_DIR) -> dict[str, str]:

@@ -1,0 +1,112 @@
+"""File form of the configuration tree: nested dataclasses to plain JSON data and back.
+
+Every configuration of the package (``RobotCfg``, ``TaskCfg``, ``OcpCfg``, ``TrainCfg`` and the
+trees that hold them) is a dataclass of numbers, strings, booleans, tuples, ``None`` and other
+such dataclasses. :func:`to_dict` writes one as plain data; :func:`from_dict` rebuilds it from
+the field types, so ``from_dict(type(cfg), to_dict(cfg)) == cfg`` for every configuration, and a
+key that no field has is an error that names it (a typo never passes silently).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import types
+import typing
+from pathlib import Path
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+
+
+def to_dict(cfg: Any) -> dict[str, Any]:
+    """Plain data of a configuration dataclass (tuples become lists in JSON)."""
+    if not dataclasses.is_dataclass(cfg) or isinstance(cfg, type):
+        raise TypeError(f"not a configuration dataclass: {cfg!r}")
+    return dataclasses.asdict(cfg)
+
+
+def from_dict(cls: type[T], data: dict[str, Any], where: str = "") -> T:
+    """Rebuild a ``cls`` from :func:`to_dict`'s data (fields left out keep their defaults).
+
+    Raises:
+        ValueError: a key that is not a field of ``cls`` (the message gives its path), or a
+            value of the wrong kind.
+    """
+    if not isinstance(data, dict):
+        raise ValueError(f"{where or cls.__name__}: expected a mapping, not {type(data).__name__}")
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ValueError(
+            f"unknown option(s) {', '.join(f'{where}{k}' for k in unknown)} of {cls.__name__}; "
+            f"its options: {', '.join(fields)}"
+        )
+    kwargs = {k: _value(hints[k], v, f"{where}{k}") for k, v in data.items()}
+    return cls(**kwargs)
+
+
+def _value(hint: Any, value: Any, where: str) -> Any:
+    origin = typing.get_origin(hint)
+    if origin in (typing.Union, types.UnionType):
+        args = typing.get_args(hint)
+        if value is None and type(None) in args:
+            return None
+        errors = []
+        for arg in args:
+            if arg is type(None):
+                continue
+            try:
+                return _value(arg, value, where)
+            except (TypeError, ValueError) as exc:
+                errors.append(str(exc))
+        raise ValueError(f"{where}: {value!r} fits none of {hint} ({'; '.join(errors)})")
+    if dataclasses.is_dataclass(hint):
+        return value if isinstance(value, hint) else from_dict(hint, value, f"{where}.")
+    if origin is tuple:
+        if not isinstance(value, list | tuple):
+            raise ValueError(f"{where}: expected a sequence, not {value!r}")
+        args = typing.get_args(hint)
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_value(args[0], v, f"{where}[{i}]") for i, v in enumerate(value))
+        if len(args) != len(value):
+            raise ValueError(f"{where}: expected {len(args)} values, not {len(value)}")
+        return tuple(
+            _value(a, v, f"{where}[{i}]") for i, (a, v) in enumerate(zip(args, value, strict=True))
+        )
+    if origin is dict:
+        _, val_hint = typing.get_args(hint)
+        return {k: _value(val_hint, v, f"{where}.{k}") for k, v in value.items()}
+    if origin is typing.Literal:
+        if value not in typing.get_args(hint):
+            raise ValueError(f"{where}: {value!r} is not one of {typing.get_args(hint)}")
+        return value
+    if hint is float and isinstance(value, int | float) and not isinstance(value, bool):
+        return float(value)
+    if hint in (int, str, bool) and not isinstance(value, hint):
+        raise ValueError(f"{where}: expected {hint.__name__}, not {value!r}")
+    if hint is int and isinstance(value, bool):
+        raise ValueError(f"{where}: expected int, not {value!r}")
+    return value
+
+
+def save(cfg: Any, path: str | Path) -> Path:
+    """Write a configuration as JSON, atomically."""
+    from parawalk.utils.io import write_json
+
+    write_json(path, to_dict(cfg))
+    return Path(path)
+
+
+def load(cls: type[T], path: str | Path) -> T:
+    """Read a configuration written by :func:`save` (errors name the file)."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ValueError(f"cannot read the configuration {path}: {exc}") from exc
+    try:
+        return from_dict(cls, data)
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from exc
