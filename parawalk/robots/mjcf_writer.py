@@ -12,6 +12,7 @@ the closed nominal configuration.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -103,7 +104,7 @@ class Body:
     sites: list[Site] = field(default_factory=list)
     children: list[Body] = field(default_factory=list)
 
-    def walk(self):
+    def walk(self) -> Iterator[Body]:
         """Yield this body and its descendants depth-first (MuJoCo's and Pinocchio's order)."""
         yield self
         for child in self.children:
@@ -140,7 +141,7 @@ class Actuator:
     kd: float
 
 
-def _fmt(values, digits: int = 10) -> str:
+def _fmt(values: Iterable[float], digits: int = 10) -> str:
     return " ".join(f"{float(v):.{digits}g}" for v in values)
 
 

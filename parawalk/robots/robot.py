@@ -85,22 +85,27 @@ class Robot:
 
     @cached_property
     def serial_v(self) -> np.ndarray:
+        """Velocity indices of the serial joints, leg by leg."""
         return self.v_index(self.serial_joints)
 
     @cached_property
     def motor_v(self) -> np.ndarray:
+        """Velocity indices of the motors, leg by leg (empty for ``simplified``)."""
         return self.v_index(self.motor_joints)
 
     @cached_property
     def feet_frame_ids(self) -> list[int]:
+        """Pinocchio frame ids of the soles, leg by leg."""
         return [self.model.getFrameId(f) for f in self.feet_frames]
 
     @property
     def base_v(self) -> np.ndarray:
+        """Velocity indices of the floating base (the first six)."""
         return np.arange(6)
 
     @cached_property
     def mass(self) -> float:
+        """Total mass (kg)."""
         return float(sum(inertia.mass for inertia in self.model.inertias))
 
     @cached_property
@@ -146,13 +151,17 @@ class Robot:
         v[free] = -np.linalg.lstsq(J[:, free], J[:, held] @ v[held], rcond=None)[0]
         return v
 
-    def forward_kinematics(self, motor_positions: np.ndarray, q_guess=None) -> np.ndarray:
+    def forward_kinematics(
+        self, motor_positions: np.ndarray, q_guess: np.ndarray | None = None
+    ) -> np.ndarray:
         """Closed configuration for given motor positions (the serial joints follow)."""
         q = np.array(self.q0 if q_guess is None else q_guess, dtype=float)
         q[self.q_index(self.motor_joints)] = motor_positions
         return self.project(q, hold="motors")
 
-    def inverse_kinematics(self, serial_positions: np.ndarray, q_guess=None) -> np.ndarray:
+    def inverse_kinematics(
+        self, serial_positions: np.ndarray, q_guess: np.ndarray | None = None
+    ) -> np.ndarray:
         """Closed configuration for given serial-joint positions (the motors follow)."""
         q = np.array(self.q0 if q_guess is None else q_guess, dtype=float)
         q[self.q_index(self.serial_joints)] = serial_positions

@@ -30,6 +30,7 @@ from parawalk.robots.battobot.description import (
     linkage_rods,
 )
 from parawalk.robots.mjcf_writer import Actuator, write_mjcf
+from parawalk.robots.robot import Robot
 from parawalk.robots.spec import VARIANTS, Linkage, RobotCfg
 
 ASSET_DIR = Path(__file__).resolve().parents[2] / "assets" / ROBOT_NAME
@@ -105,7 +106,7 @@ def generate(out_dir: Path = ASSET_DIR) -> dict[str, str]:
     return texts
 
 
-def close_loops(robot, q: np.ndarray) -> np.ndarray:
+def close_loops(robot: Robot, q: np.ndarray) -> np.ndarray:
     """Close every loop at the serial pose of ``q``: each motor first turns its crank until the
     rod's two end joints lie one rod length apart (Newton from the motor's zero, the reference
     CAD's crank), then the passive joints align the rod halves (projection, serial joints and
@@ -133,7 +134,7 @@ def close_loops(robot, q: np.ndarray) -> np.ndarray:
     return clk.project(model, robot.closures, q, held)[0]
 
 
-def _fictive_actuators(robot, q: np.ndarray, motors: list[Actuator]) -> list[Actuator]:
+def _fictive_actuators(robot: Robot, q: np.ndarray, motors: list[Actuator]) -> list[Actuator]:
     """Serial-joint actuators of the simplified variant.
 
     Their torque limit is the largest torque the motors can produce on that joint alone at the

@@ -56,6 +56,7 @@ from parawalk.robots.mjcf_writer import Actuator, Body, Geom, Inertial, Joint, S
 ROBOT_NAME = "battobot"
 
 Vec3 = tuple[float, float, float]
+RGBA = tuple[float, float, float, float]
 Tensor = tuple[Vec3, Vec3, Vec3]
 
 # Colours of the visual geoms.
@@ -293,11 +294,11 @@ def _add(a: Vec3, b: Vec3) -> Vec3:
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
-def _box(name: str, size, pos=(0.0, 0.0, 0.0), rgba=_BODY) -> Geom:
+def _box(name: str, size: Vec3, pos: Vec3 = (0.0, 0.0, 0.0), rgba: RGBA = _BODY) -> Geom:
     return Geom(name, "box", tuple(0.5 * s for s in size), pos=pos, rgba=rgba)
 
 
-def _capsule(name: str, p0, p1, radius: float, rgba=_BODY) -> Geom:
+def _capsule(name: str, p0: Vec3, p1: Vec3, radius: float, rgba: RGBA = _BODY) -> Geom:
     return Geom(name, "capsule", (radius,), fromto=(*p0, *p1), rgba=rgba)
 
 
@@ -364,7 +365,7 @@ def build_leg(side: str, g: LegGeometry) -> tuple[Body, list[Weld], list[Actuato
     sy = 1.0 if side == "left" else -1.0
     p = f"{side}_"
 
-    def serial(name: str, axis) -> Joint:
+    def serial(name: str, axis: Vec3) -> Joint:
         return Joint(
             p + name,
             "hinge",

@@ -1,0 +1,110 @@
+"""The configuration tree's file form and the robot spec."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+import pytest
+
+from parawalk.robots import ROBOTS, VARIANTS, load, robot_cfg
+from parawalk.robots.spec import Linkage, RobotCfg
+from parawalk.utils.config import from_dict, save, to_dict
+from parawalk.utils.config import load as load_cfg
+
+
+@dataclass(frozen=True)
+class _Inner:
+    gain: float = 1.0
+    pair: tuple[float, float] = (0.1, 0.2)
+
+
+@dataclass
+class _Outer:
+    name: str = "a"
+    steps: int = 3
+    rate: float | None = None
+    sizes: tuple[int, ...] = (256, 128)
+    inner: _Inner = field(default_factory=_Inner)
+
+
+def _json_round_trip(cfg):
+    return from_dict(type(cfg), json.loads(json.dumps(to_dict(cfg))))
+
+
+def test_nested_config_round_trips_through_json(tmp_path):
+    cfg = _Outer(name="b", steps=7, rate=1e-3, sizes=(64,), inner=_Inner(2.5, (0.3, 0.4)))
+    assert _json_round_trip(cfg) == cfg
+    path = save(cfg, tmp_path / "cfg.json")
+    assert load_cfg(_Outer, path) == cfg
+    assert from_dict(_Outer, {}) == _Outer()  # left-out fields keep their defaults
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        ({"stepz": 3}, "stepz"),
+        ({"inner": {"gian": 1.0}}, "inner.gian"),
+        ({"steps": "three"}, "steps"),
+        ({"steps": True}, "steps"),
+        ({"inner": {"pair": [1.0]}}, "inner.pair"),
+    ],
+)
+def test_bad_config_data_names_the_option(data, message):
+    with pytest.raises(ValueError, match=message.replace(".", r"\.")):
+        from_dict(_Outer, data)
+
+
+def test_unreadable_config_file_names_the_file(tmp_path):
+    path = tmp_path / "broken.json"
+    path.write_text("{not json")
+    with pytest.raises(ValueError, match="broken.json"):
+        load_cfg(_Outer, path)
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_robot_cfg_round_trips_and_matches_its_model(name):
+    cfg = robot_cfg(name)
+    assert _json_round_trip(cfg) == cfg
+    for variant in VARIANTS:
+        robot = load(name, variant)
+        assert robot.cfg is cfg
+        assert robot.actuated_joints == cfg.actuated_names(variant)
+        assert robot.feet_frames == cfg.feet_frames
+        assert robot.mj_model.body(cfg.base_body).id == 1  # the floating base, first body
+        for frame in cfg.feet_frames:
+            assert robot.model.existFrame(frame)
+            assert robot.mj_model.site(frame).id >= 0
+    complete = load(name, "complete")
+    for link in cfg.linkages:
+        for leg in cfg.legs:
+            for closure in complete.closures:
+                # each closure drives exactly the serial joints of one linkage of its leg
+                driven = complete.linkage_joints(closure.name)
+                if closure.name.startswith(f"{leg}_{link.name}"):
+                    assert driven == [f"{leg}_{j}" for j in link.joints]
+
+
+def test_robot_cfg_checks_its_own_consistency():
+    base = {
+        "name": "toy",
+        "base_body": "base",
+        "legs": ("left", "right"),
+        "foot_frame": "sole",
+        "serial_joints": ("hip", "knee"),
+        "motors": ("hip", "knee_motor"),
+        "ocp_joint_q": (1.0, 1.0),
+        "ocp_joint_v": (1.0, 1.0),
+    }
+    cfg = RobotCfg(**base, linkages=(Linkage("knee", ("knee_motor",), ("knee",), (0.3,)),))
+    assert cfg.serial_columns("knee") == [1, 3]
+    assert cfg.per_leg(["knee"]) == ["left_knee", "right_knee"]
+    assert cfg.linkage_of("knee").dead_centres == (0.3,)
+    with pytest.raises(ValueError, match="ocp_joint_q"):
+        RobotCfg(**{**base, "ocp_joint_q": (1.0,)})
+    with pytest.raises(ValueError, match="ankle"):
+        RobotCfg(**base, linkages=(Linkage("foot", ("knee_motor",), ("ankle",)),))
+    with pytest.raises(KeyError, match="its linkages: none"):
+        RobotCfg(**base).linkage("knee")
+    with pytest.raises(ValueError, match="available robots"):
+        robot_cfg("no_such_robot")
