@@ -87,7 +87,7 @@ def export_onnx(run_dir_or_ckpt: str | Path, out_path: str | Path, atol: float =
     import torch
 
     from parawalk.policies.networks import load_policy_net
-    from parawalk.training.checkpoints import write_json
+    from parawalk.utils.io import write_json
 
     net, meta = load_policy_net(run_dir_or_ckpt)
     out_path = Path(out_path)

@@ -18,6 +18,8 @@ from typing import Any
 import torch
 from torch import nn
 
+from parawalk.utils.io import atomic_open, write_json
+
 ACTIVATIONS: dict[str, type[nn.Module]] = {"elu": nn.ELU, "tanh": nn.Tanh}
 OBS_CLIP = 10.0
 """Normalised observations are clipped to +-OBS_CLIP, in training and in deployment alike."""
@@ -75,13 +77,16 @@ class PolicyNet(nn.Module):
         self.mlp = mlp(obs_dim, self.hidden, act_dim, activation)
 
     def normalize(self, obs: torch.Tensor) -> torch.Tensor:
+        """The observation as the MLP was trained on it: frozen affine map, then clipped."""
         return torch.clamp((obs - self.obs_mean) / self.obs_std, -OBS_CLIP, OBS_CLIP)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        """Actions for a batch of raw observations, within the action bounds."""
         out = self.mlp(self.normalize(obs))
         return torch.maximum(torch.minimum(out, self.action_high), self.action_low)
 
     def architecture(self) -> dict[str, Any]:
+        """What :func:`load_policy_net` needs to rebuild the module (written to policy.json)."""
         return {
             "obs_dim": self.obs_dim,
             "act_dim": self.act_dim,
@@ -92,8 +97,6 @@ class PolicyNet(nn.Module):
 
 def save_policy(path: str | Path, net: PolicyNet, metadata: dict[str, Any]) -> Path:
     """Atomically write ``policy.pt`` and ``policy.json`` into the directory ``path``."""
-    from parawalk.training.checkpoints import atomic_open, write_json
-
     path = Path(path)
     with atomic_open(path / "policy.pt", "wb") as f:
         torch.save(net.state_dict(), f)
