@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import dataclasses
+import json
+from pathlib import Path
 
 import gymnasium as gym
 import mujoco
@@ -10,13 +12,27 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import parawalk.envs  # noqa: F401  (registers parawalk/Walk-v0)
-from parawalk.envs.config import EnvConfig, RandomizationConfig, TerminationConfig
+from parawalk.envs import ENV_ID, TASKS, env_id, observations, rewards
+from parawalk.envs.closures import closure_violation
+from parawalk.envs.config import (
+    RandomizationCfg,
+    RewardsCfg,
+    RewardTermCfg,
+    TaskCfg,
+    TerminationCfg,
+)
 from parawalk.envs.reference import standing
-from parawalk.envs.walk_env import POLICY_OBS, PRIVILEGED_OBS, WalkEnv, closure_violation
+from parawalk.envs.walk_env import WalkEnv
 from parawalk.gaits.reference_gait import default_gait_path
+from parawalk.robots import DEFAULT_ROBOT, ROBOTS, VARIANTS, robot_cfg
+from parawalk.utils.config import from_dict, to_dict
 
-ACTUATIONS = ("complete", "simplified")
+ACTUATIONS = VARIANTS
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+
+
+def _zero(env: WalkEnv) -> np.ndarray:
+    return np.zeros(env.action_space.shape)
 
 
 def _random_rollout(env: WalkEnv, seed: int, steps: int) -> tuple[list, list]:
@@ -35,18 +51,87 @@ def _random_rollout(env: WalkEnv, seed: int, steps: int) -> tuple[list, list]:
 
 @pytest.mark.parametrize("actuation", ACTUATIONS)
 def test_make_spaces_and_timing(actuation: str) -> None:
-    env = gym.make("parawalk/Walk-v0", actuation=actuation)
+    env = gym.make(ENV_ID, actuation=actuation)
     inner = env.unwrapped
-    assert env.action_space.shape == (12,)
-    assert env.observation_space.shape == (POLICY_OBS,)
+    nu = len(inner.robot.cfg.actuated_names(actuation))
+    assert env.action_space.shape == (nu,) and inner.model.nu == nu
+    assert env.observation_space.shape == (sum(inner.observation_structure.values()),)
     assert inner.dt == pytest.approx(inner.model.opt.timestep * inner.frame_skip)
     assert inner.dt == pytest.approx(0.02)
-    assert inner.model.nu == 12
     assert np.allclose(inner.model.actuator_forcerange[:, 1], inner.robot.torque_limits)
     obs, info = env.reset(seed=0)
     assert obs.dtype == np.float32 and env.observation_space.contains(obs)
-    assert info["critic_obs"].shape == (POLICY_OBS + PRIVILEGED_OBS,)
+    critic = info["observations"]["critic"]
+    assert critic.shape == (inner.observation_index("feet_contact_forces", "critic").stop,)
+    assert np.array_equal(critic[: obs.size], obs)  # the critic group starts with the policy's
     env.close()
+
+
+@pytest.mark.parametrize("actuation", ACTUATIONS)
+def test_observation_terms_have_their_declared_sizes(actuation: str) -> None:
+    env = WalkEnv(actuation=actuation)
+    env.reset(seed=0)
+    sizes = observations.counts(env.robot.cfg, actuation)
+    assert sizes["actuator"] == env.model.nu
+    assert sizes["foot"] == len(env.robot.feet_frames)
+    ref = env.reference_state()
+    for term in observations.GROUPS["critic"]:
+        value = term.function(env, ref)
+        assert value.shape == (term.size(sizes),), term.name
+        index = env.observation_index(term.name, "critic")
+        assert index.stop - index.start == term.size(sizes)
+    with pytest.raises(KeyError, match="base_height"):
+        env.observation_index("base_height")  # a critic term, not in the policy group
+
+
+def test_observation_table_is_the_documented_one() -> None:
+    table = observations.observation_table(
+        observations.counts(robot_cfg(DEFAULT_ROBOT), "complete")
+    )
+    assert table.splitlines()[2] in WalkEnv.__doc__
+    assert table in (DOCS / "env.md").read_text()
+
+
+def test_registered_ids_and_horizon() -> None:
+    ids = {env_id(task) for task in TASKS} | {env_id(t, r) for t in TASKS for r in ROBOTS}
+    assert ENV_ID in ids and len(ids) == len(TASKS) * (len(ROBOTS) + 1)
+    for id_ in ids:
+        env = gym.make(id_, gait="standing")
+        assert env.spec.max_episode_steps == 500 == TaskCfg().max_episode_steps
+        env.close()
+    for robot in ROBOTS:
+        env = gym.make(env_id("Walk", robot), gait="standing")
+        assert env.unwrapped.cfg.robot == robot
+        env.close()
+
+
+def test_the_env_and_the_time_limit_truncate_at_the_same_step() -> None:
+    env = gym.make(ENV_ID, actuation="simplified", gait="standing")
+    env.reset(seed=0, options={"time": 0.0})
+    inner = env.unwrapped
+    for step in range(1, 501):
+        _, _, terminated, truncated, _ = env.step(_zero(inner))
+        assert not terminated
+        assert truncated == (step == 500)
+    env.close()
+
+
+def test_task_config_round_trip_builds_the_same_env() -> None:
+    cfg = TaskCfg(
+        actuation="simplified",
+        gait="standing",
+        action_scale=0.2,
+        observation="critic",
+        reset_noise_scale=0.02,
+        rewards=dataclasses.replace(RewardsCfg(), com=RewardTermCfg(0.2, 0.1)),
+        termination=TerminationCfg(max_episode_s=2.0),
+        randomization=RandomizationCfg(enabled=True, obs_noise_scale=0.5, max_latency_steps=2),
+    )
+    back = from_dict(TaskCfg, json.loads(json.dumps(to_dict(cfg))))
+    assert back == cfg
+    first, second = _random_rollout(WalkEnv(cfg), 5, 30), _random_rollout(WalkEnv(back), 5, 30)
+    assert all(np.array_equal(a, b) for a, b in zip(first[0], second[0], strict=True))
+    assert first[1] == second[1]
 
 
 @pytest.mark.parametrize("actuation", ACTUATIONS)
@@ -75,22 +160,26 @@ def test_reward_is_the_sum_of_its_terms(actuation: str) -> None:
         assert reward == pytest.approx(sum(info["reward_terms"].values()), abs=1e-12)
         if terminated or truncated:
             env.reset()
-    assert names == {
-        "joint_pos",
-        "joint_vel",
-        "feet_pos",
-        "com",
-        "base_orientation",
-        "base_height",
-        "base_position",
-        "base_velocity",
-        "torque",
-        "action_rate",
-    }
+    assert (
+        names
+        == {name for name, *_ in rewards.TERMS}
+        == {
+            "joint_pos",
+            "joint_vel",
+            "feet_pos",
+            "com",
+            "base_orientation",
+            "base_height",
+            "base_position",
+            "base_velocity",
+            "torque",
+            "action_rate",
+        }
+    )
 
 
 def test_same_seed_same_episode() -> None:
-    cfg = EnvConfig(randomization=RandomizationConfig(enabled=True, obs_noise_scale=1.0))
+    cfg = TaskCfg(randomization=RandomizationCfg(enabled=True, obs_noise_scale=1.0))
     first = _random_rollout(WalkEnv(config=cfg), seed=7, steps=60)
     second = _random_rollout(WalkEnv(config=cfg), seed=7, steps=60)
     other = _random_rollout(WalkEnv(config=cfg), seed=8, steps=60)
@@ -103,12 +192,12 @@ def test_same_seed_same_episode() -> None:
 def test_non_finite_action_raises(bad: float) -> None:
     env = WalkEnv()
     env.reset(seed=0)
-    action = np.zeros(12)
+    action = _zero(env)
     action[3] = bad
     with pytest.raises(ValueError, match="NaN|infinite"):
         env.step(action)
     with pytest.raises(ValueError, match="shape"):
-        env.step(np.zeros(11))
+        env.step(action[1:])
 
 
 def test_closure_violation_stays_below_a_millimetre_under_random_actions() -> None:
@@ -128,7 +217,7 @@ def test_closure_violation_stays_below_a_millimetre_under_random_actions() -> No
 
 
 def test_reset_is_on_the_closure_manifold() -> None:
-    env = WalkEnv(actuation="complete", config=EnvConfig(reset_noise_scale=0.05))
+    env = WalkEnv(actuation="complete", config=TaskCfg(reset_noise_scale=0.05))
     for seed in range(3):
         env.reset(seed=seed)
         q = env.robot.qpos_to_q(env.data.qpos)
@@ -155,43 +244,45 @@ def test_privileged_observation_layout() -> None:
     # Standing still, the feet carry the robot's weight (a walking reference has impacts).
     env = WalkEnv(actuation="complete", privileged=True, gait="standing")
     obs, info = env.reset(seed=0)
-    assert obs.shape == (POLICY_OBS + PRIVILEGED_OBS,)
-    assert np.allclose(obs, info["critic_obs"])
-    assert obs[POLICY_OBS] == pytest.approx(env.data.qpos[2], abs=1e-6)
-    assert np.allclose(obs[0:3], [0.0, 0.0, -1.0], atol=0.1)
-    assert np.allclose(obs[42:44] ** 2 @ np.ones(2), 1.0, atol=1e-6)
+    assert obs.shape == env.observation_space.shape
+    assert np.array_equal(obs, info["observations"]["critic"])
+    index = env.observation_index
+    assert obs[index("base_height")] == pytest.approx(env.data.qpos[2], abs=1e-6)
+    assert np.allclose(obs[index("projected_gravity")], [0.0, 0.0, -1.0], atol=0.1)
+    assert np.allclose(np.sum(obs[index("gait_phase")] ** 2), 1.0, atol=1e-6)
     # The crouched robot settles with a slow bounce: over it, the mean normal force is the weight.
     normal = []
     for _ in range(30):
-        obs, *_ = env.step(np.zeros(12))
-        normal.append(obs[-6:].reshape(2, 3)[:, 2].sum())
+        obs, *_ = env.step(_zero(env))
+        normal.append(obs[index("feet_contact_forces")].reshape(-1, 3)[:, 2].sum())
     weight = env.robot.mass * 9.81
     assert np.mean(normal[5:]) == pytest.approx(weight, rel=0.03)
 
 
 def test_base_velocity_and_path_offset_observed() -> None:
-    # Indices 45-47: base velocity in the base frame; 48-49: the base's offset from the
-    # reference base in the reference's heading frame, which tells a policy walking ahead.
+    # The base velocity in the base frame, and the base's offset from the reference base in the
+    # reference's heading frame, which tells a policy walking ahead.
     env = WalkEnv(actuation="simplified")
+    offset, velocity = env.observation_index("path_offset"), env.observation_index("base_lin_vel")
     obs, _ = env.reset(seed=0, options={"time": 1.0})
-    assert np.allclose(obs[48:50], 0.0, atol=2e-3)
+    assert np.allclose(obs[offset], 0.0, atol=2e-3)
     for _ in range(25):
-        obs, *_ = env.step(np.full(12, 0.3))
+        obs, *_ = env.step(np.full(env.action_space.shape, 0.3))
     d = env.data
     R = np.zeros(9)
     mujoco.mju_quat2Mat(R, d.qpos[3:7])
-    assert np.allclose(obs[45:48], R.reshape(3, 3).T @ d.qvel[:3], atol=1e-5)
+    assert np.allclose(obs[velocity], R.reshape(3, 3).T @ d.qvel[:3], atol=1e-5)
     ref = env.reference_state()
     ref_rot = pin.Quaternion(*ref.qpos[3:7]).matrix()  # Eigen order: w, x, y, z
     heading = np.arctan2(ref_rot[1, 0], ref_rot[0, 0])
     c, s = np.cos(heading), np.sin(heading)
-    world = np.array([[c, -s], [s, c]]) @ obs[48:50]
+    world = np.array([[c, -s], [s, c]]) @ obs[offset]
     assert np.linalg.norm(world) > 0.01  # the robot left the path, by a known amount
     assert np.allclose(world, d.qpos[:2] - ref.qpos[:2], atol=1e-5)
 
 
 def test_domain_randomisation_changes_the_model() -> None:
-    cfg = EnvConfig(randomization=RandomizationConfig(enabled=True, max_latency_steps=4))
+    cfg = TaskCfg(randomization=RandomizationCfg(enabled=True, max_latency_steps=4))
     env = WalkEnv(config=cfg)
     nominal = WalkEnv()
     env.reset(seed=0)
@@ -204,12 +295,12 @@ def test_domain_randomisation_changes_the_model() -> None:
     assert lo <= env.model.geom_friction[env.model.geom("floor").id, 0] <= hi
     assert nominal.model.geom_friction[nominal.model.geom("floor").id, 0] == 1.0
     assert 0 <= env._latency <= 4
-    obs, *_ = env.step(np.zeros(12))
+    obs, *_ = env.step(_zero(env))
     assert np.all(np.isfinite(obs))
 
 
 def test_latency_longer_than_a_policy_step_is_refused() -> None:
-    cfg = EnvConfig(randomization=RandomizationConfig(enabled=True, max_latency_steps=20))
+    cfg = TaskCfg(randomization=RandomizationCfg(enabled=True, max_latency_steps=20))
     with pytest.raises(ValueError, match="max_latency_steps"):
         WalkEnv(config=cfg)
 
@@ -218,7 +309,7 @@ def test_standing_reference_is_held() -> None:
     env = WalkEnv(actuation="complete", gait=standing(WalkEnv().robot, duration=2.0))
     env.reset(seed=0, options={"time": 0.0})
     for _ in range(100):
-        _, _, terminated, _, info = env.step(np.zeros(12))
+        _, _, terminated, _, info = env.step(_zero(env))
         assert not terminated
     assert abs(info["base_height"] - env.reference.qpos[0, 2]) < 0.01
 
@@ -239,8 +330,8 @@ def _standing_gait(robot, nodes: int = 20):
         feet=feet,
         com=ref.com,
         serial_q=np.tile(serial, (nodes + 1, 1)),
-        serial_v=np.zeros((nodes + 1, 12)),
-        metadata={"robot": "battobot", "variant": robot.variant, "speed": 0.0, "dt": 0.015},
+        serial_v=np.zeros((nodes + 1, len(robot.serial_joints))),
+        metadata={"robot": robot.name, "variant": robot.variant, "speed": 0.0, "dt": 0.015},
     )
 
 
@@ -252,7 +343,7 @@ def test_gait_file_round_trip(actuation: str, tmp_path) -> None:
     assert env.reference.duration == pytest.approx(20 * 0.015)
     assert np.allclose(env.reference.qpos[0], robot.q_to_qpos(robot.q0))
     obs, _ = env.reset(seed=0)
-    obs, reward, *_ = env.step(np.zeros(12))
+    obs, reward, *_ = env.step(_zero(env))
     assert np.all(np.isfinite(obs)) and reward > 0.5
 
 
@@ -280,10 +371,10 @@ def test_zero_residual_tracks_the_reference_for_a_gait_cycle(actuation: str) -> 
 
 
 def test_episode_is_truncated_by_time() -> None:
-    cfg = EnvConfig(termination=dataclasses.replace(TerminationConfig(), max_episode_s=0.1))
+    cfg = TaskCfg(termination=dataclasses.replace(TerminationCfg(), max_episode_s=0.1))
     env = WalkEnv(gait="standing", config=cfg)
     env.reset(seed=0)
-    results = [env.step(np.zeros(12))[3] for _ in range(5)]
+    results = [env.step(_zero(env))[3] for _ in range(5)]
     assert results == [False] * 4 + [True]
 
 
@@ -329,10 +420,10 @@ def test_play_command_writes_an_mp4(tmp_path, capsys: pytest.CaptureFixture[str]
 def test_straying_from_the_reference_path_ends_the_episode() -> None:
     env = WalkEnv(actuation="simplified")
     env.reset(seed=0, options={"time": 1.0})
-    *_, terminated, _, info = env.step(np.zeros(12))
+    *_, terminated, _, info = env.step(_zero(env))
     assert not terminated and info["termination"] == ""
     env.data.qpos[1] += 0.6  # sideways, upright: only the path check can end the episode
-    *_, terminated, _, info = env.step(np.zeros(12))
+    *_, terminated, _, info = env.step(_zero(env))
     assert terminated and info["termination"] == "off_path"
 
 
@@ -340,14 +431,85 @@ def test_a_fall_is_named_in_info() -> None:
     env = WalkEnv(actuation="simplified")
     env.reset(seed=0, options={"time": 1.0})
     env.data.qpos[2] = env.cfg.termination.min_base_height - 0.1  # the base below the limit
-    *_, terminated, _, info = env.step(np.zeros(12))
+    *_, terminated, _, info = env.step(_zero(env))
     assert terminated and info["termination"] == "base_height"
 
 
 def test_share_of_resets_at_the_start() -> None:
-    always = EnvConfig(termination=TerminationConfig(reset_at_start_prob=1.0))
+    always = TaskCfg(termination=TerminationCfg(reset_at_start_prob=1.0))
     env = WalkEnv(actuation="simplified", config=always)
     assert all(env.reset(seed=s)[1]["time"] == 0.0 for s in range(5))
-    never = EnvConfig(termination=TerminationConfig(reset_at_start_prob=0.0))
+    never = TaskCfg(termination=TerminationCfg(reset_at_start_prob=0.0))
     env = WalkEnv(actuation="simplified", config=never)
     assert all(env.reset(seed=s)[1]["time"] > 0.0 for s in range(5))
+
+
+# ----- reward terms: known inputs, known values ------------------------------------------------
+def _tracked(**values: np.ndarray) -> rewards.TrackedState:
+    state = {
+        "serial_q": np.zeros(4),
+        "serial_v": np.zeros(4),
+        "feet": np.zeros((2, 3)),
+        "com": np.zeros(3),
+        "base_pos": np.zeros(3),
+        "base_quat": np.array([1.0, 0.0, 0.0, 0.0]),
+        "base_vel": np.zeros(3),
+    }
+    return rewards.TrackedState(**{**state, **{k: np.asarray(v, float) for k, v in values.items()}})
+
+
+def _context(
+    sim: rewards.TrackedState | None = None, **values: np.ndarray
+) -> rewards.RewardContext:
+    context = {
+        "actuator_force": np.zeros(2),
+        "torque_limits": np.array([10.0, 20.0]),
+        "action": np.zeros(2),
+        "previous_action": np.zeros(2),
+    }
+    context.update({k: np.asarray(v, float) for k, v in values.items()})
+    return rewards.RewardContext(sim=sim or _tracked(), ref=_tracked(), **context)
+
+
+def test_kernels_reach_the_weight_and_zero() -> None:
+    assert rewards.imitation(0.0, 0.3, 0.15) == pytest.approx(0.3)
+    assert rewards.imitation(0.15**2, 0.3, 0.15) == pytest.approx(0.3 / np.e)
+    assert rewards.imitation(1e3, 0.3, 0.15) == pytest.approx(0.0)
+    assert rewards.penalty(0.0, 0.05, None) == 0.0
+    assert rewards.penalty(1.0, 0.05, None) == pytest.approx(-0.05)
+
+
+@pytest.mark.parametrize(
+    ("term", "context", "expected"),
+    [
+        ("joint_pos", _context(_tracked(serial_q=[0.1, -0.1, 0.0, 0.0])), 0.005),
+        ("joint_vel", _context(_tracked(serial_v=[2.0, 0.0, 0.0, 0.0])), 1.0),
+        ("feet_pos", _context(_tracked(feet=[[0.1, 0.0, 0.0], [0.0, 0.0, 0.0]])), 0.005),
+        # the feet move with the base: no error, the term is relative to the base
+        ("feet_pos", _context(_tracked(feet=[[0.3, 0.1, 0.0]] * 2, base_pos=[0.3, 0.1, 0.0])), 0.0),
+        ("com", _context(_tracked(com=[0.03, 0.04, 0.0])), 0.0025),
+        # a rotation of 0.2 rad about z; the quaternion's sign does not matter
+        ("base_orientation", _context(_tracked(base_quat=[np.cos(0.1), 0, 0, np.sin(0.1)])), 0.04),
+        ("base_orientation", _context(_tracked(base_quat=[-1.0, 0.0, 0.0, 0.0])), 0.0),
+        ("base_height", _context(_tracked(base_pos=[0.5, 0.5, 0.1])), 0.01),
+        ("base_position", _context(_tracked(base_pos=[0.3, 0.4, 0.2])), 0.25),
+        ("base_velocity", _context(_tracked(base_vel=[1.0, 2.0, 5.0])), 5.0),
+        ("torque", _context(actuator_force=[5.0, -10.0]), 0.25),
+        ("action_rate", _context(action=[1.0, 1.0], previous_action=[-1.0, -1.0]), 4.0),
+    ],
+)
+def test_reward_term(term: str, context: rewards.RewardContext, expected: float) -> None:
+    assert getattr(rewards, term)(context) == pytest.approx(expected, abs=1e-12)
+
+
+def test_reward_table_uses_the_config() -> None:
+    cfg = dataclasses.replace(RewardsCfg(), com=RewardTermCfg(0.7, 0.1))
+    table = rewards.reward_table(cfg)
+    assert [entry.name for entry in table] == [f.name for f in dataclasses.fields(RewardsCfg)]
+    com = next(entry for entry in table if entry.name == "com")
+    assert (com.weight, com.scale) == (0.7, 0.1)
+    assert com(_context()) == pytest.approx(0.7)  # no error: the full weight
+    terms = rewards.evaluate(table, _context(action=[1.0, 1.0]))
+    assert terms["action_rate"] == pytest.approx(-cfg.action_rate.weight)
+    with pytest.raises(ValueError, match="scale"):
+        rewards.reward_table(dataclasses.replace(cfg, com=RewardTermCfg(0.1)))

@@ -1,31 +1,71 @@
-"""Gymnasium environments: the parallel biped in MuJoCo imitating OCP gaits.
+"""Gymnasium environments: parallel bipeds in MuJoCo imitating OCP gaits.
 
-Importing ``parawalk`` registers ``parawalk/Walk-v0``::
+Importing ``parawalk`` registers one id per task, ``parawalk/<Task>-v0`` (the default robot;
+``robot=`` selects another), and one per task and robot of :data:`parawalk.robots.ROBOTS`,
+``parawalk/<Task>-<Robot>-v0``, both generated from :data:`TASKS` and the robot registry::
 
     import gymnasium as gym
     import parawalk  # noqa: F401  (registers the environments)
 
     env = gym.make("parawalk/Walk-v0", actuation="complete")
+    env = gym.make("parawalk/Walk-Battobot-v0")  # the same task, the robot named in the id
 
 or, with no import at all, ``gym.make("parawalk:parawalk/Walk-v0", ...)`` (Gymnasium imports the
-module named before the colon; Gymnasium 1.x no longer loads plugins from entry points). See
+module named before the colon; Gymnasium 1.x no longer loads plugins from entry points). Every id
+has ``max_episode_steps`` = the default configuration's horizon in policy steps (500); the
+environment truncates itself at its own configuration's horizon too. See
 :class:`parawalk.envs.walk_env.WalkEnv` for the spaces, rewards and arguments,
-:mod:`parawalk.envs.vector` for the rsl-rl adapter.
+:mod:`parawalk.envs.vector` for vector environments.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import gymnasium as gym
 
-ENV_ID = "parawalk/Walk-v0"
+from parawalk.envs.config import TaskCfg
+from parawalk.robots import ROBOTS, robot_cfg
+
+
+@dataclass(frozen=True)
+class Task:
+    """A registered task: the environment class that runs it and its configuration type."""
+
+    #: Gymnasium entry point (``module:Class``) of the environment
+    entry_point: str
+    #: the task's configuration dataclass; its defaults give ``max_episode_steps``
+    config: type[TaskCfg]
+
+
+#: the tasks, by the name their Gymnasium ids start with
+TASKS: dict[str, Task] = {"Walk": Task("parawalk.envs.walk_env:WalkEnv", TaskCfg)}
+
+
+def env_id(task: str, robot: str | None = None) -> str:
+    """Gymnasium id of ``task`` on the default robot (``robot=None``) or on ``robot``:
+    ``parawalk/Walk-v0``, ``parawalk/Walk-Battobot-v0``."""
+    if robot is None:
+        return f"parawalk/{task}-v0"
+    return f"parawalk/{task}-{robot_cfg(robot).name.capitalize()}-v0"
+
+
+#: the id of the default task on the default robot
+ENV_ID = env_id("Walk")
 
 
 def register_envs() -> None:
-    """Register ``parawalk/Walk-v0`` with Gymnasium (idempotent)."""
-    if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point="parawalk.envs.walk_env:WalkEnv")
+    """Register every task, on the default robot and on each robot (idempotent)."""
+    for name, task in TASKS.items():
+        steps = task.config().max_episode_steps
+        ids = {env_id(name): {}} | {env_id(name, robot): {"robot": robot} for robot in ROBOTS}
+        for id_, kwargs in ids.items():
+            if id_ not in gym.registry:
+                gym.register(
+                    id=id_, entry_point=task.entry_point, max_episode_steps=steps, kwargs=kwargs
+                )
 
 
 register_envs()
 
-__all__ = ["ENV_ID", "register_envs"]
+__all__ = ["ENV_ID", "TASKS", "Task", "env_id", "register_envs"]

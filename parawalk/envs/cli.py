@@ -14,6 +14,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from parawalk.envs.config import TaskCfg
+from parawalk.robots import VARIANTS
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``replay`` and ``play`` subcommands."""
@@ -26,7 +29,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("gait", type=Path, help="gait file (.npz, see parawalk.gaits.reference_gait)")
     p.add_argument(
         "--actuation",
-        choices=("complete", "simplified"),
+        choices=VARIANTS,
         help="model to simulate (default: the gait's variant)",
     )
     p.add_argument("--no-feedforward", action="store_true", help="PD only, no OCP torques")
@@ -45,7 +48,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=Path,
         help="policy: a run directory, policy.pt or .onnx (parawalk.policies.load_policy)",
     )
-    p.add_argument("--actuation", choices=("complete", "simplified"), help="model to simulate")
+    p.add_argument("--actuation", choices=VARIANTS, help="model to simulate")
     p.add_argument("-o", "--output", type=Path, default=Path("play.mp4"), help="MP4 to write")
     p.add_argument("--width", type=int, default=640)
     p.add_argument("--height", type=int, default=480)
@@ -54,6 +57,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _gait_variant(path: Path | None) -> str | None:
+    """The variant a gait file was computed for (``None`` without a file or a variant)."""
     if path is None:
         return None
     from parawalk.gaits.reference_gait import ReferenceGait
@@ -64,20 +68,19 @@ def _gait_variant(path: Path | None) -> str | None:
 
 
 def _replay(args: argparse.Namespace) -> int:
-    from parawalk.envs.config import EnvConfig
     from parawalk.envs.rendering import write_mp4
     from parawalk.envs.replay import replay_gait
 
-    actuation = args.actuation or _gait_variant(args.gait) or "complete"
+    actuation = args.actuation or _gait_variant(args.gait) or TaskCfg().actuation
     report = replay_gait(
         args.gait,
         actuation,
-        config=EnvConfig(feedforward=not args.no_feedforward),
+        config=TaskCfg(feedforward=not args.no_feedforward),
         render=args.video is not None,
     )
     print(report.summary())
     if args.video:
-        print(f"wrote {write_mp4(report.frames, args.video, fps=50)}")
+        print(f"wrote {write_mp4(report.frames, args.video, fps=report.fps)}")
     return 0
 
 
@@ -89,7 +92,7 @@ def _play(args: argparse.Namespace) -> int:
 
         policy = load_policy(args.policy)
         actuation = actuation or policy.metadata.get("actuation")
-    actuation = actuation or _gait_variant(args.gait) or "complete"
+    actuation = actuation or _gait_variant(args.gait) or TaskCfg().actuation
     if args.human:
         from parawalk.envs.rendering import view
         from parawalk.envs.walk_env import WalkEnv
@@ -107,5 +110,5 @@ def _play(args: argparse.Namespace) -> int:
         args.gait, actuation, policy=policy, render=True, width=args.width, height=args.height
     )
     print(report.summary())
-    print(f"wrote {write_mp4(report.frames, args.output, fps=50)}")
+    print(f"wrote {write_mp4(report.frames, args.output, fps=report.fps)}")
     return 0

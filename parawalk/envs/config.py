@@ -1,60 +1,71 @@
-"""Configuration of the walking environment: dataclasses with documented defaults.
+"""Configuration of a walking task: one :class:`TaskCfg` tree of documented dataclasses.
 
-Every field can be overridden from ``gym.make`` through the environment's ``config`` argument, e.g.
-``gym.make("parawalk/Walk-v0", config=EnvConfig(action_scale=0.1))``, or through the shortcut
-keyword arguments listed in :class:`parawalk.envs.walk_env.WalkEnv`.
+A :class:`TaskCfg` is the whole task: the robot, its actuation, the reference gait, the action
+and observation conventions, the reward weights, the physics, the episode rules and the domain
+randomisation. It holds plain values only, so it round-trips through
+:mod:`parawalk.utils.config` (``from_dict(TaskCfg, to_dict(cfg)) == cfg``) and the environment it
+builds is the same. Override fields from ``gym.make`` through the ``config`` argument, e.g.
+``gym.make("parawalk/Walk-v0", config=TaskCfg(action_scale=0.1))``, or through the shortcut
+keyword arguments of :class:`parawalk.envs.walk_env.WalkEnv`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from parawalk.robots import DEFAULT_ROBOT
+
+
+@dataclass(frozen=True)
+class RewardTermCfg:
+    """Weight and kernel width of one reward term (the kernel is the term's, see
+    :mod:`parawalk.envs.rewards`): an imitation term is ``weight * exp(-err / scale²)`` in
+    [0, weight], a regularisation term ``-weight * penalty`` and has no scale."""
+
+    #: largest contribution of the term to the reward per step
+    weight: float
+    #: error at which an imitation term has fallen to ``weight / e`` (unit of the error's root);
+    #: ``None`` for a regularisation term
+    scale: float | None = None
+
 
 @dataclass
-class RewardConfig:
-    """Weights and kernel widths of the reward terms (see :mod:`parawalk.envs.rewards`).
+class RewardsCfg:
+    """Weights and widths of the reward terms, one field per term of
+    :data:`parawalk.envs.rewards.TERMS` (same names), each with its error and why its values."""
 
-    Imitation terms are ``weight * exp(-err² / sigma²)`` in [0, weight]; regularisation terms are
-    ``-weight * penalty`` with a penalty normalised to be about 1 at its worst.
-    """
-
-    #: serial-joint positions against the reference (mean squared error, rad²)
-    joint_pos_weight: float = 0.3
-    joint_pos_sigma: float = 0.15
-    #: serial-joint velocities (mean squared error, (rad/s)²)
-    joint_vel_weight: float = 0.1
-    joint_vel_sigma: float = 2.0
-    #: sole positions relative to the base (mean squared distance over both feet, m²)
-    feet_pos_weight: float = 0.2
-    feet_pos_sigma: float = 0.05
+    #: serial-joint positions against the reference (mean squared error, rad²): the imitated
+    #: motion, with the base position the largest weight
+    joint_pos: RewardTermCfg = RewardTermCfg(0.3, 0.15)
+    #: serial-joint velocities (mean squared error, (rad/s)²): the motion's timing, a third of
+    #: the position weight
+    joint_vel: RewardTermCfg = RewardTermCfg(0.1, 2.0)
+    #: sole positions relative to the base (mean squared distance over the feet, m²): foot
+    #: placement; relative, so that it still scores the feet when the base is off the path
+    feet_pos: RewardTermCfg = RewardTermCfg(0.2, 0.05)
     #: centre of mass position (squared distance, m²)
-    com_weight: float = 0.1
-    com_sigma: float = 0.05
+    com: RewardTermCfg = RewardTermCfg(0.1, 0.05)
     #: base orientation (squared rotation angle between base and reference base, rad²)
-    base_orientation_weight: float = 0.15
-    base_orientation_sigma: float = 0.3
+    base_orientation: RewardTermCfg = RewardTermCfg(0.15, 0.3)
     #: base height (squared error, m²)
-    base_height_weight: float = 0.15
-    base_height_sigma: float = 0.05
+    base_height: RewardTermCfg = RewardTermCfg(0.15, 0.05)
     #: base horizontal position (squared distance, m²): the integral of the speed error, so the
-    #: term that holds the walking speed over a whole episode. sigma 0.25 m still reaches the
-    #: off-path termination (0.5 m, where the term is 2 % of its weight). With sigma 0.5 m and
+    #: term that holds the walking speed over a whole episode. Scale 0.25 m still reaches the
+    #: off-path termination (0.5 m, where the term is 2 % of its weight). With scale 0.5 m and
     #: weight 0.2, being 0.2 m behind cost 0.03 per step, and a policy 3 % slower than the
     #: reference ended 0.5 m behind after 9 to 10 s
-    base_position_weight: float = 0.3
-    base_position_sigma: float = 0.25
+    base_position: RewardTermCfg = RewardTermCfg(0.3, 0.25)
     #: base horizontal velocity, world frame (squared error, (m/s)²): the speed within the gait
     #: cycle, which the position term sees only once it has accumulated
-    base_velocity_weight: float = 0.1
-    base_velocity_sigma: float = 0.25
-    #: actuator effort: mean of (actuator force / torque limit)²
-    torque_weight: float = 0.05
-    #: action smoothness: mean of (a_t - a_{t-1})² over the 12 actions
-    action_rate_weight: float = 0.05
+    base_velocity: RewardTermCfg = RewardTermCfg(0.1, 0.25)
+    #: actuator effort: mean of (actuator force / torque limit)², about 1 at the limits
+    torque: RewardTermCfg = RewardTermCfg(0.05)
+    #: action smoothness: mean of (a_t - a_{t-1})² over the actions, at most 4
+    action_rate: RewardTermCfg = RewardTermCfg(0.05)
 
 
 @dataclass
-class SimConfig:
+class SimCfg:
     """Physics settings; the robot file fixes the integrator (``implicitfast``) and actuators."""
 
     #: physics time step (s); 1 kHz: over random-action rollouts the loops open by up to 4 mm
@@ -62,7 +73,7 @@ class SimConfig:
     timestep: float = 0.001
     #: physics steps per policy step; 20 gives a 50 Hz policy
     frame_skip: int = 20
-    #: time constant and damping ratio of the six loop-closure welds (MuJoCo ``solref``). The
+    #: time constant and damping ratio of the loop-closure welds (MuJoCo ``solref``). The
     #: time constant is two time steps, the smallest MuJoCo accepts; the damping ratio 0.5 makes
     #: the weld 4x stiffer at the same damping (MuJoCo drops the centripetal term of the
     #: constraint acceleration, so the steady violation is that term over the stiffness);
@@ -73,10 +84,15 @@ class SimConfig:
     #: sliding friction of the floor (the feet boxes have 1.0 and priority, see randomization)
     floor_friction: float = 1.0
 
+    @property
+    def dt(self) -> float:
+        """Policy step (s): ``timestep * frame_skip``."""
+        return self.timestep * self.frame_skip
+
 
 @dataclass
-class TerminationConfig:
-    """Early termination (a fall) and truncation (episode time)."""
+class TerminationCfg:
+    """Early termination (a fall) and truncation (the horizon)."""
 
     #: terminate when the base is lower than this (m); nominal 0.5725, walking 0.56 to 0.63
     min_base_height: float = 0.35
@@ -84,7 +100,7 @@ class TerminationConfig:
     max_tilt: float = 0.8
     #: terminate when the base is farther than this from the reference base horizontally (m)
     max_base_position_error: float = 0.5
-    #: truncate after this many seconds (also truncated when the reference ends)
+    #: the horizon: truncate after this many seconds (also truncated when the reference ends)
     max_episode_s: float = 10.0
     #: reset times are drawn in [0, reference duration - min_remaining_s] (reference state
     #: initialisation)
@@ -96,9 +112,10 @@ class TerminationConfig:
 
 
 @dataclass
-class RandomizationConfig:
+class RandomizationCfg:
     """Domain randomisation, resampled at every reset. Everything is off by default."""
 
+    #: turn the randomisation on (the ranges below are then used)
     enabled: bool = False
     #: sliding friction of the feet and floor, uniform in this range
     friction_range: tuple[float, float] = (0.4, 1.0)
@@ -106,38 +123,62 @@ class RandomizationConfig:
     mass_scale_range: tuple[float, float] = (0.9, 1.1)
     #: per-actuator strength scale (PD gains and torque limit), uniform in this range
     motor_strength_range: tuple[float, float] = (0.9, 1.1)
-    #: observation noise multiplier (0 = none); per-quantity magnitudes below, uniform noise
+    #: observation noise multiplier (0 = none) of the per-quantity half-widths below (uniform)
     obs_noise_scale: float = 0.0
+    #: half-width of the noise on the gravity direction (unit vector)
     obs_noise_gravity: float = 0.05
+    #: half-width of the noise on the base angular velocity (rad/s)
     obs_noise_ang_vel: float = 0.2
+    #: half-width of the noise on the actuated joint positions (rad)
     obs_noise_joint_pos: float = 0.01
+    #: half-width of the noise on the actuated joint velocities (rad/s)
     obs_noise_joint_vel: float = 1.5
     #: action latency: physics steps (0..max) during which the previous target is still applied
     max_latency_steps: int = 0
 
 
 @dataclass
-class EnvConfig:
-    """Everything that defines an environment instance besides the reference gait."""
+class TaskCfg:
+    """The whole walking task: robot, reference, actions, observations, rewards, physics,
+    episodes and randomisation."""
 
-    #: ``"complete"`` (12 motors through the linkages) or ``"simplified"`` (12 serial joints)
+    #: robot name in :data:`parawalk.robots.ROBOTS` (loaded with ``load(robot, actuation)``)
+    robot: str = DEFAULT_ROBOT
+    #: the model simulated, a variant of :data:`parawalk.robots.VARIANTS`: ``"complete"``
+    #: (motors through the linkages) or ``"simplified"`` (serial joints)
     actuation: str = "complete"
+    #: reference gait file (``.npz``); ``None``: the robot's shipped walk of the actuation if
+    #: there is one, else standing; ``"standing"``: a standing reference at the nominal pose
+    gait: str | None = None
     #: target = reference + action_scale * action (rad), per actuated joint
     action_scale: float = 0.25
     #: add the reference's feed-forward torque to the PD (within the torque limits)
     feedforward: bool = True
     #: use the reference joint velocities as the PD velocity targets (else zero)
     velocity_targets: bool = True
-    #: append the privileged group (critic) to the observation vector
-    privileged: bool = False
-    #: repeat a steady gait cycle of a walking reference shorter than ``max_episode_s`` until
-    #: it lasts that long (the start and the stop of the OCP walk are kept); see
+    #: the observation group the environment returns (see
+    #: :data:`parawalk.envs.observations.GROUPS`): ``"policy"`` (the actor's) or ``"critic"``
+    #: (policy + privileged); the critic group is also in ``info["observations"]``
+    observation: str = "policy"
+    #: repeat a steady gait cycle of a walking reference shorter than the horizon until it
+    #: lasts that long (the start and the stop of the OCP walk are kept); see
     #: :func:`parawalk.gaits.extend.extend_gait`
     extend_reference: bool = True
-    #: std of a uniform noise added to the actuated joints at reset (rad), then projected
+    #: half-width of a uniform noise added to the actuated joints at reset (rad), then projected
     #: onto the closure manifold; 0 = start exactly on the reference
     reset_noise_scale: float = 0.0
-    reward: RewardConfig = field(default_factory=RewardConfig)
-    sim: SimConfig = field(default_factory=SimConfig)
-    termination: TerminationConfig = field(default_factory=TerminationConfig)
-    randomization: RandomizationConfig = field(default_factory=RandomizationConfig)
+    #: weights and widths of the reward terms
+    rewards: RewardsCfg = field(default_factory=RewardsCfg)
+    #: physics
+    sim: SimCfg = field(default_factory=SimCfg)
+    #: episode end; ``termination.max_episode_s`` is the horizon
+    termination: TerminationCfg = field(default_factory=TerminationCfg)
+    #: domain randomisation
+    randomization: RandomizationCfg = field(default_factory=RandomizationCfg)
+
+    @property
+    def max_episode_steps(self) -> int | None:
+        """Policy steps of the horizon (``None`` for an infinite one): Gymnasium's
+        ``max_episode_steps`` of the registered ids."""
+        horizon = self.termination.max_episode_s
+        return round(horizon / self.sim.dt) if horizon != float("inf") else None

@@ -4,7 +4,7 @@
 sample into the model: sliding friction of the collision geoms (feet and floor), per-body mass and
 inertia, per-actuator strength (PD gains and torque limit scaled together, so a feed-forward
 torque sent as a target offset is scaled alike). Observation noise and action latency are applied
-by the environment with the magnitudes given here.
+by the environment with the magnitudes given here (:func:`observation_noise`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from parawalk.envs.config import RandomizationConfig
+from parawalk.envs.config import RandomizationCfg
 
 
 @dataclass
@@ -30,7 +30,7 @@ class Sample:
 class ModelRandomizer:
     """Writes randomised physical parameters into ``model`` (restoring the nominal ones first)."""
 
-    def __init__(self, model: mujoco.MjModel, cfg: RandomizationConfig) -> None:
+    def __init__(self, model: mujoco.MjModel, cfg: RandomizationCfg) -> None:
         self.cfg = cfg
         self.collision_geoms = np.flatnonzero(model.geom_contype | model.geom_conaffinity)
         self._friction = model.geom_friction[:, 0].copy()
@@ -74,15 +74,8 @@ class ModelRandomizer:
         return Sample(friction, mass_scale, strength, latency)
 
 
-def observation_noise(cfg: RandomizationConfig, n_joints: int) -> np.ndarray:
-    """Half-widths of the uniform noise on the proprioceptive part of the policy observation
-    (gravity 3, angular velocity 3, joint positions, joint velocities); zero when disabled."""
+def observation_noise(cfg: RandomizationCfg, terms: list[tuple[str, int]]) -> np.ndarray:
+    """Half-widths of the uniform noise on the noisy observation terms, given as (field of
+    ``cfg`` holding the term's half-width, size) in observation order; zero when disabled."""
     scale = cfg.obs_noise_scale if cfg.enabled else 0.0
-    return scale * np.concatenate(
-        [
-            np.full(3, cfg.obs_noise_gravity),
-            np.full(3, cfg.obs_noise_ang_vel),
-            np.full(n_joints, cfg.obs_noise_joint_pos),
-            np.full(n_joints, cfg.obs_noise_joint_vel),
-        ]
-    )
+    return scale * np.concatenate([np.full(n, getattr(cfg, name)) for name, n in terms])

@@ -4,8 +4,8 @@ A :class:`ReferenceMotion` holds an OCP gait in MuJoCo's conventions (``qpos``, 
 is built from a :class:`parawalk.gaits.reference_gait.ReferenceGait` (or
 its ``.npz`` file) with :func:`load_reference`, or as a standing reference with :func:`standing`.
 
-The actuated joints of the simulation (the 12 motors of the complete model, the 12 serial joints
-of the simplified one) are joints of the reference configuration too, so their targets are read
+The actuated joints of the simulation (the motors of the complete model, the serial joints of
+the simplified one) are joints of the reference configuration too, so their targets are read
 from the reference ``qpos``; the feed-forward torques are the OCP's actuator torques, in actuator
 order. A reference of the complete model is put on the closure manifold node by node (keeping
 its base and serial-joint motion), so resetting the simulation onto it closes the loops.
@@ -13,6 +13,7 @@ its base and serial-joint motion), so resetting the simulation onto it closes th
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -47,10 +48,10 @@ class ReferenceMotion:
     Attributes:
         t: node times (N+1,), starting at 0.
         qpos, qvel: MuJoCo state at the nodes (N+1, nq) and (N+1, nv).
-        tau: actuator torques on the intervals (N, 12), actuator order.
-        feet: sole positions in the world (N+1, 2, 3), left then right.
+        tau: actuator torques on the intervals (N, nu), actuator order.
+        feet: sole positions in the world (N+1, feet, 3), in the order of the robot's legs.
         com: centre of mass (N+1, 3).
-        contacts: feet in contact (N+1, 2).
+        contacts: feet in contact (N+1, feet).
         speed: commanded forward speed (m/s), 0 for a standing reference.
         phase_of: gait-cycle phase in [0, 1) as a function of time (0 at the first lift-off,
             see :meth:`ReferenceGait.phase`); constant 0 for a standing reference.
@@ -70,6 +71,7 @@ class ReferenceMotion:
 
     @property
     def duration(self) -> float:
+        """Length of the reference (s)."""
         return float(self.t[-1])
 
     def state(self, time: float, quat_adr: np.ndarray) -> ReferenceState:
@@ -103,14 +105,16 @@ def from_gait(gait: ReferenceGait, robot: Robot) -> ReferenceMotion:
             f"the gait was computed for the {variant!r} model, the environment simulates the "
             f"{robot.variant!r} one: use actuation={variant!r} or a {robot.variant} gait"
         )
-    q, v = np.asarray(gait.q, float), np.asarray(gait.v, float)
-    if robot.closures:
-        q, v = close_trajectory(robot, q, v)
-    qpos = np.array([robot.q_to_qpos(qk) for qk in q])
-    qvel = np.array([robot.v_to_qvel(qk, vk) for qk, vk in zip(q, v, strict=True)])
     tau = np.asarray(gait.tau, float)
     if tau.shape[1] != len(robot.actuated_joints):
-        raise ValueError(f"gait torques have {tau.shape[1]} columns, expected 12 actuators")
+        raise ValueError(
+            f"gait torques have {tau.shape[1]} columns, expected {len(robot.actuated_joints)} "
+            "actuators"
+        )
+    if robot.closures:
+        q, v = close_trajectory(robot, np.asarray(gait.q, float), np.asarray(gait.v, float))
+        gait = dataclasses.replace(gait, q=q, v=v)
+    qpos, qvel = gait.to_mujoco(robot)
     t0 = float(gait.t[0])
     return ReferenceMotion(
         t=np.asarray(gait.t, float) - t0,
@@ -169,7 +173,7 @@ def standing(robot: Robot, duration: float = 10.0, dt: float = 0.015) -> Referen
     mujoco.mj_kinematics(m, d)
     mujoco.mj_comPos(m, d)
     feet = np.array([d.site(s).xpos.copy() for s in robot.feet_frames])
-    com = d.subtree_com[m.body("pelvis").id].copy()
+    com = d.subtree_com[m.body(robot.cfg.base_body).id].copy()
     return ReferenceMotion(
         t=np.arange(n + 1) * dt,
         qpos=np.tile(qpos0, (n + 1, 1)),
@@ -177,7 +181,7 @@ def standing(robot: Robot, duration: float = 10.0, dt: float = 0.015) -> Referen
         tau=np.tile(standing_torques(robot, robot.q0), (n, 1)),
         feet=np.tile(feet, (n + 1, 1, 1)),
         com=np.tile(com, (n + 1, 1)),
-        contacts=np.ones((n + 1, 2), bool),
+        contacts=np.ones((n + 1, len(feet)), bool),
         speed=0.0,
         phase_of=lambda time: 0.0,
         variant=robot.variant,

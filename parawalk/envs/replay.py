@@ -10,12 +10,11 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from parawalk.envs.config import EnvConfig
+from parawalk.envs.config import TaskCfg
 from parawalk.envs.walk_env import WalkEnv
 
 
@@ -34,11 +33,14 @@ class ReplayReport:
     com_max: float
     closure_pos_max: float
     closure_rot_max: float
+    #: frames per second of ``frames`` (the policy rate: real time)
+    fps: int
     peak_torque: dict[str, float] = field(default_factory=dict)
     torque_limit: dict[str, float] = field(default_factory=dict)
     frames: list[np.ndarray] = field(default_factory=list, repr=False)
 
     def summary(self) -> str:
+        """The report as readable lines: time up, tracking errors, closures, peak torques."""
         status = f"fell at t = {self.time_up:.2f} s" if self.fell else "stayed up"
         lines = [
             f"{self.actuation}: {status} over a {self.duration:.2f} s reference "
@@ -59,7 +61,7 @@ def replay_gait(
     gait: Any,
     actuation: str,
     policy: Callable[[np.ndarray], np.ndarray] | None = None,
-    config: EnvConfig | None = None,
+    config: TaskCfg | None = None,
     render: bool = False,
     width: int = 640,
     height: int = 480,
@@ -67,13 +69,13 @@ def replay_gait(
     """Play ``gait`` (path, ``ReferenceGait`` or ``None`` for the default) from its start until
     it ends or the robot falls; ``policy`` maps observations to actions (zero action if ``None``).
     With ``render`` the frames are kept in the report."""
-    cfg = config or EnvConfig()
+    cfg = config or TaskCfg()
     cfg = dataclasses.replace(
         cfg, termination=dataclasses.replace(cfg.termination, max_episode_s=np.inf)
     )
     env = WalkEnv(
         actuation=actuation,
-        gait=str(gait) if isinstance(gait, Path) else gait,
+        gait=gait,
         config=cfg,
         render_mode="rgb_array" if render else None,
         width=width,
@@ -117,6 +119,7 @@ def replay_gait(
             com_max=float(np.max(com_err)),
             closure_pos_max=closure_pos,
             closure_rot_max=closure_rot,
+            fps=env.metadata["render_fps"],
             peak_torque=dict(zip(names, peak.tolist(), strict=True)),
             torque_limit=dict(zip(names, env.torque_limits.tolist(), strict=True)),
             frames=frames,

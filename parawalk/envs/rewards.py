@@ -1,73 +1,184 @@
-"""Reward terms, one function each. Each returns the weighted term; the reward is their sum.
+"""Reward terms as a table: one error function per term, one kernel per entry.
 
-Imitation terms use the kernel ``weight * exp(-err / sigma²)`` on a squared error ``err``;
-regularisation terms are ``-weight * penalty``.
+Each term function computes a raw error or penalty from a :class:`RewardContext` (the
+simulation's and the reference's :class:`TrackedState` and the actuator quantities), without
+weights. :data:`TERMS` lists the terms in order with their kernel: :func:`imitation`
+(``weight * exp(-err / scale²)`` on a squared error, in [0, weight]) or :func:`penalty`
+(``-weight * penalty``). :func:`reward_table` pairs each term with its weight and scale from a
+:class:`~parawalk.envs.config.RewardsCfg` (a field per term, same name), and :func:`evaluate`
+gives every weighted term of a step, the reward being their sum.
+
+Imitation terms use the serial joints for both models, so the two are scored alike.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
+
 import numpy as np
 
-from parawalk.envs.config import RewardConfig
+from parawalk.envs.config import RewardsCfg
 
 
-def _kernel(err: float, weight: float, sigma: float) -> float:
-    return float(weight * np.exp(-err / sigma**2))
+@dataclass(frozen=True)
+class TrackedState:
+    """What the imitation terms compare, of the simulation or of the reference (world frame).
+
+    Attributes:
+        serial_q, serial_v: serial joint positions (rad) and velocities (rad/s).
+        feet: sole positions (feet x 3, m), in the order of the robot's legs.
+        com: centre of mass (3, m).
+        base_pos: base position (3, m).
+        base_quat: base orientation, MuJoCo quaternion (w, x, y, z).
+        base_vel: base linear velocity (3, m/s).
+    """
+
+    serial_q: np.ndarray
+    serial_v: np.ndarray
+    feet: np.ndarray
+    com: np.ndarray
+    base_pos: np.ndarray
+    base_quat: np.ndarray
+    base_vel: np.ndarray
 
 
-def joint_pos(q: np.ndarray, q_ref: np.ndarray, cfg: RewardConfig) -> float:
+@dataclass(frozen=True)
+class RewardContext:
+    """Everything the reward terms read at the end of a step.
+
+    Attributes:
+        sim, ref: the simulated and the reference state at the same time.
+        actuator_force: actuator forces of the last physics step (N m).
+        torque_limits: the actuators' torque limits (N m).
+        action, previous_action: this step's and the previous step's clipped actions.
+    """
+
+    sim: TrackedState
+    ref: TrackedState
+    actuator_force: np.ndarray
+    torque_limits: np.ndarray
+    action: np.ndarray
+    previous_action: np.ndarray
+
+
+# ----- kernels ---------------------------------------------------------------------------------
+def imitation(err: float, weight: float, scale: float | None) -> float:
+    """``weight * exp(-err / scale²)``: ``weight`` at no error, towards 0 as it grows."""
+    return float(weight * np.exp(-err / scale**2))
+
+
+def penalty(err: float, weight: float, scale: float | None) -> float:
+    """``-weight * err`` (``scale`` unused): 0 at no penalty, ``-weight`` at a penalty of 1."""
+    return -weight * err
+
+
+# ----- terms: raw errors and penalties ---------------------------------------------------------
+def joint_pos(c: RewardContext) -> float:
     """Serial-joint positions: mean squared error (rad²)."""
-    return _kernel(float(np.mean((q - q_ref) ** 2)), cfg.joint_pos_weight, cfg.joint_pos_sigma)
+    return float(np.mean((c.sim.serial_q - c.ref.serial_q) ** 2))
 
 
-def joint_vel(v: np.ndarray, v_ref: np.ndarray, cfg: RewardConfig) -> float:
+def joint_vel(c: RewardContext) -> float:
     """Serial-joint velocities: mean squared error ((rad/s)²)."""
-    return _kernel(float(np.mean((v - v_ref) ** 2)), cfg.joint_vel_weight, cfg.joint_vel_sigma)
+    return float(np.mean((c.sim.serial_v - c.ref.serial_v) ** 2))
 
 
-def feet_pos(feet: np.ndarray, feet_ref: np.ndarray, cfg: RewardConfig) -> float:
-    """Sole positions relative to the base (2 x 3): mean squared distance over the two feet (m²).
+def feet_pos(c: RewardContext) -> float:
+    """Sole positions relative to the base: mean squared distance over the feet (m²).
 
     Relative, so that the term keeps rewarding foot placement when the base is off the
     reference path (``base_position`` scores that); in the world frame it vanished beyond 0.1 m.
     """
-    err = float(np.mean(np.sum((feet - feet_ref) ** 2, axis=1)))
-    return _kernel(err, cfg.feet_pos_weight, cfg.feet_pos_sigma)
+    feet = c.sim.feet - c.sim.base_pos
+    feet_ref = c.ref.feet - c.ref.base_pos
+    return float(np.mean(np.sum((feet - feet_ref) ** 2, axis=1)))
 
 
-def com(c: np.ndarray, c_ref: np.ndarray, cfg: RewardConfig) -> float:
+def com(c: RewardContext) -> float:
     """Centre of mass: squared distance (m²)."""
-    return _kernel(float(np.sum((c - c_ref) ** 2)), cfg.com_weight, cfg.com_sigma)
+    return float(np.sum((c.sim.com - c.ref.com) ** 2))
 
 
-def base_orientation(quat: np.ndarray, quat_ref: np.ndarray, cfg: RewardConfig) -> float:
-    """Base orientation (MuJoCo quaternions w, x, y, z): squared rotation angle (rad²)."""
-    angle = 2.0 * np.arccos(min(1.0, abs(float(np.dot(quat, quat_ref)))))
-    return _kernel(angle**2, cfg.base_orientation_weight, cfg.base_orientation_sigma)
+def base_orientation(c: RewardContext) -> float:
+    """Base orientation: squared rotation angle between the base and the reference's (rad²)."""
+    angle = 2.0 * np.arccos(min(1.0, abs(float(np.dot(c.sim.base_quat, c.ref.base_quat)))))
+    return angle**2
 
 
-def base_height(z: float, z_ref: float, cfg: RewardConfig) -> float:
+def base_height(c: RewardContext) -> float:
     """Base height: squared error (m²)."""
-    return _kernel((z - z_ref) ** 2, cfg.base_height_weight, cfg.base_height_sigma)
+    return (float(c.sim.base_pos[2]) - float(c.ref.base_pos[2])) ** 2
 
 
-def base_position(xy: np.ndarray, xy_ref: np.ndarray, cfg: RewardConfig) -> float:
+def base_position(c: RewardContext) -> float:
     """Base horizontal position: squared distance (m²)."""
-    err = float(np.sum((xy - xy_ref) ** 2))
-    return _kernel(err, cfg.base_position_weight, cfg.base_position_sigma)
+    return float(np.sum((c.sim.base_pos[:2] - c.ref.base_pos[:2]) ** 2))
 
 
-def base_velocity(v_xy: np.ndarray, v_ref_xy: np.ndarray, cfg: RewardConfig) -> float:
+def base_velocity(c: RewardContext) -> float:
     """Base horizontal velocity in the world frame: squared error ((m/s)²)."""
-    err = float(np.sum((v_xy - v_ref_xy) ** 2))
-    return _kernel(err, cfg.base_velocity_weight, cfg.base_velocity_sigma)
+    return float(np.sum((c.sim.base_vel[:2] - c.ref.base_vel[:2]) ** 2))
 
 
-def torque(force: np.ndarray, limits: np.ndarray, cfg: RewardConfig) -> float:
+def torque(c: RewardContext) -> float:
     """Actuator effort: mean of (force / limit)², in [0, 1] below the limits."""
-    return -cfg.torque_weight * float(np.mean((force / limits) ** 2))
+    return float(np.mean((c.actuator_force / c.torque_limits) ** 2))
 
 
-def action_rate(action: np.ndarray, previous: np.ndarray, cfg: RewardConfig) -> float:
+def action_rate(c: RewardContext) -> float:
     """Action smoothness: mean squared change of the action (at most 4 in [-1, 1])."""
-    return -cfg.action_rate_weight * float(np.mean((action - previous) ** 2))
+    return float(np.mean((c.action - c.previous_action) ** 2))
+
+
+#: a kernel: (error, weight, scale) -> weighted term
+Kernel = Callable[[float, float, float | None], float]
+
+#: the reward terms, in order: name (also the :class:`RewardsCfg` field), error function, kernel
+TERMS: tuple[tuple[str, Callable[[RewardContext], float], Kernel], ...] = (
+    ("joint_pos", joint_pos, imitation),
+    ("joint_vel", joint_vel, imitation),
+    ("feet_pos", feet_pos, imitation),
+    ("com", com, imitation),
+    ("base_orientation", base_orientation, imitation),
+    ("base_height", base_height, imitation),
+    ("base_position", base_position, imitation),
+    ("base_velocity", base_velocity, imitation),
+    ("torque", torque, penalty),
+    ("action_rate", action_rate, penalty),
+)
+
+
+@dataclass(frozen=True)
+class RewardEntry:
+    """One row of the reward table: a term, its kernel and its weight and scale."""
+
+    name: str
+    function: Callable[[RewardContext], float]
+    kernel: Kernel
+    weight: float
+    scale: float | None
+
+    def __call__(self, c: RewardContext) -> float:
+        """The weighted term."""
+        return self.kernel(self.function(c), self.weight, self.scale)
+
+
+def reward_table(cfg: RewardsCfg) -> list[RewardEntry]:
+    """The entries of :data:`TERMS` with the weights and scales of ``cfg``.
+
+    Raises:
+        ValueError: an imitation term without a scale.
+    """
+    table = []
+    for name, function, kernel in TERMS:
+        term = getattr(cfg, name)
+        if kernel is imitation and not term.scale:
+            raise ValueError(f"reward term {name!r} is an imitation term: give it a scale > 0")
+        table.append(RewardEntry(name, function, kernel, term.weight, term.scale))
+    return table
+
+
+def evaluate(table: list[RewardEntry], c: RewardContext) -> dict[str, float]:
+    """Every weighted term of ``table`` on ``c``, by name (the reward is their sum)."""
+    return {entry.name: entry(c) for entry in table}

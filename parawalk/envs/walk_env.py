@@ -3,109 +3,48 @@
 from __future__ import annotations
 
 import dataclasses
+import textwrap
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import mujoco
 import numpy as np
 
-from parawalk.envs import rewards
-from parawalk.envs.config import EnvConfig
+from parawalk.envs import observations, rewards
+from parawalk.envs.closures import closure_violation
+from parawalk.envs.config import TaskCfg
 from parawalk.envs.randomization import ModelRandomizer, observation_noise
 from parawalk.envs.reference import ReferenceMotion, ReferenceState, load_reference
-from parawalk.robots import Robot, load
-
-#: sizes of the observation groups (12 actuated joints)
-POLICY_OBS = 50
-PRIVILEGED_OBS = 31
-
-
-def build_model(robot: Robot, cfg: EnvConfig) -> mujoco.MjModel:
-    """The robot's MJCF plus a floor and a light, with the simulation settings of ``cfg``.
-
-    The loop-closure welds get the stiffness of ``cfg.sim`` (their weld points come from the robot
-    file, the same closures as Pinocchio's). Actuator control ranges are lifted (the joint ranges
-    still apply) so that a feed-forward torque can be sent as a target offset; the force range
-    stays the motors' torque limits.
-    """
-    spec = mujoco.MjSpec.from_file(str(robot.mjcf_path))
-    spec.option.timestep = cfg.sim.timestep
-    spec.worldbody.add_geom(
-        name="floor",
-        type=mujoco.mjtGeom.mjGEOM_PLANE,
-        size=[0, 0, 0.05],
-        material="grid" if any(m.name == "grid" for m in spec.materials) else "",
-        contype=1,
-        conaffinity=1,
-        condim=3,
-        friction=[cfg.sim.floor_friction, 0.005, 0.0001],
-    )
-    spec.worldbody.add_light(
-        pos=[0, 0, 3],
-        dir=[0, 0, -1],
-        type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
-        diffuse=[0.7, 0.7, 0.7],
-    )
-    for act in spec.actuators:
-        act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
-    for eq in spec.equalities:
-        if eq.type != mujoco.mjtEq.mjEQ_WELD:
-            continue
-        eq.solref = list(cfg.sim.closure_solref)
-        eq.solimp = [*cfg.sim.closure_solimp, 0.5, 2.0]
-    return spec.compile()
-
-
-def _quat_to_mat(quat: np.ndarray) -> np.ndarray:
-    """Rotation matrices (n, 3, 3) of unit quaternions (n, 4), MuJoCo order (w, x, y, z)."""
-    w, x, y, z = quat.T
-    return np.stack(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    ).transpose(2, 0, 1)
-
-
-def closure_violation(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, float]:
-    """Largest position (m) and rotation (rad) error of the weld closures at the current
-    kinematics (``data.xpos``, ``data.xmat``)."""
-    welds = np.flatnonzero(model.eq_type == mujoco.mjtEq.mjEQ_WELD)
-    if welds.size == 0:
-        return 0.0, 0.0
-    b1, b2 = model.eq_obj1id[welds], model.eq_obj2id[welds]
-    R1, R2 = data.xmat[b1].reshape(-1, 3, 3), data.xmat[b2].reshape(-1, 3, 3)
-    eq = model.eq_data[welds]
-    p1 = data.xpos[b1] + np.einsum("nij,nj->ni", R1, eq[:, 3:6])
-    p2 = data.xpos[b2] + np.einsum("nij,nj->ni", R2, eq[:, 0:3])
-    err = np.einsum("nji,njk->nik", R1 @ _quat_to_mat(eq[:, 6:10]), R2)
-    cos = (np.trace(err, axis1=1, axis2=2) - 1.0) / 2.0
-    return (
-        float(np.max(np.linalg.norm(p1 - p2, axis=1))),
-        float(np.max(np.arccos(np.clip(cos, -1.0, 1.0)))),
-    )
+from parawalk.envs.scene import build_model
+from parawalk.robots import DEFAULT_ROBOT, load, robot_cfg
 
 
 class WalkEnv(gym.Env):
-    """BattoBot parallel biped imitating an optimal-control gait (``parawalk/Walk-v0``).
+    """A parallel biped imitating an optimal-control gait (``parawalk/Walk-v0``).
 
-    The robot is simulated in MuJoCo with its six leg-linkage loops closed by ``weld`` equality
-    constraints (the complete model) or with the loops frozen (the simplified, serial model).
-    Its 12 actuators are MuJoCo ``position`` actuators (PD inside the simulator, force range =
-    torque limits): on the 12 motors for ``actuation="complete"``, on the 12 serial joints (hip
-    yaw/roll/pitch, knee, ankle pitch/roll) for ``"simplified"``. Physics runs at 1 kHz, the
-    policy at 50 Hz (``frame_skip`` 20, ``dt`` = 0.02 s): at 500 Hz random actions open the
-    loops by up to 4 mm, at 1 kHz by less than 0.75 mm (see ``docs/env.md``).
+    The robot (``TaskCfg.robot``, a name of :data:`parawalk.robots.ROBOTS`) is simulated in
+    MuJoCo with its leg-linkage loops closed by ``weld`` equality constraints (the complete
+    model) or with the loops frozen (the simplified, serial model). Its actuators are MuJoCo
+    ``position`` actuators (PD inside the simulator, force range = torque limits): on the motors
+    for ``actuation="complete"``, on the serial joints for ``"simplified"``. Physics runs at
+    1 kHz, the policy at 50 Hz (``frame_skip`` 20, ``dt`` = 0.02 s): at 500 Hz random actions
+    open the loops by up to 4 mm, at 1 kHz by less than 0.75 mm (see ``docs/env.md``).
+
+    **Task.** Everything that defines the task is one :class:`~parawalk.envs.config.TaskCfg`
+    (``config``), which round-trips through :mod:`parawalk.utils.config`; the keyword arguments
+    below override its fields.
 
     **Reference.** An OCP gait of the same model (:mod:`parawalk.envs.reference`): by default the
-    shipped ``battobot_<actuation>_walk.npz``, else a standing reference at the nominal pose with
-    gravity-compensation torques. Episodes start at a random time of the reference (reference
-    state initialisation) on its state, which is closed for the complete model.
+    robot's shipped walk of the actuation (``parawalk.gaits.reference_gait.default_gait_path``),
+    else a standing reference at the nominal pose with gravity-compensation torques. Episodes
+    start at a random time of the reference (reference state initialisation) on its state,
+    which is closed for the complete model.
 
-    **Action space.** ``Box(-1, 1, (12,), float32)``, actuator order (left leg then right leg:
-    hip yaw, hip roll, hip pitch, then knee motor, ankle motor a, ankle motor b for ``complete`` or
-    knee, ankle pitch, ankle roll for ``simplified``). Each step sets the PD targets to::
+    **Action space.** ``Box(-1, 1, (nu,), float32)``, one entry per actuator, in the order of
+    ``robot.cfg.actuated_names(actuation)``: leg by leg, the motors (complete) or the serial
+    joints (simplified); on BattoBot hip yaw, hip roll, hip pitch, then knee motor, ankle motor
+    a, ankle motor b, or knee, ankle pitch, ankle roll. Each step sets the PD targets to::
 
         q_target = q_ref(t + dt/2) + action_scale * clip(action, -1, 1)
         v_target = v_ref(t + dt/2)                        (velocity_targets=True, else 0)
@@ -114,64 +53,53 @@ class WalkEnv(gym.Env):
     with ``tau_ref`` the reference feed-forward torque (``feedforward=True``), sent as a target
     offset so the torque limit holds on the total. A NaN or infinite action raises ``ValueError``.
 
-    **Observation space.** ``Box(-inf, inf, (50,), float32)`` (81 with ``privileged=True``):
+    **Observations** (:mod:`parawalk.envs.observations`): ordered terms in two groups,
+    ``policy`` (the actor's) and ``critic`` (the policy group, then privileged terms). The
+    observation space is ``Box(-inf, inf, (n,), float32)`` of the group ``TaskCfg.observation``
+    (``"policy"``; ``privileged=True`` selects ``"critic"``), and ``info["observations"]["critic"]``
+    always holds the critic group, for asymmetric actor-critic. :meth:`observation_index` gives a
+    term's slice, :attr:`observation_structure` each term's size. Sizes follow the robot; the
+    indices below are the default robot's, complete model:
 
-    =======  ==================================================================
-    index    quantity
-    =======  ==================================================================
-    0-2      gravity direction in the base frame (unit vector)
-    3-5      base angular velocity, base frame (rad/s)
-    6-17     actuated joint positions minus the nominal pose (rad)
-    18-29    actuated joint velocities (rad/s)
-    30-41    previous action
-    42-43    gait phase: sin(2 pi phase), cos(2 pi phase)
-    44       commanded forward speed (m/s), from the reference
-    45-47    base linear velocity, base frame (m/s)
-    48-49    base horizontal position minus the reference's, in the reference's heading
-             frame (m): where the robot is along (48) and across (49) the reference path
-    ---      privileged group (critic), with ``privileged=True``:
-    50       base height (m)
-    51-62    serial joint positions minus the nominal pose (rad)
-    63-74    serial joint velocities (rad/s)
-    75-80    contact force on the left then right foot, world frame (N)
-    =======  ==================================================================
+    {observation_table}
 
     The base velocity and the offset from the reference path are what a tracking policy needs
     to hold the reference's pace (on hardware they come from a state estimator and odometry,
     as in motion-tracking controllers); without them the policy cannot tell that it walks
-    ahead of the reference. :meth:`privileged_observation` always returns indices 50-80, for
-    asymmetric actor-critic.
+    ahead of the reference.
 
-    **Rewards** (:mod:`parawalk.envs.rewards`, weights and widths in
-    :class:`~parawalk.envs.config.RewardConfig`), each in ``info["reward_terms"]``, the reward
-    being their sum: imitation ``w exp(-err/sigma²)`` of the serial joint positions
+    **Rewards** (:mod:`parawalk.envs.rewards`: a table of terms, weights and scales in
+    :class:`~parawalk.envs.config.RewardsCfg`), each in ``info["reward_terms"]``, the reward
+    being their sum: imitation ``weight exp(-err/scale²)`` of the serial joint positions
     (``joint_pos``) and velocities (``joint_vel``), sole positions relative to the base
     (``feet_pos``), centre of mass (``com``), base orientation (``base_orientation``), base height
     (``base_height``), base horizontal position (``base_position``) and velocity
-    (``base_velocity``); minus
-    ``torque`` (mean squared torque over limit) and ``action_rate`` (mean squared action change).
+    (``base_velocity``); minus ``torque`` (mean squared torque over limit) and ``action_rate``
+    (mean squared action change).
 
     **Episode end.** Terminated when the base falls below ``min_base_height`` (0.35 m), tilts more
     than ``max_tilt`` (0.8 rad), strays more than ``max_base_position_error`` (0.5 m) from the
     reference base horizontally (the robot stopped following the motion: standing still is not
-    walking), or the physics diverges (``info["unstable"]``). Truncated after
-    ``max_episode_s`` (10 s) or at the end of the reference. A walking reference shorter than
-    ``max_episode_s`` is lengthened by repeating its steadiest gait cycle
-    (``extend_reference``, see :func:`parawalk.gaits.extend.extend_gait`).
+    walking), or the physics diverges (``info["unstable"]``). Truncated at the horizon
+    ``max_episode_s`` (10 s; the registered ids' ``max_episode_steps`` is the default's, 500
+    steps) or at the end of the reference. A walking reference shorter than the horizon is
+    lengthened by repeating its steadiest gait cycle (``extend_reference``, see
+    :func:`parawalk.gaits.extend.extend_gait`).
 
-    **Info.** ``reward_terms``, ``critic_obs`` (the 81-dim observation with the privileged
-    group), ``time`` (reference time, s), ``phase``, ``closure_pos`` and ``closure_rot`` (largest
-    weld violation, m and rad), ``base_height``; after a step, ``unstable`` and ``termination``
-    (why the episode was terminated: ``"unstable"``, ``"base_height"``, ``"tilt"``,
-    ``"off_path"``, or ``""``).
+    **Info.** ``reward_terms``, ``observations`` (``{"critic": ...}``), ``time`` (reference time,
+    s), ``phase``, ``closure_pos`` and ``closure_rot`` (largest weld violation, m and rad),
+    ``base_height``; after a step, ``unstable`` and ``termination`` (why the episode was
+    terminated: ``"unstable"``, ``"base_height"``, ``"tilt"``, ``"off_path"``, or ``""``).
 
     Args:
+        config: the task (:class:`~parawalk.envs.config.TaskCfg`); default ``TaskCfg()``.
+        robot: robot name (overrides ``config.robot``).
         actuation: ``"complete"`` or ``"simplified"`` (overrides ``config.actuation``).
-        gait: the reference: ``None`` (default file of the variant, else standing), ``"standing"``,
-            a gait ``.npz`` path, a ``ReferenceGait`` or a :class:`ReferenceMotion`.
-        config: :class:`~parawalk.envs.config.EnvConfig` (rewards, sim, termination,
-            randomisation).
-        privileged: append the privileged group to the observation (overrides the config).
+        gait: the reference (overrides ``config.gait``): ``"standing"`` or a gait ``.npz`` path
+            (recorded in ``cfg.gait``), or an in-memory ``ReferenceGait`` or
+            :class:`ReferenceMotion` (used as is; ``cfg.gait`` then does not describe it).
+        privileged: return the critic group as the observation (``True``) or the policy group
+            (overrides ``config.observation``).
         randomize: enable domain randomisation (overrides ``config.randomization.enabled``).
         render_mode: ``None``, ``"rgb_array"`` (offscreen; set ``MUJOCO_GL=egl`` or ``osmesa`` on
             a machine without a display) or ``"human"`` (MuJoCo's viewer).
@@ -182,22 +110,30 @@ class WalkEnv(gym.Env):
 
     def __init__(
         self,
+        config: TaskCfg | None = None,
+        *,
+        robot: str | None = None,
         actuation: str | None = None,
         gait: Any = None,
-        config: EnvConfig | None = None,
         privileged: bool | None = None,
         randomize: bool | None = None,
         render_mode: str | None = None,
         width: int = 640,
         height: int = 480,
     ) -> None:
-        cfg = dataclasses.replace(config) if config is not None else EnvConfig()
+        cfg = config if config is not None else TaskCfg()
+        overrides: dict[str, Any] = {}
+        if robot is not None:
+            overrides["robot"] = robot
         if actuation is not None:
-            cfg.actuation = actuation
+            overrides["actuation"] = actuation
+        if isinstance(gait, str | Path):
+            overrides["gait"] = str(gait)
         if privileged is not None:
-            cfg.privileged = privileged
+            overrides["observation"] = "critic" if privileged else "policy"
         if randomize is not None:
-            cfg.randomization = dataclasses.replace(cfg.randomization, enabled=randomize)
+            overrides["randomization"] = dataclasses.replace(cfg.randomization, enabled=randomize)
+        cfg = dataclasses.replace(cfg, **overrides)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
         if not 0 <= cfg.randomization.max_latency_steps < cfg.sim.frame_skip:
@@ -205,15 +141,16 @@ class WalkEnv(gym.Env):
                 f"max_latency_steps must be in [0, frame_skip={cfg.sim.frame_skip}), not "
                 f"{cfg.randomization.max_latency_steps}"
             )
+        observations.group_terms(cfg.observation)
         self.cfg = cfg
         self.render_mode = render_mode
         self.width, self.height = width, height
-        self.robot = load("battobot", variant=cfg.actuation)
-        self.model = build_model(self.robot, cfg)
+        self.robot = load(cfg.robot, cfg.actuation)
+        self.model = build_model(self.robot, cfg.sim)
         self.data = mujoco.MjData(self.model)
         horizon = cfg.termination.max_episode_s
         self.reference: ReferenceMotion = load_reference(
-            gait,
+            cfg.gait if gait is None or isinstance(gait, str | Path) else gait,
             self.robot,
             duration=horizon if np.isfinite(horizon) else 10.0,
             extend=cfg.extend_reference,
@@ -238,14 +175,21 @@ class WalkEnv(gym.Env):
         self._kp = m.actuator_gainprm[:, 0].copy()
         self._kv = -m.actuator_biasprm[:, 2].copy()
         self.torque_limits = m.actuator_forcerange[:, 1].copy()
-        self._pelvis = m.body("pelvis").id
+        self._base = m.body(self.robot.cfg.base_body).id
         self._feet_sites = [m.site(s).id for s in self.robot.feet_frames]
         self._foot_body = [m.site_bodyid[s] for s in self._feet_sites]
-        self._floor = m.geom("floor").id
         self._randomizer = ModelRandomizer(m, cfg.randomization)
-        self._noise = observation_noise(cfg.randomization, m.nu)
+        self._rewards = rewards.reward_table(cfg.rewards)
 
-        n_obs = POLICY_OBS + (PRIVILEGED_OBS if cfg.privileged else 0)
+        sizes = observations.counts(self.robot.cfg, self.robot.variant)
+        self._layouts = {g: observations.layout(g, sizes) for g in observations.GROUPS}
+        self._terms = observations.GROUPS["critic"]  # every term of every group
+        noisy = [t for t in self._terms if t.noise is not None]
+        self._noisy = [(t.name, t.size(sizes)) for t in noisy]
+        self._noise = observation_noise(
+            cfg.randomization, [(t.noise, t.size(sizes)) for t in noisy]
+        )
+        n_obs = max(index.stop for index in self._layouts[cfg.observation].values())
         self.action_space = gym.spaces.Box(-1.0, 1.0, (m.nu,), np.float32)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n_obs,), np.float32)
 
@@ -256,21 +200,65 @@ class WalkEnv(gym.Env):
         self._renderer: mujoco.Renderer | None = None
         self._viewer: Any = None
 
-    # ----- episode -------------------------------------------------------------------------
+    # ----- layout and state ----------------------------------------------------------------
+    @property
+    def observation_structure(self) -> dict[str, int]:
+        """Size of each term of the observation, in order (as Gymnasium's MuJoCo envs have)."""
+        layout = self._layouts[self.cfg.observation]
+        return {name: index.stop - index.start for name, index in layout.items()}
+
+    def observation_index(self, name: str, group: str | None = None) -> slice:
+        """Slice of the term ``name`` in the observation of ``group`` (default: the group the
+        environment returns; ``"critic"`` for ``info["observations"]["critic"]``)."""
+        layout = self._layouts[group or self.cfg.observation]
+        if name not in layout:
+            raise KeyError(
+                f"no observation term {name!r} in group {group or self.cfg.observation!r}; "
+                f"its terms: {', '.join(layout)}"
+            )
+        return layout[name]
+
     @property
     def actuated_qpos_index(self) -> np.ndarray:
         """``qpos`` addresses of the actuated joints, in actuator order."""
         return self._act_q
 
     @property
+    def actuated_qvel_index(self) -> np.ndarray:
+        """``qvel`` addresses of the actuated joints, in actuator order."""
+        return self._act_v
+
+    @property
     def serial_qpos_index(self) -> np.ndarray:
-        """``qpos`` addresses of the 12 serial joints (both models have them)."""
+        """``qpos`` addresses of the serial joints (both models have them), leg by leg."""
         return self._ser_q
+
+    @property
+    def serial_qvel_index(self) -> np.ndarray:
+        """``qvel`` addresses of the serial joints, leg by leg."""
+        return self._ser_v
+
+    @property
+    def nominal_qpos(self) -> np.ndarray:
+        """The robot's nominal pose (its ``home`` keyframe), the origin of the joint terms."""
+        return self._qpos0
+
+    @property
+    def previous_action(self) -> np.ndarray:
+        """The clipped action of the last step (zero after a reset)."""
+        return self._action
+
+    def base_rotation(self) -> np.ndarray:
+        """Rotation matrix of the base (base frame to world)."""
+        R = np.zeros(9)
+        mujoco.mju_quat2Mat(R, self.data.qpos[3:7])
+        return R.reshape(3, 3)
 
     def reference_state(self, offset: float = 0.0) -> ReferenceState:
         """The reference ``offset`` seconds after the current time (MuJoCo conventions)."""
         return self.reference.state(self._time + offset, self._quat_adr)
 
+    # ----- episode -------------------------------------------------------------------------
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
@@ -301,10 +289,11 @@ class WalkEnv(gym.Env):
         d.ctrl[:] = self._targets(ref, self._action)
         mujoco.mj_forward(m, d)
         self._time, self._elapsed = t0, 0
-        obs = self._observation(ref)
-        return obs, self._info(ref, {}, obs)
+        groups = self._observations(ref)
+        return groups[self.cfg.observation], self._info(ref, {}, groups)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Apply ``action`` for one policy step (``frame_skip`` physics steps)."""
         action = np.asarray(action, dtype=float)
         if action.shape != self.action_space.shape:
             raise ValueError(
@@ -332,7 +321,7 @@ class WalkEnv(gym.Env):
         self._time += self.dt
         self._elapsed += 1
         ref = self.reference.state(self._time, self._quat_adr)
-        terms = self._reward_terms(ref, action)
+        terms = rewards.evaluate(self._rewards, self._reward_context(ref, action))
         self._action = action
         reward = float(sum(terms.values()))
         termination = self._termination(ref, unstable)
@@ -341,13 +330,13 @@ class WalkEnv(gym.Env):
             self._elapsed * self.dt >= self.cfg.termination.max_episode_s - 1e-9
             or self._time >= self.reference.duration - 1e-9
         )
-        obs = self._observation(ref)
-        info = self._info(ref, terms, obs)
+        groups = self._observations(ref)
+        info = self._info(ref, terms, groups)
         info["unstable"] = unstable
         info["termination"] = termination
         if self.render_mode == "human":
             self.render()
-        return obs, reward, terminated, truncated, info
+        return groups[self.cfg.observation], reward, terminated, truncated, info
 
     # ----- internals -----------------------------------------------------------------------
     def _termination(self, ref: ReferenceState, unstable: bool) -> str:
@@ -358,7 +347,7 @@ class WalkEnv(gym.Env):
             return "unstable"
         if d.qpos[2] < term.min_base_height:
             return "base_height"
-        if np.arccos(np.clip(self._rotation()[2, 2], -1.0, 1.0)) > term.max_tilt:
+        if np.arccos(np.clip(self.base_rotation()[2, 2], -1.0, 1.0)) > term.max_tilt:
             return "tilt"
         if np.linalg.norm(d.qpos[:2] - ref.qpos[:2]) > term.max_base_position_error:
             return "off_path"
@@ -375,91 +364,70 @@ class WalkEnv(gym.Env):
             offset += np.clip(ref.tau, -self.torque_limits, self.torque_limits)
         return target + offset / self._kp
 
-    def _rotation(self) -> np.ndarray:
-        R = np.zeros(9)
-        mujoco.mju_quat2Mat(R, self.data.qpos[3:7])
-        return R.reshape(3, 3)
-
     def _feet(self) -> np.ndarray:
         return self.data.site_xpos[self._feet_sites]
 
-    def _reward_terms(self, ref: ReferenceState, action: np.ndarray) -> dict[str, float]:
-        c, d = self.cfg.reward, self.data
+    def _reward_context(self, ref: ReferenceState, action: np.ndarray) -> rewards.RewardContext:
+        """What the reward terms read: the simulated and reference states, actuator forces and
+        the actions of this and the previous step."""
+        d = self.data
+        sim = rewards.TrackedState(
+            serial_q=d.qpos[self._ser_q],
+            serial_v=d.qvel[self._ser_v],
+            feet=self._feet(),
+            com=d.subtree_com[self._base],
+            base_pos=d.qpos[:3],
+            base_quat=d.qpos[3:7],
+            base_vel=d.qvel[:3],
+        )
+        target = rewards.TrackedState(
+            serial_q=ref.qpos[self._ser_q],
+            serial_v=ref.qvel[self._ser_v],
+            feet=ref.feet,
+            com=ref.com,
+            base_pos=ref.qpos[:3],
+            base_quat=ref.qpos[3:7],
+            base_vel=ref.qvel[:3],
+        )
+        return rewards.RewardContext(
+            sim=sim,
+            ref=target,
+            actuator_force=d.actuator_force,
+            torque_limits=self.torque_limits,
+            action=action,
+            previous_action=self._action,
+        )
+
+    def _observations(self, ref: ReferenceState) -> dict[str, np.ndarray]:
+        """Every observation group at the current state, the noise drawn once per term."""
+        values = {t.name: t.function(self, ref) for t in self._terms}
+        if self._noise.any():
+            noise = self.np_random.uniform(-self._noise, self._noise)
+            start = 0
+            for name, n in self._noisy:
+                values[name] = values[name] + noise[start : start + n]
+                start += n
         return {
-            "joint_pos": rewards.joint_pos(d.qpos[self._ser_q], ref.qpos[self._ser_q], c),
-            "joint_vel": rewards.joint_vel(d.qvel[self._ser_v], ref.qvel[self._ser_v], c),
-            "feet_pos": rewards.feet_pos(self._feet() - d.qpos[:3], ref.feet - ref.qpos[:3], c),
-            "com": rewards.com(d.subtree_com[self._pelvis], ref.com, c),
-            "base_orientation": rewards.base_orientation(d.qpos[3:7], ref.qpos[3:7], c),
-            "base_height": rewards.base_height(float(d.qpos[2]), float(ref.qpos[2]), c),
-            "base_position": rewards.base_position(d.qpos[:2], ref.qpos[:2], c),
-            "base_velocity": rewards.base_velocity(d.qvel[:2], ref.qvel[:2], c),
-            "torque": rewards.torque(d.actuator_force, self.torque_limits, c),
-            "action_rate": rewards.action_rate(action, self._action, c),
+            group: np.concatenate([values[t.name] for t in terms]).astype(np.float32)
+            for group, terms in observations.GROUPS.items()
         }
 
-    def _observation(self, ref: ReferenceState) -> np.ndarray:
-        d = self.data
-        R = self._rotation()
-        proprio = np.concatenate(
-            [
-                -R[2],  # R^T @ (0, 0, -1)
-                d.qvel[3:6],
-                d.qpos[self._act_q] - self._qpos0[self._act_q],
-                d.qvel[self._act_v],
-            ]
-        )
-        if self._noise.any():
-            proprio += self.np_random.uniform(-self._noise, self._noise)
-        phase = 2.0 * np.pi * ref.phase
-        obs = [
-            proprio,
-            self._action,
-            [np.sin(phase), np.cos(phase), self.reference.speed],
-            R.T @ d.qvel[0:3],
-            self._path_offset(ref),
-        ]
-        if self.cfg.privileged:
-            obs.append(self.privileged_observation())
-        return np.concatenate(obs).astype(np.float32)
-
-    def _path_offset(self, ref: ReferenceState) -> np.ndarray:
-        """Base horizontal position minus the reference's, in the reference's heading frame."""
-        w, x, y, z = ref.qpos[3:7]
-        yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-        dx, dy = self.data.qpos[:2] - ref.qpos[:2]
-        c, s = np.cos(yaw), np.sin(yaw)
-        return np.array([c * dx + s * dy, -s * dx + c * dy])
-
-    def privileged_observation(self) -> np.ndarray:
-        """Base height, serial joint state (relative to the nominal pose) and feet contact
-        forces (world frame): observation indices 50-80."""
-        d = self.data
-        return np.concatenate(
-            [
-                [d.qpos[2]],
-                d.qpos[self._ser_q] - self._qpos0[self._ser_q],
-                d.qvel[self._ser_v],
-                self.feet_forces().ravel(),
-            ]
-        ).astype(np.float32)
-
     def tracking_errors(self) -> dict[str, Any]:
-        """Errors against the reference at the current time: ``joints`` (serial joints, 12, rad),
-        ``feet`` (sole distances, 2, m), ``base`` and ``com`` (position distances, m)."""
+        """Errors against the reference at the current time: ``joints`` (serial joints, rad),
+        ``feet`` (sole distances per foot, m), ``base`` and ``com`` (position distances, m)."""
         ref = self.reference.state(self._time, self._quat_adr)
         d = self.data
         return {
             "joints": d.qpos[self._ser_q] - ref.qpos[self._ser_q],
             "feet": np.linalg.norm(self._feet() - ref.feet, axis=1),
             "base": float(np.linalg.norm(d.qpos[:3] - ref.qpos[:3])),
-            "com": float(np.linalg.norm(d.subtree_com[self._pelvis] - ref.com)),
+            "com": float(np.linalg.norm(d.subtree_com[self._base] - ref.com)),
         }
 
     def feet_forces(self) -> np.ndarray:
-        """Contact force of the floor on each foot, world frame (2 x 3, N)."""
+        """Contact force of the floor on each foot, world frame (feet x 3, N), leg by leg."""
         m, d = self.model, self.data
-        out = np.zeros((2, 3))
+        out = np.zeros((len(self._foot_body), 3))
         wrench = np.zeros(6)
         for i in range(d.ncon):
             con = d.contact[i]
@@ -472,15 +440,12 @@ class WalkEnv(gym.Env):
         return out
 
     def _info(
-        self, ref: ReferenceState, terms: dict[str, float], obs: np.ndarray
+        self, ref: ReferenceState, terms: dict[str, float], groups: dict[str, np.ndarray]
     ) -> dict[str, Any]:
         pos, rot = closure_violation(self.model, self.data)
-        critic = (
-            obs if self.cfg.privileged else np.concatenate([obs, self.privileged_observation()])
-        )
         return {
             "reward_terms": terms,
-            "critic_obs": critic,
+            "observations": {"critic": groups["critic"]},
             "time": self._time,
             "phase": ref.phase,
             "closure_pos": pos,
@@ -502,7 +467,7 @@ class WalkEnv(gym.Env):
                     ) from exc
             cam = mujoco.MjvCamera()
             cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-            cam.trackbodyid = self._pelvis
+            cam.trackbodyid = self._base
             cam.distance, cam.azimuth, cam.elevation = 2.0, 120.0, -15.0
             self._renderer.update_scene(self.data, camera=cam)
             return self._renderer.render()
@@ -515,9 +480,19 @@ class WalkEnv(gym.Env):
         return None
 
     def close(self) -> None:
+        """Release the renderer and the viewer."""
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
         if self._viewer is not None:
             self._viewer.close()
             self._viewer = None
+
+
+WalkEnv.__doc__ = WalkEnv.__doc__.replace(
+    "{observation_table}",
+    textwrap.indent(
+        observations.observation_table(observations.counts(robot_cfg(DEFAULT_ROBOT), "complete")),
+        "    ",
+    ).lstrip(),
+)
