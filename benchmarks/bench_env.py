@@ -12,7 +12,7 @@ For each actuation it reports, in the same process and on the same model (throug
   ``mj_step(model, data, nstep=frame_skip)`` call per policy step);
 - the Python overhead: env wall time over raw ``mj_step`` wall time on that trajectory;
 - two environments in an ``AsyncVectorEnv`` (one process each, two cores): env steps/s;
-- (complete model) the largest weld violation over ``--closure-steps`` random-action steps;
+- (a model with loop closures) the largest weld violation over ``--closure-steps`` random-action steps;
 - the reference's open loop: mean return and duration of ``--open-loop-episodes`` episodes of
   zero residual action from random reset times (the baseline of ``parawalk bench rl``'s
   threshold).
@@ -30,6 +30,7 @@ import numpy as np
 
 from parawalk.envs.vector import make_vector_env
 from parawalk.envs.walk_env import WalkEnv
+from parawalk.robots import VARIANTS
 
 
 def env_steps(env: WalkEnv, steps: int, seed: int = 0) -> dict:
@@ -86,7 +87,7 @@ def vector_steps(actuation: str, steps: int, num_envs: int = 2) -> float:
     envs = make_vector_env(num_envs, asynchronous=True, seed=0, actuation=actuation)
     try:
         rng = np.random.default_rng(0)
-        actions = rng.uniform(-1, 1, (steps, num_envs, 12))
+        actions = rng.uniform(-1, 1, (steps, *envs.action_space.shape))
         envs.step(actions[0])
         start = time.perf_counter()
         for a in actions:
@@ -111,6 +112,7 @@ def open_loop(env: WalkEnv, episodes: int) -> tuple[float, float]:
 
 
 def main() -> None:
+    """Measure each actuation and print (and optionally write) the numbers."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=1000, help="env steps per throughput run")
     parser.add_argument(
@@ -122,7 +124,7 @@ def main() -> None:
     args = parser.parse_args()
 
     results = {}
-    for actuation in ("complete", "simplified"):
+    for actuation in VARIANTS:
         env = WalkEnv(actuation=actuation)
         rate = raw = vec = 0.0
         for _ in range(args.repeat):  # interleaved, so both see the same machine load
@@ -139,7 +141,7 @@ def main() -> None:
             "python_overhead_ratio": raw / (rate * env.frame_skip),
             "async_2_env_steps_per_s": vec,
         }
-        if actuation == "complete":
+        if env.robot.closures:
             run = env_steps(env, args.closure_steps, seed=1)
             row.update(
                 closure_steps=args.closure_steps,
