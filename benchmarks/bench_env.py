@@ -12,7 +12,8 @@ For each actuation it reports, in the same process and on the same model (throug
   ``mj_step(model, data, nstep=frame_skip)`` call per policy step);
 - the Python overhead: env wall time over raw ``mj_step`` wall time on that trajectory;
 - two environments in an ``AsyncVectorEnv`` (one process each, two cores): env steps/s;
-- (a model with loop closures) the largest weld violation over ``--closure-steps`` random-action steps;
+- (a model with loop closures) the largest weld violation over ``--closure-steps``
+  random-action steps;
 - the reference's open loop: mean return and duration of ``--open-loop-episodes`` episodes of
   zero residual action from random reset times (the baseline of ``parawalk bench rl``'s
   threshold).
