@@ -299,6 +299,13 @@ def test_domain_randomisation_changes_the_model() -> None:
     assert np.all(np.isfinite(obs))
 
 
+def test_unknown_observation_group_or_robot_is_refused() -> None:
+    with pytest.raises(ValueError, match="policy, critic"):
+        WalkEnv(TaskCfg(observation="actor"))
+    with pytest.raises(ValueError, match="available robots"):
+        WalkEnv(robot="no_such_robot")
+
+
 def test_latency_longer_than_a_policy_step_is_refused() -> None:
     cfg = TaskCfg(randomization=RandomizationCfg(enabled=True, max_latency_steps=20))
     with pytest.raises(ValueError, match="max_latency_steps"):
