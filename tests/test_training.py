@@ -1,13 +1,15 @@
 """Training machinery: each learner trains a few iterations, checkpoints, resumes and evaluates;
 warm starts clone the expert; policies load safely and export to ONNX.
 
-The learners run on a tiny tracking task with the walking environment's contract (residual action
-in [-1, 1] with an expert ``reference_action()``, reward terms in ``info``, a privileged critic
-observation in ``info["critic_obs"]``), so these tests take seconds.
+The learners run on a tiny tracking task with the walking environment's contract (a task
+configuration as ``config``, residual action in [-1, 1] with an expert ``reference_action()``,
+reward terms in ``info``, a privileged critic observation in ``info["observations"]["critic"]``),
+so these tests take seconds.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import subprocess
@@ -23,12 +25,23 @@ torch = pytest.importorskip("torch")
 pytest.importorskip("stable_baselines3")
 pytest.importorskip("rsl_rl")
 
+from parawalk.envs.config import TaskCfg, TerminationCfg  # noqa: E402
 from parawalk.policies import export_onnx, load_policy  # noqa: E402
 from parawalk.training import checkpoints as ck  # noqa: E402
-from parawalk.training.config import TrainConfig, WarmStartConfig  # noqa: E402
+from parawalk.training.config import (  # noqa: E402
+    PolicyCfg,
+    PpoCfg,
+    RunCfg,
+    TrainCfg,
+    WarmStartCfg,
+    preset,
+)
 from parawalk.training.run import train  # noqa: E402
+from parawalk.utils.config import from_dict, to_dict  # noqa: E402
 
 TOY_ID = "parawalk-test/ToyTrack-v0"
+#: the toy's task: only its horizon matters, 60 steps
+TOY_TASK = TaskCfg(termination=TerminationCfg(max_episode_s=60 * TaskCfg().sim.dt))
 
 
 class ToyTrack(gym.Env):
@@ -41,8 +54,8 @@ class ToyTrack(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
     dt, kp, kd, scale, load, period = 0.05, 40.0, 8.0, 0.5, 6.0, 2.0
 
-    def __init__(self, actuation: str = "complete", gait: str | None = None, render_mode=None):
-        self.actuation, self.render_mode = actuation, render_mode
+    def __init__(self, config: TaskCfg | None = None, render_mode=None):
+        self.config, self.render_mode = config, render_mode
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (5,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
 
@@ -56,7 +69,8 @@ class ToyTrack(gym.Env):
         )
 
     def _info(self) -> dict:
-        return {"critic_obs": np.append(self._obs(), self.load).astype(np.float32)}
+        critic = np.append(self._obs(), self.load).astype(np.float32)
+        return {"observations": {"critic": critic}}
 
     def reference_action(self) -> np.ndarray:
         return np.array([-self.load / (self.kp * self.scale)], dtype=np.float32)
@@ -86,22 +100,22 @@ if TOY_ID not in gym.registry:
     gym.register(TOY_ID, entry_point=ToyTrack, max_episode_steps=60)
 
 
-def tiny(algo: str, init: str = "scratch", steps: int = 256, **kw) -> TrainConfig:
-    return TrainConfig(
+def tiny(algo: str, init: str = "scratch", steps: int = 256, env_id: str = TOY_ID, **kw) -> RunCfg:
+    """A run of the toy task: the ``init`` preset at a tiny budget (``kw``: TrainCfg fields)."""
+    base = preset(init)
+    train_cfg = dataclasses.replace(
+        base,
         algo=algo,
-        init=init,
         steps=steps,
         num_envs=2,
-        n_steps=32,
-        hidden=(16, 16),
-        n_epochs=2,
-        num_mini_batches=2,
         checkpoint_every=2,
-        env_id=TOY_ID,
         norm_episodes=2,
-        warm=WarmStartConfig(episodes=4, bc_epochs=40, critic_epochs=20, batch_size=64, lr=3e-3),
+        ppo=dataclasses.replace(base.ppo, n_steps=32, n_epochs=2, num_mini_batches=2),
+        policy=dataclasses.replace(base.policy, hidden=(16, 16)),
+        warm=WarmStartCfg(episodes=4, bc_epochs=40, critic_epochs=20, batch_size=64, lr=3e-3),
         **kw,
     )
+    return RunCfg(task=TOY_TASK, train=train_cfg, env_id=env_id)
 
 
 @pytest.mark.parametrize("algo", ["sb3", "rsl-rl"])
@@ -119,7 +133,7 @@ def test_train_checkpoint_resume(algo: str, tmp_path: Path) -> None:
     first = ck.load_checkpoint(run)
     steps = 256 if algo == "rsl-rl" else first["num_timesteps"]
     assert steps >= 256
-    assert ck.load_run_config(run).algo == algo
+    assert ck.load_run_config(run) == tiny(algo)
     with pytest.raises(FileExistsError):
         train(tiny(algo), run, progress=False)
 
@@ -193,8 +207,7 @@ def test_onnx_matches_torch(tmp_path: Path) -> None:
 def test_cli_train_resume_export(tmp_path: Path) -> None:
     from parawalk.cli import main
 
-    options = tiny("sb3", steps=64).to_dict()
-    (tmp_path / "cfg.json").write_text(json.dumps(options))
+    (tmp_path / "cfg.json").write_text(json.dumps(to_dict(tiny("sb3", steps=64))))
     run = tmp_path / "run"
     assert main(["train", "--config", str(tmp_path / "cfg.json"), "--run-dir", str(run)]) == 0
     assert main(["train", "--run-dir", str(run), "--resume", "--steps", "128"]) == 0
@@ -203,18 +216,18 @@ def test_cli_train_resume_export(tmp_path: Path) -> None:
     assert (tmp_path / "p.onnx").is_file()
 
 
-def tiny_walk(steps: int, **kw) -> TrainConfig:
-    """A few rsl-rl iterations on the simplified walking robot."""
-    return TrainConfig(
+def tiny_walk(steps: int, **kw) -> RunCfg:
+    """A few rsl-rl iterations on the simplified walking robot (``kw``: TrainCfg fields)."""
+    train_cfg = TrainCfg(
         algo="rsl-rl",
-        actuation="simplified",
         steps=steps,
         num_envs=2,
-        n_steps=16,
-        hidden=(16,),
         norm_episodes=1,
+        ppo=PpoCfg(n_steps=16),
+        policy=PolicyCfg(hidden=(16,)),
         **kw,
     )
+    return RunCfg(task=TaskCfg(actuation="simplified"), train=train_cfg)
 
 
 def test_walk_env_simplified_policy_evaluated_on_complete_robot(tmp_path: Path) -> None:
@@ -267,21 +280,26 @@ def test_best_policy_is_selected_and_evaluated(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("algo", ["sb3", "rsl-rl"])
 def test_environments_in_subprocesses(algo: str, tmp_path: Path) -> None:
-    cfg = tiny(algo, steps=64, vector_env="async")
-    cfg.env_id = f"{__name__}:{TOY_ID}"  # worker processes import this module to register it
+    # worker processes import this module to register the toy
+    cfg = tiny(algo, steps=64, vector_env="async", env_id=f"{__name__}:{TOY_ID}")
     run = train(cfg, tmp_path / "run", progress=False)
     assert ck.read_progress(run)
 
 
 def test_bench_table_and_curves(tmp_path: Path) -> None:
     pytest.importorskip("parawalk.envs.walk_env")
-    from parawalk.training.bench import BenchConfig, format_table, run_bench
+    from parawalk.training.bench import BenchCfg, format_table, run_bench
 
-    base = TrainConfig(num_envs=2, n_steps=16, hidden=(16,), checkpoint_every=1, norm_episodes=1)
-    base.warm = WarmStartConfig(episodes=2, bc_epochs=2, critic_epochs=2)
-    cfg = BenchConfig(
-        steps=32, actuations=("simplified",), inits=("warm",), eval_seeds=1, base=base
+    warm = dataclasses.replace(
+        preset("warm"),
+        num_envs=2,
+        checkpoint_every=1,
+        norm_episodes=1,
+        ppo=dataclasses.replace(preset("warm").ppo, n_steps=16),
+        policy=dataclasses.replace(preset("warm").policy, hidden=(16,)),
+        warm=WarmStartCfg(episodes=2, bc_epochs=2, critic_epochs=2),
     )
+    cfg = BenchCfg(steps=32, actuations=("simplified",), inits=("warm",), eval_seeds=1, warm=warm)
     result = run_bench(cfg, tmp_path)
     (row,) = result["rows"]
     assert row["actuation"] == "simplified" and row["init"] == "warm"
@@ -295,17 +313,94 @@ def test_bench_table_and_curves(tmp_path: Path) -> None:
     assert "| simplified | warm | 0 |" in format_table(result)
 
 
-def test_warm_runs_take_their_own_step_size() -> None:
+def test_presets_hold_each_starts_step_size() -> None:
     from parawalk.training.rsl_rl_runner import rsl_rl_config
 
-    warm = TrainConfig(init="warm", lr=3e-4, lr_warm=2e-5, desired_kl=0.01, desired_kl_warm=0.002)
-    scratch = TrainConfig(init="scratch", lr=3e-4, lr_warm=2e-5, desired_kl=0.01)
-    assert rsl_rl_config(warm, False)["algorithm"]["learning_rate"] == 2e-5
-    assert rsl_rl_config(warm, False)["algorithm"]["desired_kl"] == 0.002
-    assert rsl_rl_config(scratch, False)["algorithm"]["learning_rate"] == 3e-4
-    assert rsl_rl_config(scratch, False)["algorithm"]["desired_kl"] == 0.01
-    fixed = TrainConfig(init="warm", desired_kl_warm=None)
-    assert rsl_rl_config(fixed, False)["algorithm"]["schedule"] == "fixed"
+    scratch, warm = preset("scratch"), preset("warm")
+    assert scratch == TrainCfg() and (scratch.init, warm.init) == ("scratch", "warm")
+    assert (scratch.ppo.lr, scratch.ppo.critic_lr, scratch.ppo.desired_kl) == (3e-4, None, 0.01)
+    assert (warm.ppo.lr, warm.ppo.critic_lr, warm.ppo.desired_kl) == (1e-5, 1e-3, 0.002)
+    assert (scratch.policy.init_log_std, warm.policy.init_log_std) == (-0.5, -2.0)
+    algorithm = rsl_rl_config(RunCfg(train=warm), False)["algorithm"]
+    assert (algorithm["learning_rate"], algorithm["desired_kl"]) == (1e-5, 0.002)
+    assert algorithm["critic_learning_rate"] == 1e-3
+    fixed = dataclasses.replace(warm, ppo=dataclasses.replace(warm.ppo, desired_kl=None))
+    assert rsl_rl_config(RunCfg(train=fixed), False)["algorithm"]["schedule"] == "fixed"
+    with pytest.raises(ValueError, match="init must be one of"):
+        preset("cold")
+
+
+def _tensors_equal(a: object, b: object) -> bool:
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(_tensors_equal(a[k], b[k]) for k in a)
+    if isinstance(a, list | tuple):
+        return len(a) == len(b) and all(_tensors_equal(x, y) for x, y in zip(a, b, strict=True))
+    return bool(torch.equal(a, b)) if isinstance(a, torch.Tensor) else a == b
+
+
+@pytest.mark.parametrize("algo", ["sb3", "rsl-rl"])
+def test_run_config_file_rebuilds_the_same_env_and_learner(algo: str, tmp_path: Path) -> None:
+    """config.json holds the whole run: read back, it makes the same environment and learner."""
+    pytest.importorskip("parawalk.envs.walk_env")
+    from parawalk.envs.config import RandomizationCfg, RewardsCfg, RewardTermCfg
+    from parawalk.training.envs import ObsNormalizer, make_env
+    from parawalk.training.run import make_learner
+
+    task = TaskCfg(
+        actuation="simplified",
+        gait="standing",
+        action_scale=0.2,
+        reset_noise_scale=0.01,
+        rewards=RewardsCfg(com=RewardTermCfg(0.2, 0.1)),
+        termination=TerminationCfg(max_episode_s=2.0, reset_at_start_prob=0.5),
+        randomization=RandomizationCfg(enabled=True, obs_noise_scale=0.5),
+    )
+    warm = preset("warm")
+    train_cfg = dataclasses.replace(
+        warm,
+        algo=algo,
+        seed=3,
+        num_envs=2,
+        select_robot="simplified",
+        ppo=dataclasses.replace(warm.ppo, n_steps=8, gamma=0.98, reward_scale=0.2),
+        policy=PolicyCfg(hidden=(8,), activation="tanh", init_log_std=-1.0),
+        warm=WarmStartCfg(episodes=3),
+    )
+    run = RunCfg(task=task, train=train_cfg)
+    ck.init_run_dir(tmp_path / "run", run)
+    back = ck.load_run_config(tmp_path / "run")
+    assert back == run
+    assert from_dict(RunCfg, json.loads(json.dumps(to_dict(run)))) == run
+    robot = json.loads((tmp_path / "run" / ck.ROBOT).read_text())
+    assert robot["name"] == task.robot and robot["linkages"]
+
+    def first_observations(cfg: RunCfg) -> np.ndarray:
+        env = make_env(cfg)
+        obs, info = env.reset(seed=5)
+        steps = [obs, info["observations"]["critic"]]
+        for _ in range(3):
+            obs, _, _, _, info = env.step(np.full(env.action_space.shape, 0.3, np.float32))
+            steps += [obs, info["observations"]["critic"]]
+        env.close()
+        return np.concatenate(steps)
+
+    np.testing.assert_array_equal(first_observations(back), first_observations(run))
+    env = make_env(run)
+    obs, info = env.reset(seed=0)
+    env.close()
+    critic = info["observations"]["critic"]
+    norms = (
+        ObsNormalizer(np.zeros_like(obs), np.ones_like(obs)),
+        ObsNormalizer(np.zeros_like(critic), np.ones_like(critic)),
+    )
+    states = []
+    for cfg, where in ((run, "a"), (back, "b")):
+        (tmp_path / where).mkdir()
+        torch.manual_seed(cfg.train.seed)
+        learner = make_learner(cfg, tmp_path / where, norms)
+        states.append(learner.state())
+        learner.close()
+    assert _tensors_equal(*states)
 
 
 def test_selection_walks_the_deployment_robot(tmp_path: Path) -> None:
@@ -318,12 +413,13 @@ def test_selection_walks_the_deployment_robot(tmp_path: Path) -> None:
         assert selector.env.unwrapped.cfg.actuation == robot
         selector.close()
     with pytest.raises(ValueError, match="cannot be selected on"):
-        TrainConfig(actuation="complete", select_robot="simplified")
+        RunCfg(task=TaskCfg(actuation="complete"), train=TrainCfg(select_robot="simplified"))
 
 
 def test_rsl_rl_critic_keeps_its_own_learning_rate(tmp_path: Path) -> None:
-    """With ``critic_lr_warm`` the critic's Adam rate stays fixed under the adaptive schedule."""
-    cfg = tiny("rsl-rl", init="warm", critic_lr_warm=1e-3)
+    """With ``ppo.critic_lr`` the critic's Adam rate stays fixed under the adaptive schedule."""
+    cfg = tiny("rsl-rl", init="warm")
+    assert cfg.train.ppo.critic_lr == 1e-3
     run = train(cfg, tmp_path / "run", progress=False)
     actor, critic = ck.load_checkpoint(run)["optimizer_state_dict"]["param_groups"]
     assert critic["lr"] == 1e-3 and critic["fixed_lr"] == 1e-3
@@ -331,6 +427,7 @@ def test_rsl_rl_critic_keeps_its_own_learning_rate(tmp_path: Path) -> None:
     train(run_dir=run, resume=True, steps=512, progress=False)  # both groups load back
     assert ck.load_checkpoint(run)["optimizer_state_dict"]["param_groups"][1]["lr"] == 1e-3
     options = json.loads((run / "config.json").read_text())
-    (run / "config.json").write_text(json.dumps({**options, "critic_lr_warm": None}))
+    options["train"]["ppo"]["critic_lr"] = None
+    (run / "config.json").write_text(json.dumps(options))
     with pytest.raises(ValueError, match="critic had its own learning rate"):
         train(run_dir=run, resume=True, steps=768, progress=False)

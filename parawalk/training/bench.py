@@ -14,46 +14,86 @@ would be deployed). The table reports, per cell:
 * the mean return at the end of the budget;
 * the success rate (full reference walked without falling), the mean time walked, how the
   evaluation episodes ended (``time``, a fall, ``off_path``), the mean forward speed next to the
-  reference's over the same time, the peak motor torque over its limit, the straightest knee
-  (against the four-bar's dead centre) and the knee motors' peak torque and speed, on the
-  complete robot, of the best policy kept during training (and at which step).
+  reference's over the same time, the peak motor torque over its limit and, for each linkage
+  with dead centres (the BattoBot's knee four-bar), its straightest joint and its motors' peak
+  torque and speed, on the complete robot, of the best policy kept during training (and at which
+  step).
 
 Runs live in ``<out>/runs/<actuation>-<init>-s<seed>`` and are resumed when the bench is rerun,
 so an interrupted bench continues where it stopped. ``bench_rl.json`` (table, bench config, the
 base training config, versions), ``bench_rl.md`` and ``learning_curves.png`` are written
 atomically.
+
+Every cell is a :class:`~parawalk.training.config.RunCfg`: the bench's ``task`` with the cell's
+actuation, and its ``scratch`` or ``warm`` training configuration (each the :func:`preset` of
+that start with the bench's batch and selection settings) with the cell's seed and budget.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from parawalk.envs.config import TaskCfg
+from parawalk.robots import robot_cfg
 from parawalk.training import checkpoints as ck
-from parawalk.training.config import TrainConfig
+from parawalk.training.config import Algo, Init, RunCfg, TrainCfg, preset
+from parawalk.training.evaluate import LINKAGE_MIN, LINKAGE_PEAKS, evaluate, singular_linkages
+from parawalk.utils.config import to_dict
+from parawalk.utils.io import atomic_open, versions, write_json
 
 
-@dataclass
-class BenchConfig:
+def bench_train(init: Init) -> TrainCfg:
+    """The bench's training configuration of a start: its :func:`preset` with 4096-transition
+    batches (32 x 128), a checkpoint every 2 iterations and a selection every 6 on 3 episodes."""
+    base = preset(init)
+    return dataclasses.replace(
+        base,
+        num_envs=32,
+        checkpoint_every=2,
+        select_every=6,
+        select_episodes=3,
+        ppo=dataclasses.replace(base.ppo, n_steps=128),
+    )
+
+
+@dataclass(frozen=True)
+class BenchCfg:
     """A comparison of PPO set-ups (see the module docstring for the measured quantities)."""
 
-    algo: str = "rsl-rl"
+    #: the learner of every cell
+    algo: Algo = "rsl-rl"
+    #: environment steps per cell
     steps: int = 20_000
+    #: seeds of the scratch cells
     seeds: int = 1
     #: seeds of the warm-start cells (default: ``seeds``); warm starts are the cells compared most
     warm_seeds: int | None = None
+    #: the robot models trained on, one cell each
     actuations: tuple[str, ...] = ("simplified", "complete")
-    inits: tuple[str, ...] = ("scratch", "warm")
+    #: the starts, one cell each
+    inits: tuple[Init, ...] = ("scratch", "warm")
+    #: mean training-episode return a cell must reach (see the module docstring)
     threshold: float = 250.0
+    #: evaluation episodes of each cell's policy on the complete robot
     eval_seeds: int = 3
-    base: TrainConfig = dataclasses.field(
-        default_factory=lambda: TrainConfig(
-            num_envs=32, n_steps=128, checkpoint_every=2, select_every=6, select_episodes=3
+    #: the task of every cell (its actuation is the cell's)
+    task: TaskCfg = field(default_factory=TaskCfg)
+    #: training configuration of the scratch cells (algo, seed and steps are the cell's)
+    scratch: TrainCfg = field(default_factory=lambda: bench_train("scratch"))
+    #: training configuration of the warm cells
+    warm: TrainCfg = field(default_factory=lambda: bench_train("warm"))
+
+    def cell(self, actuation: str, init: Init, seed: int) -> RunCfg:
+        """The run of one cell."""
+        train = getattr(self, init)
+        return RunCfg(
+            task=dataclasses.replace(self.task, actuation=actuation),
+            train=dataclasses.replace(train, algo=self.algo, seed=seed, steps=self.steps),
         )
-    )
 
 
 def first_reaching(curve: list[dict[str, float]], threshold: float) -> tuple[float, float]:
@@ -64,23 +104,20 @@ def first_reaching(curve: list[dict[str, float]], threshold: float) -> tuple[flo
     return math.nan, math.nan
 
 
-def run_cell(cfg: BenchConfig, actuation: str, init: str, seed: int, out: Path) -> dict[str, Any]:
+def run_cell(cfg: BenchCfg, actuation: str, init: Init, seed: int, out: Path) -> dict[str, Any]:
     """Train (or resume) and evaluate one cell; its table row."""
-    from parawalk.training.evaluate import evaluate
     from parawalk.training.run import train
 
     run_dir = out / "runs" / f"{actuation}-{init}-s{seed}"
     if (run_dir / ck.CONFIG).exists():
         train(run_dir=run_dir, resume=True, steps=cfg.steps)
     else:
-        train_cfg = dataclasses.replace(
-            cfg.base, algo=cfg.algo, actuation=actuation, init=init, seed=seed, steps=cfg.steps
-        )
-        train(train_cfg, run_dir)
+        train(cfg.cell(actuation, init, seed), run_dir)
     curve = ck.read_progress(run_dir)
     steps, wall = first_reaching(curve, cfg.threshold)
     ev_result = evaluate(run_dir, robot="complete", seeds=cfg.eval_seeds, video=False)
     ev = ev_result["summary"]
+    linkages = {k: ev[k] for k in ev if k.endswith((LINKAGE_MIN, *LINKAGE_PEAKS))}
     return {
         "actuation": actuation,
         "init": init,
@@ -97,22 +134,26 @@ def run_cell(cfg: BenchConfig, actuation: str, init: str, seed: int, out: Path) 
         "evaluated_policy": ev_result["policy"],
         "evaluated_policy_env_steps": ev_result["env_steps"],
         "peak_motor_torque_ratio": ev["peak_torque_ratio"],
-        "knee_flexion_min_rad": ev["knee_flexion_min_rad"],
-        "knee_motor_torque_peak_nm": ev["knee_motor_torque_peak_nm"],
-        "knee_motor_speed_peak_radps": ev["knee_motor_speed_peak_radps"],
+        **linkages,
         "run_dir": str(run_dir),
     }
 
 
 def format_table(result: dict[str, Any]) -> str:
-    """The bench table in Markdown."""
+    """The bench table in Markdown (a pair of columns per linkage with dead centres)."""
+    torque, speed = LINKAGE_PEAKS
+    names = [link.name for link in singular_linkages(robot_cfg(result["bench"]["task"]["robot"]))]
     head = (
         "| model | init | seed | steps to threshold | wall s to threshold | final return "
         "| wall s | evaluated policy | success (complete) | walked s (complete) | ends "
-        "| speed (reference) m/s | peak torque / limit | knee min (rad) | knee motor Nm, rad/s |"
+        "| speed (reference) m/s | peak torque / limit |"
+        + "".join(f" {n} min (rad) | {n} motor Nm, rad/s |" for n in names)
     )
-    lines = [head, "|" + "---|" * 15]
+    lines = [head, "|" + "---|" * (13 + 2 * len(names))]
     for r in result["rows"]:
+        linkages = "".join(
+            f" {r[n + LINKAGE_MIN]:.3f} | {r[n + torque]:.1f}, {r[n + speed]:.1f} |" for n in names
+        )
         reached = not math.isnan(r["steps_to_threshold"])
         steps = f"{r['steps_to_threshold']:.0f}" if reached else "not reached"
         wall = f"{r['wall_s_to_threshold']:.0f}" if reached else "-"
@@ -123,8 +164,7 @@ def format_table(result: dict[str, Any]) -> str:
             f"| {100 * r['success_rate_complete']:.0f} % | {r['duration_s_complete']:.2f} "
             f"| {', '.join(f'{n} {why}' for why, n in r['ends_complete'].items())} "
             f"| {r['speed_mps_complete']:.3f} ({r['reference_speed_mps_complete']:.3f}) "
-            f"| {r['peak_motor_torque_ratio']:.2f} | {r['knee_flexion_min_rad']:.3f} "
-            f"| {r['knee_motor_torque_peak_nm']:.1f}, {r['knee_motor_speed_peak_radps']:.1f} |"
+            f"| {r['peak_motor_torque_ratio']:.2f} |{linkages}"
         )
     return "\n".join(lines)
 
@@ -158,12 +198,12 @@ def plot_curves(result: dict[str, Any], path: Path) -> None:
     ax.set_title(f"PPO ({result['bench']['algo']}) on the walking reference")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    with ck.atomic_open(path, "wb") as f:
+    with atomic_open(path, "wb") as f:
         fig.savefig(f, format="png", dpi=120)
     plt.close(fig)
 
 
-def run_bench(cfg: BenchConfig, out: str | Path) -> dict[str, Any]:
+def run_bench(cfg: BenchCfg, out: str | Path) -> dict[str, Any]:
     """Run every cell of ``cfg`` into ``out``; the result (also written to ``out``)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -173,10 +213,9 @@ def run_bench(cfg: BenchConfig, out: str | Path) -> dict[str, Any]:
         for init in cfg.inits
         for seed in range((cfg.warm_seeds or cfg.seeds) if init == "warm" else cfg.seeds)
     ]
-    bench = dataclasses.asdict(cfg)
-    result = {"bench": bench, "rows": rows, "versions": ck.versions()}
-    ck.write_json(out / "bench_rl.json", result)
-    with ck.atomic_open(out / "bench_rl.md") as f:
+    result = {"bench": to_dict(cfg), "rows": rows, "versions": versions()}
+    write_json(out / "bench_rl.json", result)
+    with atomic_open(out / "bench_rl.md") as f:
         f.write(format_table(result) + "\n")
     plot_curves(result, out / "learning_curves.png")
     return result

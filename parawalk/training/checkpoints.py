@@ -2,7 +2,8 @@
 
 A run directory holds::
 
-    config.json     the TrainConfig (``--resume`` reads it back)
+    config.json     the RunCfg: task and learner (``--resume`` reads it back)
+    robot.json      the robot's spec (RobotCfg), for the record
     versions.json   versions of Python and of the libraries that shape the result
     seed            the seed, alone, for scripts
     normalizer.npz  the frozen observation normalisation (see parawalk.training.envs)
@@ -22,15 +23,16 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from parawalk.training.config import TrainConfig
+from parawalk.robots import robot_cfg
+from parawalk.training.config import RunCfg
+from parawalk.utils import config
 from parawalk.utils.io import atomic_open, versions, write_json
-
-__all__ = ["atomic_open", "versions", "write_json"]  # re-exported for the training modules
 
 CHECKPOINT = "checkpoint.pt"
 #: sub-directory of a run holding the best policy kept by the selection during training
 BEST = "best"
 CONFIG = "config.json"
+ROBOT = "robot.json"
 PROGRESS = "progress.csv"
 PROGRESS_HEADER = "env_steps,wall_time_s,mean_return,mean_length\n"
 POLICIES = ("best", "final")
@@ -50,8 +52,8 @@ def policy_dir(run_dir: str | Path, which: str = "best") -> tuple[Path, str]:
     return run_dir, "final"
 
 
-def init_run_dir(run_dir: str | Path, cfg: TrainConfig) -> Path:
-    """Create a fresh run directory with its config, versions and seed.
+def init_run_dir(run_dir: str | Path, run: RunCfg) -> Path:
+    """Create a fresh run directory with its config, its robot's spec, versions and seed.
 
     Raises:
         FileExistsError: the directory already holds a run (resume it or choose another).
@@ -60,21 +62,28 @@ def init_run_dir(run_dir: str | Path, cfg: TrainConfig) -> Path:
     if (run_dir / CONFIG).exists():
         raise FileExistsError(f"{run_dir} already holds a run; pass --resume or another --run-dir")
     run_dir.mkdir(parents=True, exist_ok=True)
-    write_json(run_dir / CONFIG, cfg.to_dict())
+    save_run_config(run_dir, run)
+    config.save(robot_cfg(run.task.robot), run_dir / ROBOT)
     write_json(run_dir / "versions.json", versions())
     with atomic_open(run_dir / "seed") as f:
-        f.write(f"{cfg.seed}\n")
+        f.write(f"{run.train.seed}\n")
     with atomic_open(run_dir / PROGRESS) as f:
         f.write(PROGRESS_HEADER)
     return run_dir
 
 
-def load_run_config(run_dir: str | Path) -> TrainConfig:
-    """The TrainConfig a run was started with."""
+def save_run_config(run_dir: str | Path, run: RunCfg) -> None:
+    """Write the run's configuration tree to ``<run>/config.json`` (atomically)."""
+    config.save(run, Path(run_dir) / CONFIG)
+
+
+def load_run_config(run_dir: str | Path) -> RunCfg:
+    """The configuration tree a run was started with (``ValueError`` naming the file if it is
+    not one, e.g. written by an older version)."""
     path = Path(run_dir) / CONFIG
     if not path.is_file():
         raise FileNotFoundError(f"no run in {run_dir} (missing {CONFIG})")
-    return TrainConfig.load(path)
+    return config.load(RunCfg, path)
 
 
 def save_checkpoint(run_dir: str | Path, state: dict[str, Any]) -> None:

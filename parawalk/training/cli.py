@@ -15,10 +15,36 @@ line starts fast and works without the ``train`` extra.
 from __future__ import annotations
 
 import argparse
-import json
+import dataclasses
+import typing
 from pathlib import Path
 
-from parawalk.training.config import ACTUATIONS, ALGOS, INITS, TrainConfig
+from parawalk.robots import VARIANTS
+from parawalk.training.config import Algo, Init, RunCfg, preset
+from parawalk.utils import config
+
+ALGOS, INITS = typing.get_args(Algo), typing.get_args(Init)
+
+
+def _run_cfg(args: argparse.Namespace) -> RunCfg:
+    """The run of ``train``'s flags: ``--config`` (a ``config.json``) or the ``--init``
+    preset, with the flags given set on it."""
+    if args.config:
+        run = config.load(RunCfg, args.config)
+        train = run.train if args.init is None else dataclasses.replace(run.train, init=args.init)
+    else:
+        run, train = RunCfg(), preset(args.init or "scratch")
+    flags = {k: getattr(args, k) for k in ("algo", "steps", "seed", "num_envs", "device")}
+    flags["checkpoint_every"] = args.checkpoint_every
+    ppo = {"n_steps": args.n_steps, "lr": args.lr}
+    task = {"actuation": args.actuation, "gait": args.reference}
+    train = dataclasses.replace(
+        train,
+        **{k: v for k, v in flags.items() if v is not None},
+        ppo=dataclasses.replace(train.ppo, **{k: v for k, v in ppo.items() if v is not None}),
+    )
+    task_cfg = dataclasses.replace(run.task, **{k: v for k, v in task.items() if v is not None})
+    return dataclasses.replace(run, task=task_cfg, train=train)
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -32,17 +58,9 @@ def _train(args: argparse.Namespace) -> int:
         except KeyboardInterrupt:
             return 130
     else:
-        options = json.loads(Path(args.config).read_text()) if args.config else {}
-        for key in ("algo", "actuation", "init", "steps", "seed", "num_envs", "n_steps"):
-            if getattr(args, key) is not None:
-                options[key] = getattr(args, key)
-        if args.lr is not None:  # the learning rate of this run, whichever its start
-            options["lr_warm" if options.get("init") == "warm" else "lr"] = args.lr
-        for key in ("device", "reference", "checkpoint_every"):
-            if getattr(args, key) is not None:
-                options[key] = getattr(args, key)
-        cfg = TrainConfig.from_dict(options)
-        run_dir = args.run_dir or f"runs/{cfg.algo}-{cfg.actuation}-{cfg.init}-s{cfg.seed}"
+        cfg = _run_cfg(args)
+        t = cfg.train
+        run_dir = args.run_dir or f"runs/{t.algo}-{cfg.task.actuation}-{t.init}-s{t.seed}"
         try:
             run = train(cfg, run_dir)
         except KeyboardInterrupt:
@@ -81,9 +99,9 @@ def _export(args: argparse.Namespace) -> int:
 
 
 def _bench(args: argparse.Namespace) -> int:
-    from parawalk.training.bench import BenchConfig, format_table, run_bench
+    from parawalk.training.bench import BenchCfg, format_table, run_bench
 
-    cfg = BenchConfig(
+    cfg = BenchCfg(
         algo=args.algo,
         steps=args.steps,
         seeds=args.seeds,
@@ -103,8 +121,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``train``, ``eval``, ``export`` and ``bench`` to the ``parawalk`` command line."""
     p = subparsers.add_parser("train", help="train a walking policy with PPO")
     p.add_argument("--algo", choices=ALGOS)
-    p.add_argument("--actuation", choices=ACTUATIONS)
-    p.add_argument("--init", choices=INITS, help="scratch, or warm start from the reference")
+    p.add_argument("--actuation", choices=VARIANTS)
+    p.add_argument(
+        "--init", choices=INITS, help="scratch, or warm start from the reference (its preset)"
+    )
     p.add_argument("--steps", type=int, help="total environment steps")
     p.add_argument("--seed", type=int)
     p.add_argument("--num-envs", type=int, help="parallel environments (scale up on big machines)")
@@ -113,14 +133,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--device", help="torch device of the learner: cpu, cuda, cuda:1...")
     p.add_argument("--reference", help="reference gait .npz (default: the shipped walk)")
     p.add_argument("--checkpoint-every", type=int, help="PPO iterations between checkpoints")
-    p.add_argument("--config", help="JSON file of TrainConfig fields (flags override it)")
+    p.add_argument("--config", help="a run's config.json (RunCfg); the flags override it")
     p.add_argument("--run-dir", help="default: runs/<algo>-<actuation>-<init>-s<seed>")
     p.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
     p.set_defaults(func=_train)
 
     p = subparsers.add_parser("eval", help="evaluate a trained policy on the robot")
     p.add_argument("run", help="run directory")
-    p.add_argument("--robot", choices=ACTUATIONS, default="complete")
+    p.add_argument("--robot", choices=VARIANTS, default="complete")
     p.add_argument("--seeds", type=int, default=5, help="episodes (one seed each)")
     p.add_argument("--reset-noise", type=float, default=0.02, help="joint noise at reset (rad)")
     p.add_argument("--randomize", action="store_true", help="domain randomisation on")
@@ -146,13 +166,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--warm-seeds", type=int, default=None, help="seeds of the warm cells (default: --seeds)"
     )
-    p.add_argument("--actuations", nargs="+", choices=ACTUATIONS, default=list(ACTUATIONS))
+    p.add_argument("--actuations", nargs="+", choices=VARIANTS, default=list(VARIANTS))
     p.add_argument("--inits", nargs="+", choices=INITS, default=list(INITS))
     p.add_argument(
         "--threshold",
         type=float,
         default=None,
-        help="tracking-return threshold (default: BenchConfig's, 250)",
+        help="tracking-return threshold (default: BenchCfg's, 250)",
     )
     p.add_argument("--eval-seeds", type=int, default=3)
     p.add_argument("--out", default="results/bench_rl")

@@ -1,6 +1,7 @@
 """Environments as both learners see them.
 
-* :func:`make_env`: one Gymnasium environment of a :class:`~parawalk.training.config.TrainConfig`.
+* :func:`make_env`: one Gymnasium environment of a run (:class:`~parawalk.training.config.RunCfg`:
+  its ``env_id`` made with its task as ``config``).
 * :class:`ObsNormalizer` and :class:`NormalizeObservation`: a *frozen* affine normalisation of the
   observations. The statistics are measured once, on rollouts of the reference gait, before any
   learning, and then never change: cloning, critic pretraining and PPO all see the same inputs
@@ -8,7 +9,7 @@
   deployed policy embeds the same numbers.
 * :func:`make_vector_env`: the normalised environments as a Gymnasium vector environment (in one
   process, or one process per environment) with same-step resets, which rsl-rl drives through
-  :class:`parawalk.envs.vector.RslRlVecEnv`.
+  :class:`parawalk.training.rsl_rl_env.RslRlVecEnv`.
 """
 
 from __future__ import annotations
@@ -20,24 +21,43 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from parawalk.envs.vector import CRITIC_KEY
+from parawalk.envs.config import TaskCfg
 from parawalk.policies.networks import OBS_CLIP
-from parawalk.training.config import TrainConfig
+from parawalk.training.config import RunCfg
+from parawalk.utils.io import atomic_open
+
+#: the observation group of ``info["observations"]`` that rsl-rl's critic reads
+CRITIC_GROUP = "critic"
 
 
-def make_env(cfg: TrainConfig, render_mode: str | None = None, **overrides: Any) -> gym.Env:
-    """A fresh environment of the run (``overrides`` replace keyword arguments, e.g. actuation)."""
-    if cfg.env_id.startswith("parawalk/"):
-        import parawalk.envs  # noqa: F401  (registers the parawalk environments)
-    kwargs = {**cfg.make_env_kwargs(), **overrides}
+def make_env(run: RunCfg, task: TaskCfg | None = None, render_mode: str | None = None) -> gym.Env:
+    """A fresh environment of the run: ``run.env_id`` with ``config=task`` (default the run's
+    task; evaluation passes another model or noise), its time limit the task's horizon (the
+    registered ``max_episode_steps`` is the default task's)."""
+    task = run.task if task is None else task
+    kwargs: dict[str, Any] = {"config": task, "max_episode_steps": task.max_episode_steps}
     if render_mode is not None:
         kwargs["render_mode"] = render_mode
-    return gym.make(cfg.env_id, **kwargs)
+    return gym.make(run.env_id, **kwargs)
+
+
+def episode_steps(envs: gym.vector.VectorEnv) -> int:
+    """Policy steps of an episode of the environments: their Gymnasium ``max_episode_steps``.
+
+    Raises:
+        ValueError: the environment id was registered without one.
+    """
+    spec = envs.get_attr("spec")[0]
+    if spec is None or spec.max_episode_steps is None:
+        name = "the environment" if spec is None else spec.id
+        raise ValueError(f"{name} has no max_episode_steps: register it with one")
+    return int(spec.max_episode_steps)
 
 
 def critic_observation(info: dict[str, Any]) -> np.ndarray | None:
-    """The privileged critic observation of one step, if the environment provides one."""
-    value = info.get(CRITIC_KEY)
+    """The privileged critic observation of a step (``info["observations"]["critic"]``), if the
+    environment provides one."""
+    value = info.get("observations", {}).get(CRITIC_GROUP)
     return None if value is None else np.asarray(value, dtype=np.float32)
 
 
@@ -58,13 +78,12 @@ class ObsNormalizer:
         )
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
+        """The normalised, clipped ``x`` (float32)."""
         return np.clip((x - self.mean) / self.std, -OBS_CLIP, OBS_CLIP).astype(np.float32)
 
 
 def save_normalizers(path: str | Path, actor: ObsNormalizer, critic: ObsNormalizer | None) -> None:
     """Write the normalisers as a plain ``.npz`` (no pickle)."""
-    from parawalk.training.checkpoints import atomic_open
-
     arrays = {"actor_mean": actor.mean, "actor_std": actor.std}
     if critic is not None:
         arrays |= {"critic_mean": critic.mean, "critic_std": critic.std}
@@ -73,6 +92,7 @@ def save_normalizers(path: str | Path, actor: ObsNormalizer, critic: ObsNormaliz
 
 
 def load_normalizers(path: str | Path) -> tuple[ObsNormalizer, ObsNormalizer | None]:
+    """The actor's and (if saved) the critic's normalisers written by :func:`save_normalizers`."""
     with np.load(path, allow_pickle=False) as data:
         actor = ObsNormalizer(data["actor_mean"], data["actor_std"])
         critic = (
@@ -95,28 +115,33 @@ class NormalizeObservation(gym.ObservationWrapper):
         self.observation_space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, shape, np.float32)
 
     def observation(self, observation: np.ndarray) -> np.ndarray:
+        """The normalised actor observation."""
         return self.actor_norm(observation)
 
     def _critic(self, info: dict[str, Any]) -> dict[str, Any]:
         value = critic_observation(info)
         if value is not None and self.critic_norm is not None:
-            info = {**info, CRITIC_KEY: self.critic_norm(value)}
+            groups = {**info["observations"], CRITIC_GROUP: self.critic_norm(value)}
+            info = {**info, "observations": groups}
         return info
 
     def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
+        """Reset; the observation and ``info``'s critic group normalised."""
         obs, info = super().reset(**kwargs)
         return obs, self._critic(info)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Step; the observation and ``info``'s critic group normalised."""
         obs, reward, terminated, truncated, info = super().step(action)
         return obs, reward, terminated, truncated, self._critic(info)
 
 
 def make_vector_env(
-    cfg: TrainConfig, actor: ObsNormalizer, critic: ObsNormalizer | None = None
+    run: RunCfg, actor: ObsNormalizer, critic: ObsNormalizer | None = None
 ) -> gym.vector.VectorEnv:
-    """``cfg.num_envs`` normalised environments with same-step resets, in this process or, with
-    ``cfg.vector_env == "async"``, one process each (for machines with many cores)."""
-    fns = [lambda: NormalizeObservation(make_env(cfg), actor, critic)] * cfg.num_envs
-    cls = gym.vector.AsyncVectorEnv if cfg.vector_env == "async" else gym.vector.SyncVectorEnv
+    """``run.train.num_envs`` normalised environments with same-step resets, in this process
+    or, with ``vector_env == "async"``, one process each (for machines with many cores)."""
+    fns = [lambda: NormalizeObservation(make_env(run), actor, critic)] * run.train.num_envs
+    async_ = run.train.vector_env == "async"
+    cls = gym.vector.AsyncVectorEnv if async_ else gym.vector.SyncVectorEnv
     return cls(fns, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP)

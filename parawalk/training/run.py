@@ -2,17 +2,18 @@
 
 :func:`train` is what ``parawalk train`` calls. It
 
-1. creates the run directory (config, versions, seed) or, with ``resume``, reads it back;
+1. creates the run directory (the whole :class:`~parawalk.training.config.RunCfg`, the robot's
+   spec, versions, seed) or, with ``resume``, reads it back;
 2. measures the frozen observation normalisation on reference rollouts, and for a warm run clones
    the reference and pretrains the critic on the same rollouts
    (:mod:`~parawalk.training.warm_start`);
 3. builds the learner (:class:`~parawalk.training.sb3_runner.Sb3Runner` or
    :class:`~parawalk.training.rsl_rl_runner.RslRlRunner`), loads the last checkpoint or the warm
-   start, and trains to ``cfg.steps`` environment steps;
-4. every ``checkpoint_every`` iterations, atomically writes the learner state, the deployable
+   start, and trains to ``train.steps`` environment steps;
+4. every ``train.checkpoint_every`` iterations, atomically writes the learner state, the deployable
    policy and one learning-curve point;
-5. every ``select_every`` iterations (at a checkpoint), scores the deterministic policy from the
-   start of the reference on ``select_robot`` (the complete one by default) and keeps the best
+5. every ``train.select_every`` iterations (at a checkpoint), scores the deterministic policy from
+   the start of the reference on ``select_robot`` (the complete model by default) and keeps the best
    so far in ``<run>/best``
    (:class:`~parawalk.training.evaluate.PolicySelector`; scores in ``selection.csv``).
 
@@ -22,20 +23,23 @@ runs are compared at equal cost.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
 
+from parawalk.envs import ENV_ID
 from parawalk.policies.networks import PolicyNet, copy_linear_weights, linear_layers, save_policy
 from parawalk.training import checkpoints as ck
-from parawalk.training.config import TrainConfig
+from parawalk.training.config import RunCfg
 from parawalk.training.envs import ObsNormalizer, load_normalizers, save_normalizers
+from parawalk.utils.io import atomic_open, write_json
 
-ENV_ID = "parawalk/Walk-v0"
 NORMALIZER = "normalizer.npz"
 WARM_START = "warm_start.pt"
 SELECTION = "selection.csv"
@@ -53,7 +57,8 @@ class Learner(Protocol):
     def state(self) -> dict[str, Any]:
         """Learner state for a checkpoint (tensors, numbers and strings only)."""
 
-    def load_state(self, state: dict[str, Any]) -> None: ...
+    def load_state(self, state: dict[str, Any]) -> None:
+        """Restore a :meth:`state`."""
 
     def actor_layers(self) -> list[Any]:
         """Linear layers of the actor's mean, in forward order."""
@@ -61,23 +66,26 @@ class Learner(Protocol):
     def episode_stats(self) -> tuple[float, float]:
         """Mean return and length of the recent training episodes (NaN if none ended)."""
 
-    def learn(self, on_checkpoint: Any, progress: Any) -> None:
-        """Train to ``cfg.steps``; ``on_checkpoint()`` every ``checkpoint_every`` iterations."""
+    def learn(self, on_checkpoint: Callable[[], None], progress: Any) -> None:
+        """Train to ``train.steps``; ``on_checkpoint()`` every ``checkpoint_every`` iterations
+        and at the end."""
 
-    def close(self) -> None: ...
+    def close(self) -> None:
+        """Release the environments."""
 
 
-def _prepare(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
+def _prepare(run: RunCfg, run_dir: Path) -> dict[str, Any]:
     """Normalisation (and for a warm run the clone and critic), once per run directory."""
     import torch
 
     from parawalk.training import warm_start as ws
 
     start = time.perf_counter()
+    cfg = run.train
     warm = cfg.init == "warm"
     episodes = cfg.warm.episodes if warm else cfg.norm_episodes
     noise = cfg.warm.action_noise
-    rollouts = ws.collect_reference_rollouts(cfg, episodes, noise, seed=cfg.seed + 10_000)
+    rollouts = ws.collect_reference_rollouts(run, episodes, noise, seed=cfg.seed + 10_000)
     actor_norm, critic_norm = ws.fit_normalizers(rollouts)
     info: dict[str, Any] = {
         "reference_episodes": episodes,
@@ -94,33 +102,34 @@ def _prepare(cfg: TrainConfig, run_dir: Path) -> dict[str, Any]:
         critic_in = critic_norm if privileged and critic_norm else actor_norm
         critic, critic_loss = ws.pretrain_critic(rollouts, critic_in, cfg, privileged)
         info |= {"bc_mse": bc_loss, "critic_mse": critic_loss}
-        with ck.atomic_open(run_dir / WARM_START, "wb") as f:
+        with atomic_open(run_dir / WARM_START, "wb") as f:
             torch.save({"actor": actor.state_dict(), "critic": critic.state_dict()}, f)
     save_normalizers(run_dir / NORMALIZER, actor_norm, critic_norm)
     info["prepare_time_s"] = time.perf_counter() - start
-    ck.write_json(run_dir / "prepare.json", info)
+    write_json(run_dir / "prepare.json", info)
     return info
 
 
-def _make_learner(
-    cfg: TrainConfig, run_dir: Path, norms: tuple[ObsNormalizer, ObsNormalizer | None]
+def make_learner(
+    run: RunCfg, run_dir: Path, norms: tuple[ObsNormalizer, ObsNormalizer | None]
 ) -> Learner:
-    if cfg.algo == "sb3":
+    """The run's learner (its environments included), on the frozen normalisations ``norms``
+    (actor, critic); its networks are drawn from torch's current random state."""
+    if run.train.algo == "sb3":
         from parawalk.training.sb3_runner import Sb3Runner
 
-        return Sb3Runner(cfg, run_dir, *norms)
+        return Sb3Runner(run, run_dir, *norms)
     from parawalk.training.rsl_rl_runner import RslRlRunner
 
-    return RslRlRunner(cfg, run_dir, *norms)
+    return RslRlRunner(run, run_dir, *norms)
 
 
-def policy_net(
-    cfg: TrainConfig, layers: list[Any], norm: ObsNormalizer, action_space: Any
-) -> PolicyNet:
+def policy_net(run: RunCfg, layers: list[Any], norm: ObsNormalizer, action_space: Any) -> PolicyNet:
     """The deployable actor: the learner's mean MLP behind the frozen normalisation."""
     import torch
 
-    net = PolicyNet(len(norm.mean), len(layers[-1].bias), cfg.hidden, cfg.activation)
+    policy = run.train.policy
+    net = PolicyNet(len(norm.mean), len(layers[-1].bias), policy.hidden, policy.activation)
     copy_linear_weights(layers, linear_layers(net.mlp))
     with torch.no_grad():
         net.obs_mean.copy_(torch.as_tensor(norm.mean))
@@ -131,14 +140,14 @@ def policy_net(
 
 
 class _Selection:
-    """Keeps the best policy of a run in ``<run>/best`` (see ``TrainConfig.select_every``).
+    """Keeps the best policy of a run in ``<run>/best`` (see ``TrainCfg.select_every``).
 
     The best score so far is read back from ``best/policy.json`` on resume; every scored policy
     is a row of ``selection.csv`` (env steps, mean time walked, base error, speed, success).
     """
 
-    def __init__(self, cfg: TrainConfig, run_dir: Path, env_steps: int) -> None:
-        self.cfg, self.run_dir = cfg, run_dir
+    def __init__(self, run: RunCfg, run_dir: Path, env_steps: int) -> None:
+        self.run, self.run_dir = run, run_dir
         self.last = env_steps
         self._selector: Any = None
         best = run_dir / ck.BEST / "policy.json"
@@ -149,16 +158,16 @@ class _Selection:
         from parawalk.policies import torch_policy
         from parawalk.training.evaluate import PolicySelector
 
-        cfg, steps = self.cfg, meta["env_steps"]
+        cfg, steps = self.run.train, meta["env_steps"]
         if (
             not cfg.select_every
-            or cfg.env_id != ENV_ID
+            or self.run.env_id != ENV_ID
             or steps - self.last < cfg.select_every * cfg.batch_size
         ):
             return
         self.last = steps
         if self._selector is None:
-            self._selector = PolicySelector(cfg, self.run_dir, cfg.select_episodes)
+            self._selector = PolicySelector(self.run, self.run_dir, cfg.select_episodes)
         score = self._selector.score(torch_policy(net, meta))
         ck.append_csv(self.run_dir / SELECTION, {"env_steps": steps, **score})
         if PolicySelector.better(score, self.best):
@@ -166,27 +175,31 @@ class _Selection:
             save_policy(self.run_dir / ck.BEST, net, {**meta, "selection": score})
 
     def close(self) -> None:
+        """Close the selection's environment, if it made one."""
         if self._selector is not None:
             self._selector.close()
 
 
-def _reference(cfg: TrainConfig, run_dir: Path) -> str | None:
-    """The run's reference gait: the configured one; for the complete walking robot without a
-    shipped complete gait, the shipped simplified walk converted by closed-loop inverse
+def _reference(run: RunCfg, run_dir: Path) -> RunCfg:
+    """The run with its reference gait: the configured one; for the complete walking robot
+    without a shipped complete gait, the shipped simplified walk converted by closed-loop inverse
     kinematics (so both models track the same motion), written into the run directory."""
-    if cfg.reference is not None or cfg.actuation != "complete" or cfg.env_id != ENV_ID:
-        return cfg.reference
+    task = run.task
+    if task.gait is not None or task.actuation != "complete" or run.env_id != ENV_ID:
+        return run
     from parawalk.gaits.reference_gait import default_gait_path
     from parawalk.training.transfer import complete_gait_path
 
-    if default_gait_path("complete").is_file():
-        return None
+    if default_gait_path("complete", task.robot).is_file():
+        return run
     run_dir.mkdir(parents=True, exist_ok=True)
-    return str(complete_gait_path(default_gait_path("simplified"), run_dir))
+    serial = default_gait_path("simplified", task.robot)
+    gait = str(complete_gait_path(serial, run_dir, task.robot))
+    return dataclasses.replace(run, task=dataclasses.replace(task, gait=gait))
 
 
 def train(
-    cfg: TrainConfig | None = None,
+    run: RunCfg | None = None,
     run_dir: str | Path = "runs/default",
     resume: bool = False,
     steps: int | None = None,
@@ -205,15 +218,16 @@ def train(
 
     run_dir = Path(run_dir)
     if resume:
-        cfg = ck.load_run_config(run_dir)
-    elif cfg is None:
-        raise ValueError("a new run needs a TrainConfig")
+        run = ck.load_run_config(run_dir)
+    elif run is None:
+        raise ValueError("a new run needs a RunCfg")
     else:
-        cfg.reference = _reference(cfg, run_dir)
-        ck.init_run_dir(run_dir, cfg)
+        run = _reference(run, run_dir)
+        ck.init_run_dir(run_dir, run)
     if steps is not None:
-        cfg.steps = steps
-        ck.write_json(run_dir / ck.CONFIG, cfg.to_dict())
+        run = dataclasses.replace(run, train=dataclasses.replace(run.train, steps=steps))
+        ck.save_run_config(run_dir, run)
+    cfg = run.train
     torch.set_num_threads(cfg.torch_threads)
     torch.manual_seed(cfg.seed)
 
@@ -221,11 +235,11 @@ def train(
     if not (run_dir / NORMALIZER).exists() or (
         cfg.init == "warm" and not (run_dir / WARM_START).exists()
     ):
-        prep = _prepare(cfg, run_dir)
+        prep = _prepare(run, run_dir)
     else:
         prep = json.loads(prepare_path.read_text())
     norms = load_normalizers(run_dir / NORMALIZER)
-    learner = _make_learner(cfg, run_dir, norms)
+    learner = make_learner(run, run_dir, norms)
 
     wall = prep["prepare_time_s"]
     if (run_dir / ck.CHECKPOINT).exists():
@@ -239,20 +253,21 @@ def train(
     action_space = learner.action_space
     meta = {
         "algo": cfg.algo,
-        "actuation": cfg.actuation,
+        "robot": run.task.robot,
+        "actuation": run.task.actuation,
         "init": cfg.init,
-        "env_id": cfg.env_id,
-        "reference": cfg.reference,
+        "env_id": run.env_id,
+        "reference": run.task.gait,
         "seed": cfg.seed,
     }
 
-    selection = _Selection(cfg, run_dir, learner.env_steps)
+    selection = _Selection(run, run_dir, learner.env_steps)
 
     def on_checkpoint() -> None:
         elapsed = wall + time.perf_counter() - clock
         state = {**learner.state(), "wall_time_s": elapsed}
         ck.save_checkpoint(run_dir, state)
-        net = policy_net(cfg, learner.actor_layers(), norms[0], action_space)
+        net = policy_net(run, learner.actor_layers(), norms[0], action_space)
         save_policy(run_dir, net, {**meta, "env_steps": learner.env_steps})
         mean_return, mean_length = learner.episode_stats()
         if not math.isnan(mean_return):
@@ -262,7 +277,7 @@ def train(
     if not (run_dir / "policy.pt").exists():
         save_policy(
             run_dir,
-            policy_net(cfg, learner.actor_layers(), norms[0], action_space),
+            policy_net(run, learner.actor_layers(), norms[0], action_space),
             {**meta, "env_steps": 0},
         )
     bar = tqdm(
@@ -270,7 +285,7 @@ def train(
         initial=min(learner.env_steps, cfg.steps),
         unit="step",
         disable=not progress,
-        desc=f"{cfg.algo} {cfg.actuation} {cfg.init}",
+        desc=f"{cfg.algo} {run.task.actuation} {cfg.init}",
     )
     try:
         learner.learn(on_checkpoint, bar)

@@ -10,6 +10,7 @@ optimiser ``state_dict``\\ s and the counters, not SB3's zip (whose data part is
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -18,18 +19,19 @@ import numpy as np
 import torch
 from torch import nn
 
-from parawalk.policies.networks import ACTIVATIONS, copy_linear_weights, linear_layers
-from parawalk.training.config import TrainConfig
+from parawalk.policies.networks import ACTIVATIONS, copy_linear_weights, linear_layers, mlp
+from parawalk.training.config import RunCfg
 from parawalk.training.envs import NormalizeObservation, ObsNormalizer, make_env
 
 
 class Sb3Runner:
-    """PPO from ``stable_baselines3`` driven by a :class:`TrainConfig` (the SB3 critic sees the
-    actor's observation: SB3's ``MlpPolicy`` has no privileged critic input)."""
+    """PPO from ``stable_baselines3`` driven by a :class:`~parawalk.training.config.RunCfg` (the
+    SB3 critic sees the actor's observation: SB3's ``MlpPolicy`` has no privileged critic
+    input, and its one optimiser has no critic rate of its own)."""
 
     def __init__(
         self,
-        cfg: TrainConfig,
+        run: RunCfg,
         run_dir: Path,
         actor_norm: ObsNormalizer,
         critic_norm: ObsNormalizer | None,
@@ -38,33 +40,34 @@ class Sb3Runner:
         from stable_baselines3.common.monitor import Monitor
         from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-        self.cfg = cfg
+        self.cfg = cfg = run.train
+        ppo, policy = cfg.ppo, cfg.policy
         cls = SubprocVecEnv if cfg.vector_env == "async" else DummyVecEnv
 
         def env_fn() -> gym.Env:  # Monitor records the raw returns
-            env = NormalizeObservation(Monitor(make_env(cfg)), actor_norm)
-            return gym.wrappers.TransformReward(env, lambda r: cfg.reward_scale * r)
+            env = NormalizeObservation(Monitor(make_env(run)), actor_norm)
+            return gym.wrappers.TransformReward(env, lambda r: ppo.reward_scale * r)
 
         venv = cls([env_fn] * cfg.num_envs)
         venv.seed(cfg.seed)
         self.action_space = venv.action_space
         policy_kwargs = {
-            "net_arch": {"pi": list(cfg.hidden), "vf": list(cfg.hidden)},
-            "activation_fn": ACTIVATIONS[cfg.activation],
-            "log_std_init": cfg.initial_log_std,
+            "net_arch": {"pi": list(policy.hidden), "vf": list(policy.hidden)},
+            "activation_fn": ACTIVATIONS[policy.activation],
+            "log_std_init": policy.init_log_std,
         }
         self.model = PPO(
             "MlpPolicy",
             venv,
-            learning_rate=cfg.initial_lr,
-            n_steps=cfg.n_steps,
-            batch_size=max(1, cfg.batch_size // cfg.num_mini_batches),
-            n_epochs=cfg.n_epochs,
-            gamma=cfg.gamma,
-            gae_lambda=cfg.gae_lambda,
-            clip_range=cfg.clip_range,
-            ent_coef=cfg.entropy_coef,
-            target_kl=cfg.kl_target,
+            learning_rate=ppo.lr,
+            n_steps=ppo.n_steps,
+            batch_size=max(1, cfg.batch_size // ppo.num_mini_batches),
+            n_epochs=ppo.n_epochs,
+            gamma=ppo.gamma,
+            gae_lambda=ppo.gae_lambda,
+            clip_range=ppo.clip_range,
+            ent_coef=ppo.entropy_coef,
+            target_kl=ppo.desired_kl,
             policy_kwargs=policy_kwargs,
             tensorboard_log=str(run_dir / "tb"),
             seed=cfg.seed,
@@ -75,6 +78,7 @@ class Sb3Runner:
 
     @property
     def env_steps(self) -> int:
+        """Environment steps taken so far."""
         return int(self.model.num_timesteps)
 
     def _critic_layers(self) -> list[nn.Linear]:
@@ -82,23 +86,24 @@ class Sb3Runner:
         return [*linear_layers(policy.mlp_extractor.value_net), policy.value_net]
 
     def actor_layers(self) -> list[nn.Linear]:
+        """Linear layers of the actor's mean, in forward order."""
         policy = self.model.policy
         return [*linear_layers(policy.mlp_extractor.policy_net), policy.action_net]
 
     def warm_start(self, actor: dict[str, torch.Tensor], critic: dict[str, torch.Tensor]) -> None:
-        from parawalk.policies.networks import mlp
-
+        """Copy a cloned actor MLP and a pretrained critic MLP into SB3's policy."""
         obs_dim = self.model.observation_space.shape[0]
         act_dim = self.action_space.shape[0]
         for sd, dst, out in (
             (actor, self.actor_layers(), act_dim),
             (critic, self._critic_layers(), 1),
         ):
-            src = mlp(obs_dim, self.cfg.hidden, out, self.cfg.activation)
+            src = mlp(obs_dim, self.cfg.policy.hidden, out, self.cfg.policy.activation)
             src.load_state_dict(sd)
             copy_linear_weights(linear_layers(src), dst)
 
     def state(self) -> dict[str, Any]:
+        """Policy, optimiser and counters, for a checkpoint."""
         return {
             "policy": self.model.policy.state_dict(),
             "optimizer": self.model.policy.optimizer.state_dict(),
@@ -108,6 +113,7 @@ class Sb3Runner:
         }
 
     def load_state(self, state: dict[str, Any]) -> None:
+        """Restore a :meth:`state`."""
         self.model.policy.load_state_dict(state["policy"])
         self.model.policy.optimizer.load_state_dict(state["optimizer"])
         self.model.num_timesteps = int(state["num_timesteps"])
@@ -115,6 +121,7 @@ class Sb3Runner:
         self.iterations = int(state["iterations"])
 
     def episode_stats(self) -> tuple[float, float]:
+        """Mean raw return and length of the recent training episodes (NaN if none ended)."""
         episodes = list(self.model.ep_info_buffer or [])
         if not episodes:
             return math.nan, math.nan
@@ -122,7 +129,9 @@ class Sb3Runner:
             np.mean([e["l"] for e in episodes])
         )
 
-    def learn(self, on_checkpoint: Any, progress: Any) -> None:
+    def learn(self, on_checkpoint: Callable[[], None], progress: Any) -> None:
+        """Train to ``steps``; ``on_checkpoint()`` every ``checkpoint_every`` iterations and at
+        the end."""
         from stable_baselines3.common.callbacks import BaseCallback
 
         runner = self
@@ -159,4 +168,5 @@ class Sb3Runner:
         progress.refresh()
 
     def close(self) -> None:
+        """Close the environments."""
         self.model.get_env().close()

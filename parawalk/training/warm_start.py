@@ -13,7 +13,8 @@ starts from a clone:
 3. **Clone, critic and a small std.** The actor is regressed on the expert actions; the critic is
    regressed on discounted returns of the same rollouts (truncated episodes bootstrapped by the
    critic itself), so PPO's first advantages are meaningful instead of noise; the learners then
-   start with a small action std (``TrainConfig.log_std_warm``, about exp(-2)).
+   start with a small action std (the ``"warm"`` preset's ``policy.init_log_std``, -2: about
+   0.14, see :data:`parawalk.training.config.PRESETS`).
 """
 
 from __future__ import annotations
@@ -21,12 +22,13 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+import gymnasium as gym
 import numpy as np
 import torch
 from torch import nn
 
 from parawalk.policies.networks import mlp
-from parawalk.training.config import TrainConfig
+from parawalk.training.config import RunCfg, TrainCfg
 from parawalk.training.envs import ObsNormalizer, critic_observation, make_env
 
 
@@ -55,7 +57,7 @@ class Rollouts:
         return self.obs, self.final_obs
 
 
-def expert_action(env) -> np.ndarray:
+def expert_action(env: gym.Env) -> np.ndarray:
     """The action that tracks the reference at the environment's current state."""
     reference = getattr(env.unwrapped, "reference_action", None)
     if callable(reference):
@@ -64,10 +66,11 @@ def expert_action(env) -> np.ndarray:
 
 
 def collect_reference_rollouts(
-    cfg: TrainConfig, episodes: int, action_noise: float, seed: int
+    run: RunCfg, episodes: int, action_noise: float, seed: int
 ) -> Rollouts:
-    """Run the expert plus noise for ``episodes`` episodes; label states with the expert action."""
-    env = make_env(cfg)
+    """Run the expert plus noise for ``episodes`` episodes of the run's environment; label
+    states with the expert action."""
+    env = make_env(run)
     rng = np.random.default_rng(seed)
     low, high = env.action_space.low, env.action_space.high
     obs, critic, actions, rewards, ends, terminated, final_obs, final_critic = (
@@ -127,12 +130,12 @@ def _regress(
 
 
 def behaviour_clone(
-    rollouts: Rollouts, norm: ObsNormalizer, cfg: TrainConfig
+    rollouts: Rollouts, norm: ObsNormalizer, cfg: TrainCfg
 ) -> tuple[nn.Sequential, float]:
     """An actor MLP (normalised observation -> action) fitted to the expert; and its final MSE."""
     torch.manual_seed(cfg.seed)
     obs_dim, act_dim = rollouts.obs.shape[1], rollouts.actions.shape[1]
-    net = mlp(obs_dim, cfg.hidden, act_dim, cfg.activation)
+    net = mlp(obs_dim, cfg.policy.hidden, act_dim, cfg.policy.activation)
     w = cfg.warm
     loss = _regress(
         net, norm(rollouts.obs), rollouts.actions, w.bc_epochs, w.batch_size, w.lr, cfg.seed
@@ -154,24 +157,25 @@ def discounted_returns(rollouts: Rollouts, gamma: float, tail_values: np.ndarray
 
 
 def pretrain_critic(
-    rollouts: Rollouts, norm: ObsNormalizer, cfg: TrainConfig, privileged: bool
+    rollouts: Rollouts, norm: ObsNormalizer, cfg: TrainCfg, privileged: bool
 ) -> tuple[nn.Sequential, float]:
     """A critic MLP fitted to the discounted returns of the reference rollouts (rewards scaled
-    by ``cfg.reward_scale``, as the learner sees them); and its MSE.
+    by ``cfg.ppo.reward_scale``, as the learner sees them); and its MSE.
 
     Truncated episodes first continue with the stationary value ``mean reward / (1 - gamma)``,
     then with the fitted critic's value of their final state (one refit). ``privileged``: the
     critic reads the privileged observation (``norm`` must then be its normaliser).
     """
     torch.manual_seed(cfg.seed + 1)
-    rollouts = dataclasses.replace(rollouts, rewards=cfg.reward_scale * rollouts.rewards)
+    ppo = cfg.ppo
+    rollouts = dataclasses.replace(rollouts, rewards=ppo.reward_scale * rollouts.rewards)
     x, x_final = (norm(v) for v in rollouts.value_inputs(privileged))
-    net = mlp(x.shape[1], cfg.hidden, 1, cfg.activation)
+    net = mlp(x.shape[1], cfg.policy.hidden, 1, cfg.policy.activation)
     w = cfg.warm
-    tail = np.full(len(rollouts.ends), rollouts.rewards.mean() / (1.0 - cfg.gamma))
+    tail = np.full(len(rollouts.ends), rollouts.rewards.mean() / (1.0 - ppo.gamma))
     loss = 0.0
     for round_ in range(2):
-        targets = discounted_returns(rollouts, cfg.gamma, tail)[:, None]
+        targets = discounted_returns(rollouts, ppo.gamma, tail)[:, None]
         epochs = w.critic_epochs if round_ == 0 else max(1, w.critic_epochs // 2)
         loss = _regress(net, x, targets, epochs, w.batch_size, w.lr, cfg.seed + round_)
         with torch.no_grad():
