@@ -17,10 +17,11 @@ Per episode it measures:
 * ``peak_torque_ratio`` / ``rms_torque_ratio``: largest and RMS actuator torque over its limit
   (sampled at the policy rate), per actuator, and their maxima;
 * ``closure_pos_m`` / ``closure_rot_rad``: largest loop-closure violation (complete robot);
-* ``knee_flexion_min_rad``: the straightest knee (the four-bar's dead centre lies at
-  ``robots.battobot.description.KNEE_DEAD_CENTRES[0]``), and on the complete robot
-  ``knee_motor_torque_peak_nm`` / ``knee_motor_speed_peak_radps``: the knee motors' largest
-  torque and speed (NaN on the simplified model, which has no knee motor).
+* for each linkage of the robot with dead centres (its spec's ``RobotCfg.linkages``: on the
+  BattoBot the knee's four-bar, ``knee``), ``<linkage>_flexion_min_rad``: the smallest value of
+  the first joint it drives (the straightest knee, against the lower dead centre), and on the
+  complete robot ``<linkage>_motor_torque_peak_nm`` / ``<linkage>_motor_speed_peak_radps``: its
+  motors' largest torque and speed (NaN on the simplified model, which has no such motor).
 
 The policy is the best one kept by the selection during training (``<run>/best``, see
 :class:`PolicySelector`), unless asked for the final one or the run has none.
@@ -41,43 +42,94 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from parawalk.envs.rendering import write_mp4
 from parawalk.policies import Policy, load_policy
+from parawalk.robots import Linkage, RobotCfg
 from parawalk.training import checkpoints as ck
-from parawalk.training.config import TrainConfig
+from parawalk.training.config import RunCfg
+from parawalk.training.envs import make_env
 from parawalk.training.transfer import SerialPolicyOnComplete, complete_gait_path
+from parawalk.utils.io import write_json
+
+#: per linkage with dead centres, the suffixes of its metrics: the smallest value of its first
+#: driven joint (summarised by the minimum), its motors' peak torque and speed (by the maximum)
+LINKAGE_MIN = "_flexion_min_rad"
+LINKAGE_PEAKS = ("_motor_torque_peak_nm", "_motor_speed_peak_radps")
 
 
-def serial_gait_path(cfg: TrainConfig) -> Path:
-    """The simplified reference of a run (its own, else the package's default)."""
+def singular_linkages(cfg: RobotCfg) -> list[Linkage]:
+    """The robot's linkages with dead centres, whose distance to them evaluation reports."""
+    return [link for link in cfg.linkages if link.dead_centres]
+
+
+def serial_gait_path(run: RunCfg) -> Path:
+    """The simplified reference of a run (its own, else the robot's shipped one)."""
     from parawalk.gaits.reference_gait import default_gait_path
 
-    return Path(cfg.reference) if cfg.reference else default_gait_path("simplified")
+    task = run.task
+    return Path(task.gait) if task.gait else default_gait_path("simplified", task.robot)
 
 
 def make_eval_env(
-    cfg: TrainConfig,
+    run: RunCfg,
     robot: str,
     work_dir: Path,
     reset_noise: float,
     randomize: bool,
     render_mode: str | None = None,
 ) -> gym.Env:
-    """The environment a policy of run ``cfg`` is evaluated in, on the ``robot`` model."""
-    import parawalk.envs  # noqa: F401  (registers the environments)
-    from parawalk.envs.config import EnvConfig
-
-    env_cfg = dataclasses.replace(EnvConfig(), actuation=robot, reset_noise_scale=reset_noise)
-    kwargs: dict[str, Any] = {**cfg.make_env_kwargs(), "actuation": robot, "config": env_cfg}
-    kwargs["randomize"] = randomize
-    transfer = cfg.actuation == "simplified" and robot == "complete"
-    if transfer:
-        kwargs["gait"] = str(complete_gait_path(serial_gait_path(cfg), work_dir))
-    elif robot != cfg.actuation:
-        raise ValueError(f"a {cfg.actuation} policy cannot be evaluated on the {robot} robot")
-    if render_mode is not None:
-        kwargs["render_mode"] = render_mode
-    env = gym.make(cfg.env_id, **kwargs)
+    """The environment a policy of ``run`` is evaluated in, on the ``robot`` model (a variant):
+    the run's task with ``reset_noise`` and the randomisation on or off."""
+    task = run.task
+    transfer = task.actuation == "simplified" and robot == "complete"
+    if not transfer and robot != task.actuation:
+        raise ValueError(f"a {task.actuation} policy cannot be evaluated on the {robot} robot")
+    gait = (
+        str(complete_gait_path(serial_gait_path(run), work_dir, task.robot))
+        if transfer
+        else task.gait
+    )
+    eval_task = dataclasses.replace(
+        task,
+        actuation=robot,
+        gait=gait,
+        reset_noise_scale=reset_noise,
+        randomization=dataclasses.replace(task.randomization, enabled=randomize),
+    )
+    env = make_env(run, eval_task, render_mode)
     return SerialPolicyOnComplete(env) if transfer else env
+
+
+class _LinkageWatch:
+    """How close an episode comes to a linkage's dead centres: the smallest value of the first
+    joint it drives (both legs), its motors' largest torque and speed (when they are actuated)."""
+
+    def __init__(self, walk: Any, link: Linkage) -> None:
+        robot, cfg = walk.robot, walk.robot.cfg
+        self.name = link.name
+        joints = [robot.serial_joints.index(j) for j in cfg.per_leg(link.joints[:1])]
+        self.joint_q = walk.serial_qpos_index[joints]
+        actuated = robot.actuated_joints
+        self.motors = [actuated.index(m) for m in cfg.per_leg(link.motors) if m in actuated]
+        self.motor_v = walk.model.jnt_dofadr[walk.model.actuator_trnid[self.motors, 0]]
+        self.joint_min, self.torque, self.speed = np.inf, 0.0, 0.0
+
+    def update(self, data: Any) -> None:
+        """Fold in the current state."""
+        self.joint_min = min(self.joint_min, float(data.qpos[self.joint_q].min()))
+        if self.motors:
+            self.torque = max(self.torque, float(np.abs(data.actuator_force[self.motors]).max()))
+            self.speed = max(self.speed, float(np.abs(data.qvel[self.motor_v]).max()))
+
+    def metrics(self) -> dict[str, float]:
+        """The episode's metrics, named after the linkage."""
+        nan = float("nan")
+        torque, speed = LINKAGE_PEAKS
+        return {
+            f"{self.name}{LINKAGE_MIN}": self.joint_min,
+            f"{self.name}{torque}": self.torque if self.motors else nan,
+            f"{self.name}{speed}": self.speed if self.motors else nan,
+        }
 
 
 def run_episode(
@@ -89,10 +141,7 @@ def run_episode(
     x0, x0_ref = walk.data.qpos[:2].copy(), walk.reference_state().qpos[:2].copy()
     limits = walk.model.actuator_forcerange[:, 1]
     sq_err, peak, sq_tau, closure_pos, closure_rot = [], np.zeros(walk.model.nu), 0.0, 0.0, 0.0
-    knees = walk.serial_qpos_index[[n.endswith("_knee") for n in walk.robot.serial_joints]]
-    knee_motors = [i for i, n in enumerate(walk.robot.actuated_joints) if n.endswith("knee_motor")]
-    knee_dofs = [walk.model.jnt_dofadr[walk.model.actuator_trnid[a, 0]] for a in knee_motors]
-    flexion_min, knee_torque, knee_speed = np.inf, 0.0, 0.0
+    linkages = [_LinkageWatch(walk, link) for link in singular_linkages(walk.robot.cfg)]
     steps, terminated = 0, False
     horizon = min(walk.cfg.termination.max_episode_s, walk.reference.duration)
     while True:
@@ -105,12 +154,8 @@ def run_episode(
         sq_tau = sq_tau + ratio**2
         closure_pos = max(closure_pos, float(info["closure_pos"]))
         closure_rot = max(closure_rot, float(info["closure_rot"]))
-        flexion_min = min(flexion_min, float(walk.data.qpos[knees].min()))
-        if knee_motors:
-            knee_torque = max(
-                knee_torque, float(np.abs(walk.data.actuator_force[knee_motors]).max())
-            )
-            knee_speed = max(knee_speed, float(np.abs(walk.data.qvel[knee_dofs]).max()))
+        for watch in linkages:
+            watch.update(walk.data)
         if frames is not None:
             frames.append(env.render())
         if terminated or truncated:
@@ -118,7 +163,7 @@ def run_episode(
     duration = steps * walk.dt
     ref_end = walk.reference_state()
     rms = np.sqrt(sq_tau / steps)
-    return {
+    result = {
         "seed": seed,
         "success": bool(not terminated and duration >= horizon - walk.dt),
         "end": (info.get("termination") or "terminated") if terminated else "time",
@@ -134,10 +179,10 @@ def run_episode(
         "peak_torque_ratio_per_actuator": peak.tolist(),
         "closure_pos_m": closure_pos,
         "closure_rot_rad": closure_rot,
-        "knee_flexion_min_rad": flexion_min,
-        "knee_motor_torque_peak_nm": knee_torque if knee_motors else float("nan"),
-        "knee_motor_speed_peak_radps": knee_speed if knee_motors else float("nan"),
     }
+    for watch in linkages:
+        result |= watch.metrics()
+    return result
 
 
 #: first episode seed of the selection evaluations during training (``parawalk eval`` uses 0..)
@@ -145,7 +190,7 @@ SELECTION_SEED = 1000
 
 
 class PolicySelector:
-    """Scores policies during training, on ``cfg.select_robot``, from the start of the reference.
+    """Scores policies during training, on ``select_robot``, from the start of the reference.
 
     A policy's score is ``(mean time walked, -mean distance to the reference base at the end)``
     over ``episodes`` episodes (seeds from :data:`SELECTION_SEED`, joint noise ``reset_noise``):
@@ -153,12 +198,14 @@ class PolicySelector:
     """
 
     def __init__(
-        self, cfg: TrainConfig, work_dir: Path, episodes: int, reset_noise: float = 0.02
+        self, run: RunCfg, work_dir: Path, episodes: int, reset_noise: float = 0.02
     ) -> None:
-        self.env = make_eval_env(cfg, cfg.select_robot, work_dir, reset_noise, randomize=False)
+        robot = run.train.select_robot
+        self.env = make_eval_env(run, robot, work_dir, reset_noise, randomize=False)
         self.episodes = episodes
 
     def score(self, policy: Policy) -> dict[str, Any]:
+        """Mean time walked, base error, speed and success rate of ``policy``."""
         eps = [run_episode(self.env, policy, SELECTION_SEED + k) for k in range(self.episodes)]
         summary = summarize(eps)
         return {k: summary[k] for k in ("duration_s", "base_error_m", "speed_mps", "success_rate")}
@@ -171,15 +218,8 @@ class PolicySelector:
         return (a["duration_s"], -a["base_error_m"]) > (b["duration_s"], -b["base_error_m"])
 
     def close(self) -> None:
+        """Close the evaluation environment."""
         self.env.close()
-
-
-def write_video(path: Path, frames: list[np.ndarray], fps: int) -> None:
-    import imageio.v2 as imageio
-
-    tmp = path.with_name(f".{path.stem}.tmp.mp4")
-    imageio.mimwrite(tmp, frames, fps=fps, macro_block_size=1)
-    tmp.replace(path)
 
 
 def summarize(episodes: list[dict[str, Any]]) -> dict[str, float]:
@@ -196,18 +236,11 @@ def summarize(episodes: list[dict[str, Any]]) -> dict[str, float]:
             "reference_speed_mps",
         )
     }
-    worst = {
-        k: float(np.max([e[k] for e in episodes]))
-        for k in (
-            "peak_torque_ratio",
-            "rms_torque_ratio",
-            "closure_pos_m",
-            "closure_rot_rad",
-            "knee_motor_torque_peak_nm",
-            "knee_motor_speed_peak_radps",
-        )
-    }
-    worst["knee_flexion_min_rad"] = float(np.min([e["knee_flexion_min_rad"] for e in episodes]))
+    peaks = ("peak_torque_ratio", "rms_torque_ratio", "closure_pos_m", "closure_rot_rad")
+    peaks += tuple(k for k in episodes[0] if k.endswith(LINKAGE_PEAKS))
+    worst = {k: float(np.max([e[k] for e in episodes])) for k in peaks}
+    for k in (k for k in episodes[0] if k.endswith(LINKAGE_MIN)):
+        worst[k] = float(np.min([e[k] for e in episodes]))
     ends: dict[str, int] = {}
     for e in episodes:
         ends[e["end"]] = ends.get(e["end"], 0) + 1
@@ -240,16 +273,16 @@ def evaluate(
     directory) and returns the summary and the episodes.
     """
     run_dir = Path(run_dir)
-    cfg = ck.load_run_config(run_dir)
+    run = ck.load_run_config(run_dir)
     out = Path(out_dir) if out_dir is not None else run_dir
     policy_path, chosen = ck.policy_dir(run_dir, which)
     policy = load_policy(policy_path)
-    env = make_eval_env(cfg, robot, out, reset_noise, randomize)
+    env = make_eval_env(run, robot, out, reset_noise, randomize)
     episodes = [run_episode(env, policy, seed) for seed in range(seeds)]
     env.close()
     result: dict[str, Any] = {
         "run": str(run_dir),
-        "trained_on": cfg.actuation,
+        "trained_on": run.task.actuation,
         "robot": robot,
         "policy": chosen,
         "env_steps": policy.metadata.get("env_steps"),
@@ -259,23 +292,22 @@ def evaluate(
         "episodes": episodes,
     }
     if video:
-        result["video"] = _record(cfg, robot, out, reset_noise, randomize, policy)
-    ck.write_json(out / f"eval_{robot}.json", result)
+        result["video"] = _record(run, robot, out, reset_noise, randomize, policy)
+    write_json(out / f"eval_{robot}.json", result)
     return result
 
 
 def _record(
-    cfg: TrainConfig, robot: str, out: Path, reset_noise: float, randomize: bool, policy: Policy
+    run: RunCfg, robot: str, out: Path, reset_noise: float, randomize: bool, policy: Policy
 ) -> str | None:
     """Record the seed-0 episode; ``None`` (and a message) when rendering is unavailable."""
     try:
-        env = make_eval_env(cfg, robot, out, reset_noise, randomize, render_mode="rgb_array")
+        env = make_eval_env(run, robot, out, reset_noise, randomize, render_mode="rgb_array")
         frames: list[np.ndarray] = []
         run_episode(env, policy, 0, frames)
         fps = env.metadata.get("render_fps", 50)
         env.close()
-        path = out / f"eval_{robot}.mp4"
-        write_video(path, frames, fps)
+        path = write_mp4(frames, out / f"eval_{robot}.mp4", fps)
     except Exception as exc:  # rendering needs an OpenGL backend (MUJOCO_GL=egl or osmesa)
         print(f"video skipped: offscreen rendering is unavailable ({type(exc).__name__}: {exc})")
         return None

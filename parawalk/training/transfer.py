@@ -22,20 +22,17 @@ import gymnasium as gym
 import numpy as np
 import pinocchio as pin
 
-from parawalk.gaits.reference_gait import ReferenceGait
+from parawalk.gaits.reference_gait import GaitLayout, ReferenceGait
 from parawalk.robots import Robot, load
 
-#: slices of the walking environment's observation (see parawalk.envs.walk_env): gravity and
-#: angular velocity of the base; gait phase, commanded speed, base velocity and offset from the
-#: reference path. Joint positions (6-17), velocities (18-29) and the previous action (30-41)
-#: are the actuators' and are replaced.
-BASE, COMMAND = slice(0, 6), slice(42, 50)
-#: serial joint positions and velocities in WalkEnv.privileged_observation()
-PRIV_SERIAL_POS, PRIV_SERIAL_VEL = slice(1, 13), slice(13, 25)
+#: the simplified model's observation terms that are the actuators' (its serial joints'), and the
+#: complete environment's critic-group terms that hold their values; every other term of the
+#: policy group is the same on both models
+SERIAL_TERMS = {"joint_pos": "serial_joint_pos", "joint_vel": "serial_joint_vel"}
 
 
-def complete_gait_from_serial(gait: ReferenceGait, robot: Robot | None = None) -> ReferenceGait:
-    """The complete-model gait that moves the serial joints as ``gait`` does.
+def complete_gait_from_serial(gait: ReferenceGait, robot: Robot) -> ReferenceGait:
+    """The gait of ``robot`` (its complete model) that moves the serial joints as ``gait`` does.
 
     Raises:
         ValueError: ``gait`` is not a serial (simplified) gait.
@@ -43,7 +40,8 @@ def complete_gait_from_serial(gait: ReferenceGait, robot: Robot | None = None) -
     """
     if gait.variant != "simplified":
         raise ValueError(f"expected a simplified-model gait, got variant {gait.variant!r}")
-    robot = robot or load("battobot", "complete")
+    if robot.variant != "complete":
+        raise ValueError(f"expected a complete model, got variant {robot.variant!r}")
     q = np.empty((len(gait.t), robot.model.nq))
     guess = robot.q0.copy()
     for k, serial in enumerate(gait.serial_q):
@@ -73,23 +71,28 @@ def complete_gait_from_serial(gait: ReferenceGait, robot: Robot | None = None) -
         serial_q=gait.serial_q.copy(),
         serial_v=gait.serial_v.copy(),
         metadata=metadata,
+        layout=GaitLayout.of(robot),
     )
 
 
-def complete_gait_path(serial_gait: str | Path, out_dir: str | Path) -> Path:
-    """Convert ``serial_gait`` once into ``out_dir`` (reused when already there); its path."""
+def complete_gait_path(serial_gait: str | Path, out_dir: str | Path, robot: str) -> Path:
+    """Convert ``serial_gait`` once into ``out_dir`` for ``robot``'s complete model (reused when
+    already there); its path."""
     out = Path(out_dir) / f"{Path(serial_gait).stem}_as_complete.npz"
     if not out.is_file():
-        complete_gait_from_serial(ReferenceGait.load(serial_gait)).save(out)
+        gait = ReferenceGait.load(serial_gait)
+        complete_gait_from_serial(gait, load(robot, "complete")).save(out)
     return out
 
 
 class SerialPolicyOnComplete(gym.Wrapper):
     """A complete-robot walking environment driven by a policy of the simplified model.
 
-    Observation and action spaces are those of the simplified environment (50 and 12). The
-    wrapped environment must simulate the complete robot on a reference that moves the serial
-    joints as the policy's simplified reference does (:func:`complete_gait_from_serial`).
+    Observation and action spaces are those of the simplified environment: its policy group,
+    term by term, with the serial joints' positions and velocities (read from the complete
+    environment's critic group) for the actuators' and the serial action for the previous one.
+    The wrapped environment must simulate the complete robot on a reference that moves the
+    serial joints as the policy's simplified reference does (:func:`complete_gait_from_serial`).
     """
 
     def __init__(self, env: gym.Env) -> None:
@@ -100,26 +103,38 @@ class SerialPolicyOnComplete(gym.Wrapper):
         self.robot: Robot = walk.robot
         self._motor_q = self.robot.q_index(self.robot.motor_joints)
         self._scale = walk.cfg.action_scale
-        self._serial_action = np.zeros(12)
+        n = len(self.robot.serial_joints)
+        self._serial_action = np.zeros(n)
         self._q = self.robot.q0.copy()
+        # (source, slice) per term of the simplified policy group, in order
+        self._terms: list[tuple[str, slice]] = []
+        for name in walk.observation_structure:
+            if name in SERIAL_TERMS:
+                self._terms.append(("critic", walk.observation_index(SERIAL_TERMS[name], "critic")))
+            elif name == "last_action":
+                self._terms.append(("action", slice(0, n)))
+            else:
+                self._terms.append(("obs", walk.observation_index(name)))
+        size = sum(index.stop - index.start for _, index in self._terms)
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (size,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (n,), np.float32)
 
-    def _observation(self, obs: np.ndarray) -> np.ndarray:
-        priv = self.env.unwrapped.privileged_observation()
-        return np.concatenate(
-            [
-                obs[BASE],
-                priv[PRIV_SERIAL_POS],
-                priv[PRIV_SERIAL_VEL],
-                self._serial_action,
-                obs[COMMAND],
-            ]
-        ).astype(np.float32)
+    def _observation(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        sources = {
+            "obs": obs,
+            "critic": info["observations"]["critic"],
+            "action": self._serial_action,
+        }
+        return np.concatenate([sources[src][index] for src, index in self._terms]).astype(
+            np.float32
+        )
 
     def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
+        """Reset the complete environment; the simplified model's first observation."""
         obs, info = self.env.reset(**kwargs)
-        self._serial_action = np.zeros(12)
+        self._serial_action = np.zeros(len(self._serial_action))
         self._q = self.robot.qpos_to_q(self.env.unwrapped.data.qpos)
-        return self._observation(obs), info
+        return self._observation(obs, info), info
 
     def motor_action(self, serial_action: np.ndarray) -> np.ndarray:
         """The complete environment's motor residual realising a serial residual (closed-loop IK
@@ -134,7 +149,8 @@ class SerialPolicyOnComplete(gym.Wrapper):
         return np.clip((motor_target - ref.qpos[walk.actuated_qpos_index]) / self._scale, -1.0, 1.0)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Step the complete robot with the motor residual of the serial ``action``."""
         motor = self.motor_action(np.asarray(action, dtype=float))
         obs, reward, terminated, truncated, info = self.env.step(motor.astype(np.float32))
         self._serial_action = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
-        return self._observation(obs), reward, terminated, truncated, info
+        return self._observation(obs, info), reward, terminated, truncated, info
