@@ -35,14 +35,10 @@ import pinocchio as pin  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from linkages import humanoid  # noqa: E402
+from linkages import humanoid, regularised_model  # noqa: E402
 
 from parawalk.dynamics import KinematicConstraint  # noqa: E402
-from parawalk.ocp import (  # noqa: E402
-    ActuationModelJointSelection,
-    DifferentialActionModelClosedLoopFwdDynamics,
-)
-from parawalk.robots import load  # noqa: E402
+from parawalk.robots import DEFAULT_ROBOT, load  # noqa: E402
 
 
 def time_us(fn: Callable[[], None], calls: int) -> float:
@@ -71,7 +67,7 @@ def models() -> dict[str, tuple[pin.Model, list, np.ndarray, list[int]]]:
             link.actuated,
         )
     }
-    robot = load("battobot", variant="complete")
+    robot = load(DEFAULT_ROBOT, variant="complete")
     model = robot.model
     feet = [KinematicConstraint.contact(model, f, q=robot.q0, kd=100.0) for f in robot.feet_frames]
     motors = [model.joints[model.getJointId(n)].idx_v for n in robot.motor_joints]
@@ -89,8 +85,6 @@ def models() -> dict[str, tuple[pin.Model, list, np.ndarray, list[int]]]:
 def bench_model(
     model: pin.Model, constraints: list, q0: np.ndarray, actuated: list[int], calls: int
 ) -> dict[str, tuple[float, float]]:
-    state = crocoddyl.StateMultibody(model)
-    actuation = ActuationModelJointSelection(state, actuated)
     x0 = np.concatenate([q0, np.zeros(model.nv)])
     rng = np.random.default_rng(0)
     x = np.concatenate(
@@ -99,29 +93,11 @@ def bench_model(
             rng.standard_normal(model.nv),
         ]
     )
-    u = rng.standard_normal(actuation.nu)
-
-    def costs() -> crocoddyl.CostModelSum:
-        out = crocoddyl.CostModelSum(state, actuation.nu)
-        out.addCost(
-            "x",
-            crocoddyl.CostModelResidual(
-                state, crocoddyl.ResidualModelState(state, x0, actuation.nu)
-            ),
-            1.0,
-        )
-        out.addCost(
-            "u",
-            crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelControl(state, actuation.nu)),
-            1e-3,
-        )
-        return out
+    u = rng.standard_normal(len(actuated))
 
     rows: dict[str, tuple[float, float]] = {}
     dams = {
-        backend: DifferentialActionModelClosedLoopFwdDynamics(
-            state, actuation, constraints, costs(), backend=backend
-        )
+        backend: regularised_model(model, actuated, constraints, x0, 1.0, 1e-3, backend)
         for backend in ("analytical", "pinocchio")
     }
     dams["numdiff"] = crocoddyl.DifferentialActionModelNumDiff(dams["analytical"], False)

@@ -8,16 +8,21 @@
   bar) and optional foot contacts (left 6D, right 3D), all holding at the returned ``q0``.
 
 Each builder returns a :class:`Linkage` whose ``q0`` lies on the constraint manifold.
+:func:`regularised_model` puts one into a Crocoddyl action model with regularisation costs (the
+tiny OCPs of the tests and the dynamics benchmark); :func:`rel_err` and
+:func:`assert_derivatives_match` compare derivatives with finite differences.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import crocoddyl
 import numpy as np
 import pinocchio as pin
 
 from parawalk.dynamics import KinematicConstraint
+from parawalk.ocp import ActuationModelJointSelection, DifferentialActionModelClosedLoopFwdDynamics
 
 Y = np.array([0.0, 1.0, 0.0])
 
@@ -317,3 +322,54 @@ def finite_differences(dyn, data, q: np.ndarray, v: np.ndarray, tau: np.ndarray)
     )
     dyn.forward(data, q, v, tau)
     return fd_q, fd_v, fd_tau
+
+
+def rel_err(a: np.ndarray, b: np.ndarray) -> float:
+    """Relative error of ``a`` against ``b``."""
+    return float(np.linalg.norm(a - b) / max(np.linalg.norm(b), 1e-12))
+
+
+def assert_derivatives_match(d, fds, nv: int, check_lambda: bool = True) -> None:
+    """The derivatives ``d`` (of ``constrained_dynamics_derivatives``) within 1e-6 of the finite
+    differences ``fds`` (of :func:`finite_differences`), block by block."""
+    blocks = {
+        "q": (d.ddq_dq, d.dlambda_dq),
+        "v": (d.ddq_dv, d.dlambda_dv),
+        "tau": (d.ddq_dtau, d.dlambda_dtau),
+    }
+    for (wrt, (dddq, dlam)), fd in zip(blocks.items(), fds, strict=True):
+        assert rel_err(dddq, fd[:nv]) <= 1e-6, f"d ddq / d {wrt}"
+        if check_lambda:
+            assert rel_err(dlam, fd[nv:]) <= 1e-6, f"d lambda / d {wrt}"
+
+
+def regularised_model(
+    model: pin.Model,
+    actuated: list[int],
+    constraints: list,
+    x_ref: np.ndarray,
+    weight_x: float = 1.0,
+    weight_u: float = 0.0,
+    backend: str = "analytical",
+) -> DifferentialActionModelClosedLoopFwdDynamics:
+    """The closed-loop action model of ``model`` with its ``constraints``, torques on the
+    ``actuated`` velocity indices, and costs: the state toward ``x_ref`` (``weight_x``) and,
+    when ``weight_u`` is not 0, the controls toward 0."""
+    state = crocoddyl.StateMultibody(model)
+    actuation = ActuationModelJointSelection(state, actuated)
+    nu = actuation.nu
+    costs = crocoddyl.CostModelSum(state, nu)
+    costs.addCost(
+        "x",
+        crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelState(state, x_ref, nu)),
+        weight_x,
+    )
+    if weight_u:
+        costs.addCost(
+            "u",
+            crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelControl(state, nu)),
+            weight_u,
+        )
+    return DifferentialActionModelClosedLoopFwdDynamics(
+        state, actuation, constraints, costs, backend=backend
+    )

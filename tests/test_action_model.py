@@ -8,17 +8,13 @@ import crocoddyl
 import numpy as np
 import pinocchio as pin
 import pytest
-from linkages import humanoid, project, spatial_four_bar
+from linkages import humanoid, project, regularised_model, rel_err, spatial_four_bar
 
 from parawalk.dynamics import BACKENDS, KinematicConstraint
 from parawalk.ocp import ActuationModelJointSelection, DifferentialActionModelClosedLoopFwdDynamics
-from parawalk.robots import load
+from parawalk.robots import DEFAULT_ROBOT, load
 
 H = 1e-5
-
-
-def rel_err(a: np.ndarray, b: np.ndarray) -> float:
-    return float(np.linalg.norm(a - b) / max(np.linalg.norm(b), 1e-12))
 
 
 def force_costs(
@@ -161,7 +157,7 @@ def test_matches_crocoddyl_contact_dynamics(backend: str) -> None:
 
 @cache
 def biped_model(support: str, backend: str):
-    robot = load("battobot", variant="complete")
+    robot = load(DEFAULT_ROBOT, variant="complete")
     model = robot.model
     state = crocoddyl.StateMultibody(model)
     motors = [model.getJointId(n) for n in robot.motor_joints]
@@ -282,32 +278,11 @@ def test_tiny_ocp_holds_the_four_bar(backend: str) -> None:
     q_hold = project(
         model, link.constraints, pin.integrate(model, link.q0, 0.2 * np.ones(model.nv))
     )
-    state = crocoddyl.StateMultibody(model)
-    actuation = ActuationModelJointSelection(state, link.actuated)
     x_hold = np.concatenate([q_hold, np.zeros(model.nv)])
 
-    def costs(weight_u: float) -> crocoddyl.CostModelSum:
-        out = crocoddyl.CostModelSum(state, actuation.nu)
-        out.addCost(
-            "x",
-            crocoddyl.CostModelResidual(
-                state, crocoddyl.ResidualModelState(state, x_hold, actuation.nu)
-            ),
-            10.0,
-        )
-        if weight_u:
-            out.addCost(
-                "u",
-                crocoddyl.CostModelResidual(
-                    state, crocoddyl.ResidualModelControl(state, actuation.nu)
-                ),
-                weight_u,
-            )
-        return out
-
     def node(weight_u: float, dt: float) -> crocoddyl.IntegratedActionModelEuler:
-        dam = DifferentialActionModelClosedLoopFwdDynamics(
-            state, actuation, link.constraints, costs(weight_u), backend=backend
+        dam = regularised_model(
+            model, link.actuated, link.constraints, x_hold, 10.0, weight_u, backend
         )
         return crocoddyl.IntegratedActionModelEuler(dam, dt)
 
@@ -315,7 +290,7 @@ def test_tiny_ocp_holds_the_four_bar(backend: str) -> None:
     problem = crocoddyl.ShootingProblem(x_hold, [node(1e-4, 0.02)] * horizon, node(0.0, 0.0))
     solver = crocoddyl.SolverFDDP(problem)
     xs = [x_hold] * (horizon + 1)
-    us = [np.zeros(actuation.nu)] * horizon
+    us = [np.zeros(len(link.actuated))] * horizon
     initial_cost = problem.calc(problem.rollout(us), us)
     assert solver.solve(xs, us, 50)
     assert solver.cost < 1e-2 * initial_cost

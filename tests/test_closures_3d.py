@@ -19,10 +19,13 @@ import pinocchio as pin
 import pytest
 from linkages import (
     Linkage,
+    assert_derivatives_match,
     finite_differences,
     humanoid,
     planar_four_bar,
     project,
+    regularised_model,
+    rel_err,
     spatial_four_bar,
     spatial_four_bar_3d,
 )
@@ -32,11 +35,6 @@ from parawalk.dynamics.closed_loop_dynamics import ClosedLoopDynamicsData, const
 from parawalk.ocp import ActuationModelJointSelection, DifferentialActionModelClosedLoopFwdDynamics
 
 COMMON_JOINTS = ("crank", "lever", "u_joint_z")  # rod (3D model) = rod_b (spherical model)
-
-
-def rel_err(a: np.ndarray, b: np.ndarray) -> float:
-    """Frobenius-norm relative error of ``a`` with respect to ``b``."""
-    return float(np.linalg.norm(a - b) / max(np.linalg.norm(b), 1e-12))
 
 
 def _as_3d(link: Linkage, gains: tuple[float, float] | None = None) -> Linkage:
@@ -262,15 +260,7 @@ def test_analytical_derivatives_match_finite_differences(case: str, state: str) 
     dyn, data, q, v, tau, fds = problem(case, state)
     dyn.forward(data, q, v, tau)
     d = constrained_dynamics_derivatives(dyn, data, q, v, "analytical")
-    nv = dyn.model.nv
-    blocks = {
-        "q": (d.ddq_dq, d.dlambda_dq),
-        "v": (d.ddq_dv, d.dlambda_dv),
-        "tau": (d.ddq_dtau, d.dlambda_dtau),
-    }
-    for (wrt, (dddq, dlam)), fd in zip(blocks.items(), fds, strict=True):
-        assert rel_err(dddq, fd[:nv]) <= 1e-6, f"d ddq / d {wrt}"
-        assert rel_err(dlam, fd[nv:]) <= 1e-6, f"d lambda / d {wrt}"
+    assert_derivatives_match(d, fds, dyn.model.nv)
 
 
 @pytest.mark.parametrize("state", STATES)
@@ -312,25 +302,7 @@ def _action_model(
 ) -> DifferentialActionModelClosedLoopFwdDynamics:
     """The 3D-closed four-bar, crank actuated, state and control regularisation costs."""
     link = linkage("four_bar_3d")
-    state = crocoddyl.StateMultibody(link.model)
-    actuation = ActuationModelJointSelection(state, link.actuated)
-    costs = crocoddyl.CostModelSum(state, actuation.nu)
-    costs.addCost(
-        "x",
-        crocoddyl.CostModelResidual(
-            state, crocoddyl.ResidualModelState(state, x_ref, actuation.nu)
-        ),
-        10.0,
-    )
-    if weight_u:
-        costs.addCost(
-            "u",
-            crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelControl(state, actuation.nu)),
-            weight_u,
-        )
-    return DifferentialActionModelClosedLoopFwdDynamics(
-        state, actuation, link.constraints, costs, backend="analytical"
-    )
+    return regularised_model(link.model, link.actuated, link.constraints, x_ref, 10.0, weight_u)
 
 
 def _hold_state() -> np.ndarray:

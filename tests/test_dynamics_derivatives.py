@@ -15,10 +15,12 @@ import pinocchio as pin
 import pytest
 from linkages import (
     Linkage,
+    assert_derivatives_match,
     finite_differences,
     humanoid,
     planar_four_bar,
     project,
+    rel_err,
     spatial_four_bar,
 )
 
@@ -28,11 +30,11 @@ from parawalk.dynamics import (
     KinematicConstraint,
     constrained_dynamics_derivatives,
 )
-from parawalk.robots import load
+from parawalk.robots import DEFAULT_ROBOT, load
 
 
 def _biped(support: str) -> Linkage:
-    robot = load("battobot", variant="complete")
+    robot = load(DEFAULT_ROBOT, variant="complete")
     feet = [
         KinematicConstraint.contact(robot.model, f, q=robot.q0, kd=100.0) for f in robot.feet_frames
     ]
@@ -57,11 +59,6 @@ CASES = {
     "biped_flight": (lambda: _biped("flight"), True),
 }
 STATES = ("on_manifold", "off_manifold")
-
-
-def rel_err(a: np.ndarray, b: np.ndarray) -> float:
-    """Frobenius-norm relative error of ``a`` with respect to ``b``."""
-    return float(np.linalg.norm(a - b) / max(np.linalg.norm(b), 1e-12))
 
 
 @cache
@@ -105,16 +102,7 @@ def derivatives(case: str, state: str, backend: str):
 def test_derivatives_match_finite_differences(case: str, state: str, backend: str) -> None:
     dyn, _, _, _, _, fds = problem(case, state)
     d = derivatives(case, state, backend)
-    nv = dyn.model.nv
-    blocks = {
-        "q": (d.ddq_dq, d.dlambda_dq),
-        "v": (d.ddq_dv, d.dlambda_dv),
-        "tau": (d.ddq_dtau, d.dlambda_dtau),
-    }
-    for (wrt, (dddq, dlam)), fd in zip(blocks.items(), fds, strict=True):
-        assert rel_err(dddq, fd[:nv]) <= 1e-6, f"d ddq / d {wrt}"
-        if CASES[case][1]:
-            assert rel_err(dlam, fd[nv:]) <= 1e-6, f"d lambda / d {wrt}"
+    assert_derivatives_match(d, fds, dyn.model.nv, check_lambda=CASES[case][1])
 
 
 @pytest.mark.parametrize("state", STATES)
