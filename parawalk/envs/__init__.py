@@ -8,7 +8,7 @@ Importing ``parawalk`` registers one id per task, ``parawalk/<Task>-v0`` (the de
     import parawalk  # noqa: F401  (registers the environments)
 
     env = gym.make("parawalk/Walk-v0", actuation="complete")
-    env = gym.make("parawalk/Walk-Battobot-v0")  # the same task, the robot named in the id
+    env = gym.make("parawalk/Walk-BattoBot-v0")  # the same task, the robot named in the id
 
 or, with no import at all, ``gym.make("parawalk:parawalk/Walk-v0", ...)`` (Gymnasium imports the
 module named before the colon; Gymnasium 1.x no longer loads plugins from entry points). Every id
@@ -44,10 +44,10 @@ TASKS: dict[str, Task] = {"Walk": Task("parawalk.envs.walk_env:WalkEnv", TaskCfg
 
 def env_id(task: str, robot: str | None = None) -> str:
     """Gymnasium id of ``task`` on the default robot (``robot=None``) or on ``robot``:
-    ``parawalk/Walk-v0``, ``parawalk/Walk-Battobot-v0``."""
+    ``parawalk/Walk-v0``, ``parawalk/Walk-BattoBot-v0``."""
     if robot is None:
         return f"parawalk/{task}-v0"
-    return f"parawalk/{task}-{robot_cfg(robot).name.capitalize()}-v0"
+    return f"parawalk/{task}-{robot_cfg(robot).display_name}-v0"
 
 
 #: the id of the default task on the default robot

@@ -53,6 +53,7 @@ class RobotCfg:
         ocp_joint_q: per serial joint, the OCP's importance of its position (squared into the
             state cost's weights); loop joints get 0.
         ocp_joint_v: the same for its velocity.
+        title: the robot's name as people write it (Gymnasium ids, figures); empty: ``name``.
     """
 
     name: str
@@ -64,6 +65,7 @@ class RobotCfg:
     linkages: tuple[Linkage, ...] = ()
     ocp_joint_q: tuple[float, ...] = field(default=())
     ocp_joint_v: tuple[float, ...] = field(default=())
+    title: str = ""
 
     def __post_init__(self) -> None:
         for name in ("ocp_joint_q", "ocp_joint_v"):
@@ -81,6 +83,11 @@ class RobotCfg:
                 )
 
     # ----- names ------------------------------------------------------------------------------
+    @property
+    def display_name(self) -> str:
+        """:attr:`title`, else :attr:`name`."""
+        return self.title or self.name
+
     def per_leg(self, local: tuple[str, ...] | list[str]) -> list[str]:
         """Model names of leg-local names, leg by leg: ``per_leg(["knee"])`` ->
         ``["left_knee", "right_knee"]``."""

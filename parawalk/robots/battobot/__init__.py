@@ -54,6 +54,7 @@ ROBOT_CFG = RobotCfg(
     # hip yaw, roll, pitch, knee, ankle pitch, roll: the reference OCP's importances
     ocp_joint_q=(20.0, 3.0, 1.0, 4.0, 1.0, 1.0),
     ocp_joint_v=(10.0, 3.0, 1.0, 2.0, 1.0, 1.0),
+    title="BattoBot",
 )
 
 
