@@ -18,9 +18,10 @@ import numpy as np
 import pinocchio as pin
 
 from parawalk.dynamics import KinematicConstraint
-from parawalk.ocp.problem import Gait, WalkingProblem
+from parawalk.gaits import Gait
+from parawalk.ocp import WalkingProblem
 from parawalk.ocp.solve import limit_blas_threads, make_solver, solve
-from parawalk.robots import load
+from parawalk.robots import DEFAULT_ROBOT, VARIANTS, load
 
 
 def floor_per_node(robot, repeats: int = 20) -> tuple[float, float]:
@@ -75,7 +76,7 @@ def main() -> None:
     limit_blas_threads(1)
     gait = Gait(speed=0.5, n_steps=args.steps)
     n = gait.n_nodes
-    complete = load("battobot", "complete")
+    complete = load(DEFAULT_ROBOT, "complete")
     forward, derivatives = floor_per_node(complete)
     print(f"walk: {n} running nodes, DT {gait.dt}")
     print(
@@ -83,8 +84,8 @@ def main() -> None:
         f"derivatives {1e6 * derivatives:.0f} us per node -> "
         f"{1e3 * n * (forward + derivatives):.1f} ms per pass over {n} nodes"
     )
-    for variant in ("simplified", "complete"):
-        robot = complete if variant == "complete" else load("battobot", variant)
+    for variant in reversed(VARIANTS):  # the simplified model first
+        robot = complete if variant == "complete" else load(DEFAULT_ROBOT, variant)
         start = time.perf_counter()
         wp = WalkingProblem(robot, gait)
         build = time.perf_counter() - start

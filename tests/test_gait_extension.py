@@ -7,11 +7,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-from parawalk.envs.config import EnvConfig
+from parawalk.envs.config import TaskCfg
 from parawalk.envs.walk_env import WalkEnv
 from parawalk.gaits import GaitFileError, ReferenceGait, default_gait_path
 from parawalk.gaits.extend import cycle_starts, extend_gait
-from parawalk.robots import load
+from parawalk.robots import DEFAULT_ROBOT, load
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +24,7 @@ def _largest_jump(a: np.ndarray) -> float:
 
 
 def test_extended_walk_is_long_continuous_and_periodic(simplified: ReferenceGait) -> None:
-    robot = load("battobot", "simplified")
+    robot = load(DEFAULT_ROBOT, "simplified")
     long = extend_gait(simplified, robot, 10.0)
     ext = long.metadata["extension"]
     nodes, repeats, k0 = ext["cycle_nodes"], ext["repeats"], ext["cycle_start_node"]
@@ -52,14 +52,14 @@ def test_extended_walk_is_long_continuous_and_periodic(simplified: ReferenceGait
 
 
 def test_long_enough_or_unextendable(simplified: ReferenceGait) -> None:
-    robot = load("battobot", "simplified")
+    robot = load(DEFAULT_ROBOT, "simplified")
     assert extend_gait(simplified, robot, 2.0) is simplified
     timing = {**simplified.metadata["gait"], "n_steps": 1}
     short = dataclasses.replace(simplified, metadata={**simplified.metadata, "gait": timing})
     with pytest.raises(GaitFileError, match="two-step cycle"):
         extend_gait(short, robot, 10.0)
     with pytest.raises(GaitFileError, match="does not fit"):
-        extend_gait(simplified, load("battobot", "complete"), 10.0)
+        extend_gait(simplified, load(DEFAULT_ROBOT, "complete"), 10.0)
 
 
 def test_env_walks_an_extended_complete_reference() -> None:
@@ -69,5 +69,5 @@ def test_env_walks_an_extended_complete_reference() -> None:
     assert info["closure_pos"] < 1e-6
     reference_base = env.reference.state(8.0, env._quat_adr).qpos[2]
     assert abs(info["base_height"] - reference_base) < 0.02
-    short = WalkEnv(actuation="complete", config=EnvConfig(extend_reference=False))
+    short = WalkEnv(actuation="complete", config=TaskCfg(extend_reference=False))
     assert short.reference.duration == pytest.approx(3.63)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -10,14 +11,22 @@ import pinocchio as pin
 import pytest
 
 from parawalk.cli import main
-from parawalk.gaits import FORMAT_VERSION, GaitFileError, ReferenceGait, default_gait_path
+from parawalk.gaits import (
+    FORMAT_VERSION,
+    GaitFileError,
+    GaitLayout,
+    ReferenceGait,
+    default_gait_path,
+)
 from parawalk.gaits.reference_gait import ARRAY_KEYS
-from parawalk.robots import load
+from parawalk.ocp import OcpCfg
+from parawalk.robots import DEFAULT_ROBOT, VARIANTS, load
+from parawalk.utils.config import to_dict
 
 
 def _gait(n: int = 6, nq: int = 19, nv: int = 18) -> ReferenceGait:
     rng = np.random.default_rng(0)
-    q = np.tile(load("battobot", "simplified").q0, (n + 1, 1))
+    q = np.tile(load(DEFAULT_ROBOT, "simplified").q0, (n + 1, 1))
     q[:, 0] = np.linspace(0.0, 0.1, n + 1)
     contacts = np.ones((n + 1, 2), dtype=bool)
     contacts[2:4, 1] = False
@@ -33,7 +42,7 @@ def _gait(n: int = 6, nq: int = 19, nv: int = 18) -> ReferenceGait:
         serial_q=rng.normal(size=(n + 1, 12)),
         serial_v=rng.normal(size=(n + 1, 12)),
         metadata={
-            "robot": "battobot",
+            "robot": DEFAULT_ROBOT,
             "variant": "simplified",
             "speed": 0.5,
             "gait": {
@@ -55,7 +64,7 @@ def test_round_trip(tmp_path: Path) -> None:
     for key in ARRAY_KEYS:
         np.testing.assert_array_equal(getattr(back, key), getattr(gait, key))
     assert back.metadata["format_version"] == FORMAT_VERSION
-    assert back.variant == "simplified" and back.robot == "battobot"
+    assert back.variant == "simplified" and back.robot == DEFAULT_ROBOT
     with np.load(path, allow_pickle=False) as npz:  # plain arrays only
         assert set(npz.files) == {*ARRAY_KEYS, "metadata"}
 
@@ -69,14 +78,33 @@ def test_time_helpers() -> None:
     assert gait.phase(0.015 + 0.045) == pytest.approx(0.5)  # one step after lift-off
 
 
-def test_to_mujoco() -> None:
-    robot = load("battobot", "simplified")
+def test_to_mujoco(robots) -> None:
+    robot = robots("simplified")
     gait = _gait()
     qpos, qvel = gait.to_mujoco(robot)
     assert qpos.shape == (7, 19) and qvel.shape == (7, 18)
     np.testing.assert_allclose(qpos[0, 3:7], robot.q0[[6, 3, 4, 5]])  # quaternion wxyz
     with pytest.raises(ValueError, match="does not match"):
-        gait.to_mujoco(load("battobot", "complete"))
+        gait.to_mujoco(robots("complete"))
+
+
+def test_layout_names_the_columns(robots, tmp_path: Path) -> None:
+    robot = robots("simplified")
+    layout = GaitLayout.of(robot)
+    assert len(layout.q) == robot.model.nq and len(layout.v) == robot.model.nv
+    assert layout.q[3:7] == tuple(f"root_joint:q{c}" for c in "xyzw")
+    assert layout.actuated == tuple(robot.actuated_joints)
+    assert layout.feet == tuple(robot.feet_frames) and layout.quaternion == "xyzw"
+    gait = dataclasses.replace(_gait(), layout=layout)
+    back = ReferenceGait.load(gait.save(tmp_path / "walk.npz"))
+    assert back.layout == layout and "layout" not in back.metadata
+    np.testing.assert_array_equal(back.xs, np.hstack([gait.q, gait.v]))
+    # a layout that does not fit the arrays, or the robot, is refused
+    with pytest.raises(GaitFileError, match="'tau' has shape"):
+        dataclasses.replace(gait, layout=dataclasses.replace(layout, actuated=layout.actuated[:6]))
+    complete = GaitLayout.of(robots("complete"))
+    assert len(complete.q) == robots("complete").model.nq
+    assert complete.q[-4:] == tuple(f"{complete.q[-1].split(':')[0]}:q{c}" for c in "xyzw")
 
 
 def test_bad_files(tmp_path: Path) -> None:
@@ -101,14 +129,16 @@ def test_bad_files(tmp_path: Path) -> None:
         ReferenceGait.load(tmp_path / "shape.npz")
 
 
-@pytest.mark.parametrize("variant", ["simplified", "complete"])
-def test_shipped_gaits(variant: str) -> None:
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_shipped_gaits(variant: str, robots) -> None:
     path = default_gait_path(variant)
     if not path.is_file():
         pytest.skip(f"{path.name} not generated yet")
     assert path.stat().st_size < 2_000_000
     gait = ReferenceGait.load(path)
-    robot = load("battobot", variant)
+    robot = robots(variant)
+    # written before gait files stored their layout and configuration
+    assert gait.layout is None and OcpCfg.from_gait(gait) is None
     assert gait.variant == variant and gait.q.shape[1] == robot.model.nq
     assert gait.metadata["speed"] == 0.5
     assert gait.com[-1, 0] - gait.com[0, 0] > 1.0  # it walked
@@ -144,6 +174,11 @@ def test_cli_gait(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     gait = ReferenceGait.load(out)
     assert gait.metadata["solver"]["converged"] and gait.metadata["speed"] == 0.3
     assert gait.metadata["command"].startswith("parawalk gait")
+    # the whole configuration and the robot's spec are in the file, read back identically
+    cfg = OcpCfg.from_gait(gait)
+    assert cfg.variant == "simplified" and cfg.gait.speed == 0.3 and cfg.gait.n_steps == 2
+    assert gait.metadata["robot_cfg"] == json.loads(json.dumps(to_dict(load(cfg.robot).cfg)))
+    assert gait.layout == GaitLayout.of(load(cfg.robot, cfg.variant))
 
 
 def test_cli_gait_errors(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:

@@ -2,48 +2,57 @@
 
 from __future__ import annotations
 
-from functools import cache
+import dataclasses
 
 import numpy as np
 import pytest
-from ocp_cases import TINY, load_variant
 
-from parawalk.ocp.lifting import complete_state, knee_ratio, lift
-from parawalk.ocp.problem import Gait, WalkingProblem
+from parawalk.gaits import Gait, GaitLayout, ReferenceGait
+from parawalk.ocp import WalkingProblem, lift, solution_gait
+from parawalk.ocp.lifting import complete_state, linkage_ratios
 from parawalk.ocp.solve import solve
 from parawalk.robots import ClosureError
 
 
-@cache
-def _simplified_walk() -> dict:
-    wp = WalkingProblem(load_variant("simplified"), Gait(speed=0.4, **TINY))
+@pytest.fixture(scope="module")
+def simplified_walk(robots, tiny_gait: Gait) -> ReferenceGait:
+    wp = WalkingProblem(robots("simplified"), dataclasses.replace(tiny_gait, speed=0.4))
     result = solve(wp.problem, wp.initial_guess())
     assert result.converged
-    return wp.trajectory(result.xs, result.us)
+    return solution_gait(wp, result.xs, result.us)
 
 
-def test_lifting_reproduces_serial_motion() -> None:
-    robot = load_variant("complete")
-    traj = _simplified_walk()
+def test_lifting_reproduces_serial_motion(robots, simplified_walk: ReferenceGait) -> None:
+    robot = robots("complete")
+    traj = simplified_walk
     lifted = lift(robot, traj)
-    assert lifted.lifted_nodes == traj["tau"].shape[0]
+    assert lifted.lifted_nodes == traj.n_intervals
     assert not lifted.unreachable and not lifted.solver_failures
     iq = robot.q_index(robot.serial_joints)
-    np.testing.assert_allclose(lifted.xs[:, iq], traj["serial_q"], atol=1e-6)
-    np.testing.assert_allclose(lifted.xs[:, :3], traj["q"][:, :3], atol=1e-6)
+    np.testing.assert_allclose(lifted.xs[:, iq], traj.serial_q, atol=1e-6)
+    np.testing.assert_allclose(lifted.xs[:, :3], traj.q[:, :3], atol=1e-6)
+    # the lifted motion is a gait of the complete model, feet loaded as in the simplified one
+    gait = lifted.gait
+    assert gait.layout == GaitLayout.of(robot) and gait.metadata["variant"] == "complete"
+    np.testing.assert_array_equal(gait.xs, lifted.xs)
+    np.testing.assert_array_equal(gait.contacts, traj.contacts)
+    assert not gait.forces[~gait.contacts[:-1]].any()
+    np.testing.assert_allclose(gait.forces[..., 2], traj.forces[..., 2], rtol=0.05, atol=2.0)
     # Explicit Euler lets the loops drift; their Baumgarte gains keep it small.
     drift = max(np.abs(robot.closure_residual(x[: robot.model.nq])).max() for x in lifted.xs)
     assert drift < 2e-3
     assert lifted.feasible, lifted.report()
-    assert np.nanmin(lifted.knee_ratio) > 1.2 and np.nanmax(lifted.knee_ratio) < 3.0
+    assert np.nanmin(lifted.linkage_ratio) > 1.2 and np.nanmax(lifted.linkage_ratio) < 3.0
+    assert lifted.linkage_names == ("knee",)
     assert "feasible" in lifted.report()
 
 
-def test_unreachable_configuration_is_reported() -> None:
-    robot = load_variant("complete")
-    traj = {k: np.array(v, copy=True) for k, v in _simplified_walk().items() if k != "costs"}
-    traj["serial_q"][8:, 3] = 0.2  # left knee straighter than the four-bar's dead centre (0.307)
-    lifted = lift(robot, traj)
+def test_unreachable_configuration_is_reported(robots, simplified_walk: ReferenceGait) -> None:
+    robot = robots("complete")
+    serial_q = simplified_walk.serial_q.copy()
+    left_knee = robot.cfg.serial_columns("knee")[0]
+    serial_q[8:, left_knee] = 0.2  # straighter than the four-bar's dead centre (0.307)
+    lifted = lift(robot, dataclasses.replace(simplified_walk, serial_q=serial_q))
     assert lifted.unreachable and lifted.unreachable[0][0] == 8
     assert lifted.lifted_nodes == 7 and lifted.n_intervals == 32 and not lifted.feasible
     assert "7/32 intervals lifted" in lifted.report()
@@ -59,20 +68,20 @@ def test_unreachable_configuration_is_reported() -> None:
     assert lifted.status()["max_range_excess"] == pytest.approx(first.excess, abs=1e-3)
 
 
-def test_complete_state_and_ratio() -> None:
-    robot = load_variant("complete")
+def test_complete_state_and_ratio(robots) -> None:
+    robot = robots("complete")
     serial = robot.q0[robot.q_index(robot.serial_joints)]
     x = complete_state(robot, serial, np.full(12, 0.1), robot.q0[:7], np.zeros(6))
     nq = robot.model.nq
     np.testing.assert_allclose(x[:nq], robot.q0, atol=1e-8)
     np.testing.assert_allclose(x[nq + robot.serial_v], 0.1)
-    np.testing.assert_allclose(knee_ratio(robot, robot.q0), 1.36, atol=0.01)
+    np.testing.assert_allclose(linkage_ratios(robot, robot.q0), 1.36, atol=0.01)
     bad = serial.copy()
-    bad[3] = 0.2
+    bad[robot.cfg.serial_columns("knee")[0]] = 0.2
     with pytest.raises(ClosureError):
         complete_state(robot, bad, np.zeros(12), robot.q0[:7], np.zeros(6))
 
 
-def test_lifting_needs_complete_model() -> None:
+def test_lifting_needs_complete_model(robots, simplified_walk: ReferenceGait) -> None:
     with pytest.raises(ValueError, match="complete model"):
-        lift(load_variant("simplified"), _simplified_walk())
+        lift(robots("simplified"), simplified_walk)

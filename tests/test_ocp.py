@@ -3,15 +3,19 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
-from ocp_cases import TINY, load_variant
 
-from parawalk.ocp.problem import CostWeights, Gait, WalkingProblem
+from parawalk.experiments.paper_comparison import Case, findings, finished_record, summary_markdown
+from parawalk.experiments.paper_comparison.runner import _worker
+from parawalk.gaits import Gait
+from parawalk.ocp import CostWeights, OcpCfg, WalkingProblem, solution_gait
 from parawalk.ocp.solve import gait_metrics, solve
-from parawalk.robots import load
+from parawalk.robots import DEFAULT_ROBOT, VARIANTS, load
+from parawalk.utils.config import from_dict, to_dict
 
 
 def test_reference_schedule() -> None:
@@ -53,12 +57,12 @@ def test_bad_gaits(kwargs: dict, message: str) -> None:
 
 def test_unknown_variant() -> None:
     with pytest.raises(ValueError, match="unknown variant"):
-        load("battobot", variant="reduced")
+        load(DEFAULT_ROBOT, variant="reduced")
 
 
-def test_state_weights_zero_on_loops() -> None:
-    robot = load_variant("complete")
-    wp = WalkingProblem(robot, Gait(**TINY))
+def test_state_weights_zero_on_loops(robots, tiny_gait: Gait) -> None:
+    robot = robots("complete")
+    wp = WalkingProblem(robot, tiny_gait)
     w = wp.state_weights()
     nv = robot.model.nv
     loop = np.setdiff1d(np.arange(6, nv), robot.serial_v)
@@ -67,9 +71,9 @@ def test_state_weights_zero_on_loops() -> None:
     assert w[robot.serial_v[3]] == 16.0  # knee importance 4, squared
 
 
-def test_quasi_static_holds_double_support() -> None:
-    for variant in ("simplified", "complete"):
-        wp = WalkingProblem(load_variant(variant), Gait(**TINY))
+def test_quasi_static_holds_double_support(robots, tiny_gait: Gait) -> None:
+    for variant in VARIANTS:
+        wp = WalkingProblem(robots(variant), tiny_gait)
         xs, us = wp.initial_guess()
         model, data = wp.running_models[0], wp.running_models[0].createData()
         model.calc(data, xs[0], us[0])
@@ -77,26 +81,29 @@ def test_quasi_static_holds_double_support() -> None:
         assert np.abs(data.xnext[wp.model.nq :]).max() < 1e-6, variant
 
 
-@pytest.mark.parametrize("variant", ["simplified", "complete"])
-def test_short_walk_converges(variant: str) -> None:
-    robot = load_variant(variant)
-    wp = WalkingProblem(robot, Gait(speed=0.4, **TINY), CostWeights(com_height=500.0))
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_short_walk_converges(variant: str, robots, tiny_gait: Gait) -> None:
+    robot = robots(variant)
+    gait = dataclasses.replace(tiny_gait, speed=0.4)
+    wp = WalkingProblem(robot, gait, CostWeights(com_height=500.0))
     result = solve(wp.problem, wp.initial_guess())
     assert result.converged, result.status()
     assert result.stop <= 1e-3 and result.iterations < 200
-    traj = wp.trajectory(result.xs, result.us)
+    traj = solution_gait(wp, result.xs, result.us)
+    assert traj.layout.actuated == tuple(robot.actuated_joints)
+    assert traj.layout.feet == tuple(robot.feet_frames)
     metrics = gait_metrics(robot, traj)
     assert metrics["distance"] > 0.05  # it walks forward
     assert metrics["stance_slip"] < 5e-3
     assert metrics["touchdown_tilt"] < np.radians(2.0)
     assert metrics["torque_ratio"] < 1.0
     # Swing feet carry no force; the feet in contact push up.
-    assert not traj["forces"][~traj["contacts"][:-1]].any()
-    assert (traj["forces"][traj["contacts"][:-1]][:, 2] > 0).all()
+    assert not traj.forces[~traj.contacts[:-1]].any()
+    assert (traj.forces[traj.contacts[:-1]][:, 2] > 0).all()
 
 
-def test_warm_start_from_solution() -> None:
-    wp = WalkingProblem(load_variant("simplified"), Gait(**TINY))
+def test_warm_start_from_solution(robots, tiny_gait: Gait) -> None:
+    wp = WalkingProblem(robots("simplified"), tiny_gait)
     first = solve(wp.problem, wp.initial_guess())
     again = solve(wp.problem, (first.xs, first.us))
     # from the optimum FDDP has only the last digits to settle (25 then 10 iterations)
@@ -106,10 +113,10 @@ def test_warm_start_from_solution() -> None:
         solve(wp.problem, (first.xs[:-2], first.us))
 
 
-def test_a_failed_backward_pass_is_not_converged() -> None:
+def test_a_failed_backward_pass_is_not_converged(robots, tiny_gait: Gait) -> None:
     """FDDP leaves its stopping criterion at 0 when the backward pass fails from the start (seen
     on the complete stairs walks from the quasi-static guess): not a converged solution."""
-    wp = WalkingProblem(load_variant("simplified"), Gait(**TINY))
+    wp = WalkingProblem(robots("simplified"), tiny_gait)
     xs, us = wp.initial_guess()
     result = solve(wp.problem, (xs, [np.full_like(u, np.nan) for u in us]))
     assert result.stop == 0.0 and result.iterations == 0
@@ -117,7 +124,6 @@ def test_a_failed_backward_pass_is_not_converged() -> None:
 
 
 def test_comparison_resumes_finished_cases(tmp_path: Path) -> None:
-    from parawalk.ocp.compare import Case, _worker, finished_record
     from parawalk.utils.io import write_json
 
     case = Case("reference", "simplified", n_steps=2, max_iter=3)
@@ -140,8 +146,6 @@ def test_comparison_resumes_finished_cases(tmp_path: Path) -> None:
 def _record(
     study: str, variant: str, converged: bool = True, com: float = 0.45, loops=0.0, **case
 ) -> dict:
-    from parawalk.ocp.compare import Case
-
     c = Case(study, variant, **case)
     metrics = {"com_height_mean": com, "com_height_max": com + 0.02, "knee_min": 0.6}
     if variant == "complete":
@@ -169,8 +173,6 @@ def _record(
 
 
 def test_unconverged_cases_are_marked_and_left_out_of_the_findings() -> None:
-    from parawalk.ocp.compare import findings, summary_markdown
-
     records = [
         _record("reference", "complete", com=0.44),
         _record("reference", "simplified", com=0.46),
@@ -184,7 +186,7 @@ def test_unconverged_cases_are_marked_and_left_out_of_the_findings() -> None:
     text = "\n".join(findings(records))
     assert "40.0 mm (simplified) vs 10.0 mm (complete)" in text  # 9.0 m is not in the span
     results = {
-        "robot": "battobot",
+        "robot": DEFAULT_ROBOT,
         "quick": False,
         "versions": {},
         "wall_time": 1.0,
@@ -194,3 +196,29 @@ def test_unconverged_cases_are_marked_and_left_out_of_the_findings() -> None:
     assert "**no** (stop 5.0e-01)" in table and "| 9.000 |" in table
     assert "**loops open** (0.20)" in table
     assert table.count("| yes |") == 5  # the loops-open case did converge
+
+
+def test_ocp_cfg_round_trips_and_rebuilds_the_problem(robots, tiny_gait: Gait) -> None:
+    """A configuration with non-default fields survives its file form, and the problem built
+    from the copy is the same: as many nodes, the same cost at the initial guess."""
+    cfg = OcpCfg(
+        variant="simplified",
+        gait=dataclasses.replace(tiny_gait, speed=0.3, first_swing=0),
+        weights=CostWeights(com_height=250.0, base_q=(0.0, 4.0, 0.0, 40.0, 40.0, 40.0)),
+        options=dataclasses.replace(OcpCfg().options, contact_kd=80.0),
+        max_iter=3,
+        th_stop=1e-4,
+    )
+    back = from_dict(OcpCfg, json.loads(json.dumps(to_dict(cfg))))
+    assert back == cfg
+    robot = robots("simplified")
+    costs = []
+    for c in (cfg, back):
+        wp = WalkingProblem.from_cfg(c, robot)
+        xs, us = wp.initial_guess()
+        costs.append((wp.problem.T, wp.problem.calc(xs, us)))
+    assert costs[0] == costs[1] and costs[0][0] == tiny_gait.n_nodes
+    with pytest.raises(ValueError, match="unknown variant"):
+        OcpCfg(variant="reduced")
+    with pytest.raises(ValueError, match="is for"):
+        WalkingProblem.from_cfg(cfg, robots("complete"))

@@ -9,9 +9,9 @@ from __future__ import annotations
 import crocoddyl
 import numpy as np
 import pytest
-from ocp_cases import load_variant
 
 from parawalk.ocp.residuals import ResidualModelCoMVelocity, ResidualModelFlyHigh
+from parawalk.robots import VARIANTS
 
 
 def _check(residual, state, x: np.ndarray, rtol: float = 1e-5) -> None:
@@ -33,9 +33,9 @@ def _check(residual, state, x: np.ndarray, rtol: float = 1e-5) -> None:
     np.testing.assert_allclose(analytic, numeric, atol=rtol * scale)
 
 
-@pytest.mark.parametrize("variant", ["simplified", "complete"])
-def test_com_velocity_derivatives(variant: str) -> None:
-    robot = load_variant(variant)
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_com_velocity_derivatives(variant: str, robots) -> None:
+    robot = robots(variant)
     state = crocoddyl.StateMultibody(robot.model)
     rng = np.random.default_rng(0)
     x = np.concatenate([robot.q0, rng.normal(size=state.nv)])
@@ -43,10 +43,10 @@ def test_com_velocity_derivatives(variant: str) -> None:
     _check(residual, state, x)
 
 
-@pytest.mark.parametrize("variant", ["simplified", "complete"])
+@pytest.mark.parametrize("variant", VARIANTS)
 @pytest.mark.parametrize("ground", [0.0, 0.03])
-def test_fly_high_derivatives(variant: str, ground: float) -> None:
-    robot = load_variant(variant)
+def test_fly_high_derivatives(variant: str, ground: float, robots) -> None:
+    robot = robots(variant)
     state = crocoddyl.StateMultibody(robot.model)
     rng = np.random.default_rng(1)
     x = np.concatenate([robot.q0, rng.normal(size=state.nv)])
@@ -55,8 +55,8 @@ def test_fly_high_derivatives(variant: str, ground: float) -> None:
     _check(residual, state, x)
 
 
-def test_fly_high_value() -> None:
-    robot = load_variant("simplified")
+def test_fly_high_value(robots) -> None:
+    robot = robots("simplified")
     state = crocoddyl.StateMultibody(robot.model)
     x = np.concatenate([robot.q0, np.zeros(state.nv)])
     x[robot.model.nq] = 0.3  # base moving forward: the whole foot at 0.3 m/s
@@ -69,8 +69,8 @@ def test_fly_high_value() -> None:
     np.testing.assert_allclose(data.r[0], 0.3 * np.exp(-75 * 0.02), rtol=1e-6)
 
 
-def test_com_velocity_value() -> None:
-    robot = load_variant("simplified")
+def test_com_velocity_value(robots) -> None:
+    robot = robots("simplified")
     state = crocoddyl.StateMultibody(robot.model)
     x = np.concatenate([robot.q0, np.zeros(state.nv)])
     x[robot.model.nq] = 0.4

@@ -1,6 +1,11 @@
-"""Reference gait files: optimal walking trajectories the environment replays and imitates.
+"""Walking data: gait patterns and reference gait files (solved or lifted walking motions).
 
-See :mod:`parawalk.gaits.reference_gait` (and ``docs/gait_format.md``) for the ``.npz`` layout.
+* :class:`Gait` / :class:`ContactSchedule` (:mod:`parawalk.gaits.pattern`): how a biped walks,
+  node by node;
+* :class:`ReferenceGait` / :class:`GaitLayout` (:mod:`parawalk.gaits.reference_gait`, and
+  ``docs/gait_format.md`` for the ``.npz`` layout): a walking motion with the names of its
+  columns, that the environment replays and imitates;
+* :func:`parawalk.gaits.extend.extend_gait`: a longer walk by repeating a steady cycle.
 
 Example::
 
@@ -9,11 +14,21 @@ Example::
     gait = ReferenceGait.load(default_gait_path("complete"))
 """
 
+from parawalk.gaits.pattern import ContactSchedule, Gait
 from parawalk.gaits.reference_gait import (
     FORMAT_VERSION,
     GaitFileError,
+    GaitLayout,
     ReferenceGait,
     default_gait_path,
 )
 
-__all__ = ["FORMAT_VERSION", "GaitFileError", "ReferenceGait", "default_gait_path"]
+__all__ = [
+    "FORMAT_VERSION",
+    "ContactSchedule",
+    "Gait",
+    "GaitFileError",
+    "GaitLayout",
+    "ReferenceGait",
+    "default_gait_path",
+]

@@ -24,6 +24,7 @@ import numpy as np
 import pinocchio as pin
 
 from parawalk.gaits.reference_gait import GaitFileError, ReferenceGait
+from parawalk.robots import Robot
 
 
 def cycle_starts(gait: ReferenceGait) -> list[int]:
@@ -51,7 +52,7 @@ def periodicity_error(gait: ReferenceGait, start: int, nodes: int) -> float:
     return float(max(np.abs(p).max() for p in parts))
 
 
-def extend_gait(gait: ReferenceGait, robot, duration: float) -> ReferenceGait:
+def extend_gait(gait: ReferenceGait, robot: Robot, duration: float) -> ReferenceGait:
     """A gait at least ``duration`` seconds long: ``gait`` with its most periodic cycle repeated.
 
     Args:
@@ -145,4 +146,4 @@ def extend_gait(gait: ReferenceGait, robot, duration: float) -> ReferenceGait:
         "stride": stride[:2].tolist(),
         "periodicity_error": errors[k0],
     }
-    return ReferenceGait(**arrays, metadata=meta)
+    return ReferenceGait(**arrays, metadata=meta, layout=gait.layout)

@@ -1,7 +1,11 @@
-"""Reference gait files: an optimal walking trajectory, stored as plain arrays in ``.npz``.
+"""Reference gaits: a solved or lifted walking motion, self-describing, stored as plain ``.npz``.
 
-A file holds one trajectory of N intervals (N+1 nodes, time step ``dt``) of one robot variant.
-Every entry is a plain numeric array (no pickled objects; load with ``allow_pickle=False``):
+A :class:`ReferenceGait` is the one trajectory type of the package: the walking OCP's solution
+(:func:`parawalk.ocp.export.solution_gait`), a lifted simplified motion
+(:attr:`parawalk.ocp.LiftingResult.gait`) and a lengthened walk
+(:func:`parawalk.gaits.extend.extend_gait`) are all one. It holds N intervals (N+1 nodes, time step
+``dt``) of one robot variant; its :class:`GaitLayout` names every column and states the
+conventions. Every array is plain numbers (no pickled objects; load with ``allow_pickle=False``):
 
 =============  ==============  =========================================================
 key            shape           content
@@ -9,23 +13,26 @@ key            shape           content
 ``t``          (N+1,)          time of each node (s), ``t[0] = 0``
 ``q``          (N+1, nq)       configuration, Pinocchio convention (base xyz, quat xyzw)
 ``v``          (N+1, nv)       velocity, Pinocchio convention (base twist in base frame)
-``tau``        (N, 12)         actuator torques, actuator order (motors for ``complete``,
-                               serial joints for ``simplified``), held over each interval
-``forces``     (N, 2, 6)       foot wrenches on the robot (left, right), LOCAL sole frame,
+``tau``        (N, nu)         actuator torques in control order (``layout.actuated``: the
+                               motors for ``complete``, the serial joints for
+                               ``simplified``), held over each interval
+``forces``     (N, F, 6)       foot wrenches on the robot (``layout.feet``), LOCAL sole frame,
                                (fx, fy, fz, tx, ty, tz); zero in swing
-``contacts``   (N+1, 2)        bool, left / right foot in contact
-``feet``       (N+1, 2, 7)     sole placements in the world: xyz + quaternion xyzw
+``contacts``   (N+1, F)        bool, each foot in contact
+``feet``       (N+1, F, 7)     sole placements in the world: xyz + quaternion xyzw
 ``com``        (N+1, 3)        centre of mass in the world
-``serial_q``   (N+1, 12)       serial joint positions (hip yaw, roll, pitch, knee, ankle
-                               pitch, roll; left then right), same for both variants
-``serial_v``   (N+1, 12)       serial joint velocities
-``metadata``   () str          JSON: format_version, robot, variant, speed, step timing,
-                               dt, weights, solver status, iterations, cost, package
-                               version, created_at, command
+``serial_q``   (N+1, ns)       serial joint positions (``layout.serial``), the same for both
+                               variants
+``serial_v``   (N+1, ns)       serial joint velocities
+``metadata``   () str          JSON: format_version, layout, robot, variant, speed, gait
+                               timing, dt, the OCP's configuration (``ocp_cfg``) and the
+                               robot's spec (``robot_cfg``), solver status, cost, metrics,
+                               package version, created_at, command
 =============  ==============  =========================================================
 
 :class:`ReferenceGait` reads, checks and writes these files; ``docs/gait_format.md`` documents
-the same layout for the environment that replays them.
+the same layout for the environment that replays them. ``q`` and ``v`` are the Pinocchio view
+(``xs`` stacks them into Crocoddyl states); :meth:`ReferenceGait.to_mujoco` gives MuJoCo's.
 
 Example::
 
@@ -39,30 +46,95 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
+from parawalk.robots import DEFAULT_ROBOT, ROBOTS, VARIANTS, Robot, robot_cfg
+from parawalk.utils.config import from_dict, to_dict
 from parawalk.utils.io import atomic_open
 
 FORMAT_VERSION = 1
 ARRAY_KEYS = ("t", "q", "v", "tau", "forces", "contacts", "feet", "com", "serial_q", "serial_v")
-N_ACTUATORS = 12
-N_SERIAL = 12
 ASSETS = Path(__file__).resolve().parent.parent / "assets" / "gaits"
+#: names of the coordinates of Pinocchio's multi-coordinate joints (configuration, velocity)
+_COORDINATES = {
+    "JointModelFreeFlyer": (
+        ("x", "y", "z", "qx", "qy", "qz", "qw"),
+        ("vx", "vy", "vz", "wx", "wy", "wz"),
+    ),
+    "JointModelSpherical": (("qx", "qy", "qz", "qw"), ("wx", "wy", "wz")),
+}
 
 
 class GaitFileError(ValueError):
     """A gait file is missing, malformed or of another format version."""
 
 
-def default_gait_path(variant: str, robot: str = "battobot") -> Path:
+def default_gait_path(variant: str, robot: str = DEFAULT_ROBOT) -> Path:
     """Path of the reference walk shipped with the package for a robot variant."""
     return ASSETS / f"{robot}_{variant}_walk.npz"
 
 
+@dataclass(frozen=True)
+class GaitLayout:
+    """The names behind a gait's columns, and its conventions.
+
+    Attributes:
+        q: name of each configuration coordinate, in model order: a one-coordinate joint by
+            its name, a free-flyer or ball joint as ``joint:x`` ... ``joint:qw``.
+        v: name of each velocity coordinate (``joint:vx`` ... ``joint:wz`` for a free-flyer).
+        actuated: the actuated joints in control order (the columns of ``tau``).
+        serial: the serial joints (the columns of ``serial_q`` and ``serial_v``).
+        feet: the sole frames (axis 1 of ``forces``, ``contacts`` and ``feet``).
+        quaternion: component order of every quaternion (Pinocchio's ``xyzw``).
+        base_velocity: frame of the base velocity in ``v`` (``local``: linear and angular
+            velocity in the base frame, Pinocchio's free-flyer convention).
+    """
+
+    q: tuple[str, ...]
+    v: tuple[str, ...]
+    actuated: tuple[str, ...]
+    serial: tuple[str, ...]
+    feet: tuple[str, ...]
+    quaternion: str = "xyzw"
+    base_velocity: str = "local"
+
+    @classmethod
+    def of(cls, robot: Robot) -> GaitLayout:
+        """The layout of a gait of ``robot`` (its variant's model, actuators, legs)."""
+        q: list[str] = []
+        v: list[str] = []
+        for joint in robot.model.joints[1:]:
+            name = robot.model.names[joint.id]
+            if joint.nq == 1:
+                q.append(name)
+                v.append(name)
+                continue
+            cq, cv = _COORDINATES.get(joint.shortname(), (range(joint.nq), range(joint.nv)))
+            q += [f"{name}:{c}" for c in cq]
+            v += [f"{name}:{c}" for c in cv]
+        return cls(
+            q=tuple(q),
+            v=tuple(v),
+            actuated=tuple(robot.actuated_joints),
+            serial=tuple(robot.serial_joints),
+            feet=tuple(robot.feet_frames),
+        )
+
+
 @dataclass
 class ReferenceGait:
-    """One reference trajectory (see the module docstring for the meaning of each array)."""
+    """One solved or lifted motion (see the module docstring for the meaning of each array).
+
+    Attributes:
+        t, q, v, tau, forces, contacts, feet, com, serial_q, serial_v: the arrays.
+        metadata: what produced the motion (JSON data: robot, variant, gait timing, the OCP's
+            configuration, solver status, metrics, ...).
+        layout: the names of the columns; ``None`` for files written before layouts were
+            stored (the shipped BattoBot walks: their layout is ``GaitLayout.of(robot)``).
+    """
 
     t: np.ndarray
     q: np.ndarray
@@ -74,19 +146,66 @@ class ReferenceGait:
     com: np.ndarray
     serial_q: np.ndarray
     serial_v: np.ndarray
-    metadata: dict = field(default_factory=dict)
+    metadata: dict[str, Any] = field(default_factory=dict)
+    layout: GaitLayout | None = None
 
     def __post_init__(self) -> None:
         self.validate()
 
+    @classmethod
+    def from_states(
+        cls,
+        robot: Robot,
+        xs: np.ndarray,
+        tau: np.ndarray,
+        contacts: np.ndarray,
+        forces: np.ndarray,
+        dt: float,
+        metadata: dict[str, Any] | None = None,
+    ) -> ReferenceGait:
+        """The motion of ``robot`` through the Pinocchio states ``xs`` (N+1, nq + nv) under the
+        torques ``tau`` (N, nu), with its feet, CoM and serial joints computed from the states
+        and its layout from the robot."""
+        xs = np.asarray(xs, dtype=float)
+        model, data = robot.model, robot.model.createData()
+        nq, n1 = model.nq, xs.shape[0]
+        feet = np.zeros((n1, len(robot.feet_frames), 7))
+        com = np.zeros((n1, 3))
+        for k, x in enumerate(xs):
+            pin.framesForwardKinematics(model, data, x[:nq])
+            com[k] = pin.centerOfMass(model, data, x[:nq])
+            for i, fid in enumerate(robot.feet_frame_ids):
+                feet[k, i] = pin.SE3ToXYZQUAT(data.oMf[fid])
+        return cls(
+            t=np.arange(n1) * dt,
+            q=xs[:, :nq].copy(),
+            v=xs[:, nq:].copy(),
+            tau=np.array(tau, dtype=float),
+            forces=np.array(forces, dtype=float),
+            contacts=np.array(contacts, dtype=bool),
+            feet=feet,
+            com=com,
+            serial_q=xs[:, robot.q_index(robot.serial_joints)].copy(),
+            serial_v=xs[:, nq + robot.serial_v].copy(),
+            metadata=dict(metadata or {}),
+            layout=GaitLayout.of(robot),
+        )
+
     # ----- properties -------------------------------------------------------------------------
     @property
     def n_intervals(self) -> int:
+        """Number of intervals N."""
         return int(self.tau.shape[0])
 
     @property
     def dt(self) -> float:
+        """Time step between nodes (s)."""
         return float(self.t[1] - self.t[0]) if self.t.size > 1 else 0.0
+
+    @property
+    def xs(self) -> np.ndarray:
+        """The Pinocchio (Crocoddyl) states ``[q, v]`` at the nodes, (N+1, nq + nv)."""
+        return np.hstack([self.q, self.v])
 
     @property
     def duration(self) -> float:
@@ -95,10 +214,12 @@ class ReferenceGait:
 
     @property
     def variant(self) -> str:
+        """The robot variant the motion is of (``""`` when the metadata does not say)."""
         return str(self.metadata.get("variant", ""))
 
     @property
     def robot(self) -> str:
+        """The robot the motion is of (``""`` when the metadata does not say)."""
         return str(self.metadata.get("robot", ""))
 
     def node(self, t: float) -> int:
@@ -131,25 +252,38 @@ class ReferenceGait:
                 f"{source}: 't' must be a vector of at least 2 times, got shape {self.t.shape}"
             )
         n = n1 - 1
-        nq = self.q.shape[1] if self.q.ndim == 2 else -1
-        nv = self.v.shape[1] if self.v.ndim == 2 else -1
+
+        def width(a: np.ndarray, axis: int = 1) -> int:
+            return a.shape[axis] if a.ndim > axis else -1
+
+        layout = self.layout
+        nq = len(layout.q) if layout else width(self.q)
+        nv = len(layout.v) if layout else width(self.v)
+        if layout:
+            nu, ns, nf = len(layout.actuated), len(layout.serial), len(layout.feet)
+        elif self.robot in ROBOTS and self.variant in VARIANTS:  # a file without its layout
+            cfg = robot_cfg(self.robot)
+            nu = len(cfg.actuated_names(self.variant))
+            ns, nf = len(cfg.serial_joint_names), len(cfg.legs)
+        else:
+            nu, ns, nf = width(self.tau), width(self.serial_q), width(self.contacts)
         expected = {
             "q": (n1, nq),
             "v": (n1, nv),
-            "tau": (n, N_ACTUATORS),
-            "forces": (n, 2, 6),
-            "contacts": (n1, 2),
-            "feet": (n1, 2, 7),
+            "tau": (n, nu),
+            "forces": (n, nf, 6),
+            "contacts": (n1, nf),
+            "feet": (n1, nf, 7),
             "com": (n1, 3),
-            "serial_q": (n1, N_SERIAL),
-            "serial_v": (n1, N_SERIAL),
+            "serial_q": (n1, ns),
+            "serial_v": (n1, ns),
         }
         for key, shape in expected.items():
             value = getattr(self, key)
             if value.shape != shape or -1 in shape:
                 raise GaitFileError(
                     f"{source}: array {key!r} has shape {value.shape}, expected "
-                    f"{tuple('nq' if s == -1 else s for s in shape)} for "
+                    f"{tuple('?' if s == -1 else s for s in shape)} for "
                     f"{n1} nodes"
                 )
         if self.contacts.dtype != bool:
@@ -171,6 +305,8 @@ class ReferenceGait:
         path.parent.mkdir(parents=True, exist_ok=True)
         meta = dict(self.metadata)
         meta["format_version"] = FORMAT_VERSION
+        if self.layout is not None:
+            meta["layout"] = to_dict(self.layout)
         arrays = {k: np.ascontiguousarray(getattr(self, k)) for k in ARRAY_KEYS}
         arrays["metadata"] = np.array(json.dumps(meta, sort_keys=True))
         with atomic_open(path, "wb") as f:
@@ -208,16 +344,26 @@ class ReferenceGait:
                 f"version {FORMAT_VERSION}"
             )
         arrays = {k: np.asarray(content[k]) for k in ARRAY_KEYS}
+        layout = meta.pop("layout", None)
         try:
-            return cls(**arrays, metadata=meta)
+            layout = None if layout is None else from_dict(GaitLayout, layout)
+        except ValueError as exc:
+            raise GaitFileError(f"{path}: malformed 'layout' in the metadata ({exc})") from exc
+        try:
+            return cls(**arrays, metadata=meta, layout=layout)
         except GaitFileError as exc:
             raise GaitFileError(str(exc).replace("gait:", f"{path}:", 1)) from None
 
     # ----- conversions ------------------------------------------------------------------------
-    def to_mujoco(self, robot) -> tuple[np.ndarray, np.ndarray]:
+    def to_mujoco(self, robot: Robot) -> tuple[np.ndarray, np.ndarray]:
         """MuJoCo ``qpos`` (N+1, nq) and ``qvel`` (N+1, nv) of the trajectory for ``robot``
-        (a :class:`parawalk.robots.Robot` of the gait's variant)."""
-        if robot.model.nq != self.q.shape[1] or robot.model.nv != self.v.shape[1]:
+        (a :class:`parawalk.robots.Robot` of the gait's variant): quaternions (w, x, y, z), base
+        linear velocity in the world frame."""
+        if (
+            robot.model.nq != self.q.shape[1]
+            or robot.model.nv != self.v.shape[1]
+            or (self.layout is not None and self.layout != GaitLayout.of(robot))
+        ):
             raise ValueError(
                 f"gait of variant {self.variant!r} (nq {self.q.shape[1]}) does not "
                 f"match robot {robot.name}/{robot.variant} (nq {robot.model.nq})"

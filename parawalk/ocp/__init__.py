@@ -3,36 +3,46 @@
 * :class:`DifferentialActionModelClosedLoopFwdDynamics`: constrained forward dynamics with foot
   contacts and loop closures, as a Crocoddyl differential action model.
 * :class:`ActuationModelJointSelection`: torques on a chosen set of (motor) joints.
+* :class:`OcpCfg` (:mod:`~parawalk.ocp.config`): one walking OCP as data, with its
+  :class:`CostWeights` and :class:`ModelOptions` (:mod:`~parawalk.ocp.weights`);
+* :class:`WalkingProblem` (:mod:`~parawalk.ocp.problem`): the shooting problem and its initial
+  guess; :func:`solve` / :func:`solve_gait` (:mod:`~parawalk.ocp.solve`); the solution as a
+  reference gait (:mod:`~parawalk.ocp.export`);
+* :func:`lift` (:mod:`~parawalk.ocp.lifting`): a simplified motion on the complete model.
+
+``Gait`` and ``ContactSchedule`` live in :mod:`parawalk.gaits` and are re-exported here.
 """
 
+from parawalk.gaits.pattern import ContactSchedule, Gait
 from parawalk.ocp.action_model import (
     DifferentialActionDataClosedLoopFwdDynamics,
     DifferentialActionModelClosedLoopFwdDynamics,
 )
 from parawalk.ocp.actuation import ActuationModelJointSelection
+from parawalk.ocp.config import OcpCfg
+from parawalk.ocp.export import solution_gait
+from parawalk.ocp.lifting import LiftingResult, lift
+from parawalk.ocp.problem import WalkingProblem
+from parawalk.ocp.residuals import ResidualModelCoMVelocity, ResidualModelFlyHigh
+from parawalk.ocp.solve import SolveResult, solve, solve_gait
+from parawalk.ocp.weights import CostWeights, ModelOptions
 
 __all__ = [
     "ActuationModelJointSelection",
-    "DifferentialActionDataClosedLoopFwdDynamics",
-    "DifferentialActionModelClosedLoopFwdDynamics",
-]
-
-from parawalk.ocp.lifting import LiftingResult, lift
-from parawalk.ocp.problem import ContactSchedule, CostWeights, Gait, ModelOptions, WalkingProblem
-from parawalk.ocp.residuals import ResidualModelCoMVelocity, ResidualModelFlyHigh
-from parawalk.ocp.solve import SolveResult, solve, solve_gait
-
-__all__ += [
     "ContactSchedule",
     "CostWeights",
+    "DifferentialActionDataClosedLoopFwdDynamics",
+    "DifferentialActionModelClosedLoopFwdDynamics",
     "Gait",
     "LiftingResult",
     "ModelOptions",
+    "OcpCfg",
     "ResidualModelCoMVelocity",
     "ResidualModelFlyHigh",
     "SolveResult",
     "WalkingProblem",
     "lift",
+    "solution_gait",
     "solve",
     "solve_gait",
 ]

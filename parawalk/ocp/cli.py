@@ -3,12 +3,14 @@
 * ``parawalk gait --variant complete --speed 0.5 [--steps 8] [--stair-height 0.05] -o gait.npz``
   solves one walk and writes a reference gait file (:mod:`parawalk.gaits.reference_gait`);
 * ``parawalk compare [--quick] [-o results/compare]`` runs the paper's comparison
-  (:mod:`parawalk.ocp.compare`).
+  (:mod:`parawalk.experiments.paper_comparison`).
 """
 
 from __future__ import annotations
 
 import argparse
+
+from parawalk.robots import DEFAULT_ROBOT
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -19,7 +21,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Solve the walking OCP (FDDP from the quasi-static "
         "guess) and write the trajectory as a reference gait (.npz).",
     )
-    p.add_argument("--robot", default="battobot")
+    p.add_argument("--robot", default=DEFAULT_ROBOT)
     p.add_argument("--variant", default="complete", help="complete or simplified")
     p.add_argument("--speed", type=float, default=0.5, help="commanded speed (m/s)")
     p.add_argument("--steps", type=int, default=8, help="number of steps")
@@ -74,7 +76,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _gait(args: argparse.Namespace) -> int:
     import dataclasses
 
-    from parawalk.ocp.problem import CostWeights, Gait, ModelOptions
+    from parawalk.ocp import CostWeights, Gait, ModelOptions, OcpCfg
     from parawalk.ocp.solve import solve_gait
     from parawalk.robots import load
 
@@ -103,15 +105,15 @@ def _gait(args: argparse.Namespace) -> int:
         + f" -o {args.output}"
     )
     options = ModelOptions(closure_kp=args.closure_gains[0], closure_kd=args.closure_gains[1])
-    gait_file, result, summary = solve_gait(
-        robot,
-        gait,
-        weights,
-        max_iter=args.max_iter,
-        verbose=not args.quiet,
-        command=command,
+    cfg = OcpCfg(
+        robot=args.robot,
+        variant=args.variant,
+        gait=gait,
+        weights=weights,
         options=options,
+        max_iter=args.max_iter,
     )
+    gait_file, result, summary = solve_gait(cfg, robot, verbose=not args.quiet, command=command)
     path = gait_file.save(args.output)
     print(summary)
     print(f"wrote {path}")
@@ -119,7 +121,7 @@ def _gait(args: argparse.Namespace) -> int:
 
 
 def _compare(args: argparse.Namespace) -> int:
-    from parawalk.ocp.compare import run_comparison
+    from parawalk.experiments.paper_comparison import run_comparison
 
     run_comparison(args.output, quick=args.quick, jobs=args.jobs, redo=args.redo)
     return 0

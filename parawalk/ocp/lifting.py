@@ -14,13 +14,16 @@ positions too. The loop part of the state and the motor torques come out of it.
 
 :func:`lift` also reports where the lifted motion leaves the complete model's feasible set and
 by how much: serial configurations the linkages cannot reach (:class:`ClosureError` from the
-closed-loop inverse kinematics), the reduction ratio of the knee linkage (it grows without
-bound toward the singularity of the extended leg), motor torques beyond their limits, motor
-positions beyond their range, and the tracking error of the lifted motion.
+closed-loop inverse kinematics), the reduction ratio of the linkages with dead centres (the
+robot's spec lists them: BattoBot's knee four-bar, whose ratio grows without bound toward the
+singularity of the extended leg), motor torques beyond their limits, motor
+positions beyond their range, and the tracking error of the lifted motion. The lifted motion
+itself is a :class:`~parawalk.gaits.ReferenceGait` of the complete model
+(:attr:`LiftingResult.gait`).
 
 Example::
 
-    lifted = lift(load("battobot", "complete"), simplified_trajectory)
+    lifted = lift(load("battobot", "complete"), simplified_gait)
     print(lifted.report())
 """
 
@@ -33,14 +36,17 @@ import crocoddyl
 import numpy as np
 import pinocchio as pin
 
-from parawalk.robots import ClosureError, Robot
+from parawalk.gaits import ReferenceGait
+from parawalk.robots import ClosureError, Linkage, Robot
 
 FORCE_WEIGHT = 1e-3
 VELOCITY_WEIGHT = 1e10
 POSITION_WEIGHT = 0.0
 LIFT_TH_STOP = 1e-12
 LIFT_MAX_ITER = 100
-# Knee reduction ratio above which the linkage counts as near its singularity.
+#: what a lifted gait keeps of its source's metadata: the robot and the walk's timing
+LIFTED_METADATA = ("robot", "speed", "dt", "n_nodes", "step_timing", "gait", "robot_cfg")
+# Reduction ratio above which a linkage with dead centres counts as near its singularity.
 SINGULAR_RATIO = 5.0
 
 
@@ -100,7 +106,7 @@ class LiftingResult:
 
     Attributes:
         xs: (N+1, nx) complete-model states (up to the last lifted node).
-        us: (N, 12) motor torques.
+        us: (N, nu) motor torques.
         lifted_nodes: number of intervals lifted (N if the whole trajectory was).
         n_intervals: N, the number of intervals of the simplified trajectory.
         serial_q_error, serial_v_error: (N+1,) max abs error of the serial joints (rad, rad/s).
@@ -108,12 +114,18 @@ class LiftingResult:
             of the linkages, with the message of the failure.
         range_violations: for each unreachable node, where the motion leaves the linkage's
             feasible range: :class:`RangeViolation` per serial joint of the open linkages.
-        knee_ratio: (N+1, 2) knee reduction ratio dq_motor/dq_knee (left, right) of the
-            simplified serial configurations (nan where unreachable).
-        torque_ratio: (N, 12) |motor torque| / limit.
+        linkage_ratio: (N+1, L) reduction ratios of the simplified serial configurations, as
+            :func:`linkage_ratios` (BattoBot: left and right knee; nan where unreachable).
+        torque_ratio: (N, nu) |motor torque| / limit.
         motor_position_excess: largest excursion of a motor beyond its range (rad).
         solver_failures: intervals whose 1-step OCP did not converge.
         solve_time: wall-clock seconds.
+        tolerance: serial tracking error (rad) above which the lifted motion does not count as
+            reproducing the simplified one.
+        range_violations: where the unreachable nodes leave the linkages' range.
+        gait: the lifted motion on the complete model, with the foot wrenches of its one-step
+            solutions and the simplified motion's contacts (``None`` when no interval lifted).
+        linkage_names: the linkages with dead centres whose ratios ``linkage_ratio`` holds.
     """
 
     xs: np.ndarray
@@ -123,21 +135,26 @@ class LiftingResult:
     serial_q_error: np.ndarray
     serial_v_error: np.ndarray
     unreachable: list[tuple[int, str]]
-    knee_ratio: np.ndarray
+    linkage_ratio: np.ndarray
     torque_ratio: np.ndarray
     motor_position_excess: float
     solver_failures: list[int] = field(default_factory=list)
     solve_time: float = 0.0
     tolerance: float = 1e-3
     range_violations: list[RangeViolation] = field(default_factory=list)
+    gait: ReferenceGait | None = None
+    linkage_names: tuple[str, ...] = ()
 
     @property
     def max_tracking_error(self) -> float:
+        """Largest serial tracking error over the lifted nodes (rad)."""
         return float(np.nanmax(self.serial_q_error)) if self.serial_q_error.size else 0.0
 
     @property
     def near_singular(self) -> bool:
-        return bool(np.nanmax(self.knee_ratio) > SINGULAR_RATIO) if self.knee_ratio.size else False
+        """A linkage with dead centres reached a ratio above ``SINGULAR_RATIO``."""
+        ratio = self.linkage_ratio
+        return bool(np.nanmax(ratio) > SINGULAR_RATIO) if ratio.size else False
 
     @property
     def feasible(self) -> bool:
@@ -162,7 +179,7 @@ class LiftingResult:
             "max_range_excess": max((r.excess for r in self.range_violations), default=0.0),
             "max_serial_q_error": self.max_tracking_error,
             "max_serial_v_error": float(np.nanmax(self.serial_v_error)),
-            "max_knee_ratio": float(np.nanmax(self.knee_ratio)),
+            "max_linkage_ratio": float(np.nanmax(self.linkage_ratio)),
             "max_torque_ratio": float(self.torque_ratio.max(initial=0.0)),
             "nodes_over_torque_limit": int((self.torque_ratio.max(axis=1) > 1.0).sum()),
             "motor_position_excess": self.motor_position_excess,
@@ -192,7 +209,7 @@ class LiftingResult:
                 lines.append(f"    first: {first}")
                 lines.append(f"    worst: {worst}")
         lines.append(
-            f"  knee reduction ratio up to {s['max_knee_ratio']:.2f}"
+            f"  {'/'.join(self.linkage_names)} reduction ratio up to {s['max_linkage_ratio']:.2f}"
             + (" (near the singularity)" if self.near_singular else "")
         )
         lines.append(
@@ -246,17 +263,25 @@ def complete_state(
     return np.concatenate([q, v])
 
 
-def knee_ratio(robot: Robot, q: np.ndarray) -> np.ndarray:
-    """Knee reduction ratio dq_motor/dq_knee (left, right) at a closed configuration."""
+def singular_linkages(robot: Robot) -> list[Linkage]:
+    """The robot's linkages with dead centres (BattoBot: the knee four-bar), whose reduction
+    ratio the lifting watches."""
+    return [link for link in robot.cfg.linkages if link.dead_centres]
+
+
+def linkage_ratios(robot: Robot, q: np.ndarray) -> np.ndarray:
+    """Reduction ratios dq_motor/dq_joint at a closed configuration: for each linkage with dead
+    centres, its first motor over its first joint, leg by leg (BattoBot: left and right knee)."""
     T = robot.transmission_jacobian(q)
-    knees = [robot.serial_joints.index(f"{side}_knee") for side in ("left", "right")]
-    motors = [robot.motor_joints.index(f"{side}_knee_motor") for side in ("left", "right")]
-    return np.array(
-        [
-            1.0 / T[k, m] if abs(T[k, m]) > 1e-12 else np.inf
-            for k, m in zip(knees, motors, strict=True)
-        ]
-    )
+    cfg = robot.cfg
+    out = []
+    for link in singular_linkages(robot):
+        joints = cfg.per_leg(link.joints[:1])
+        motors = cfg.per_leg(link.motors[:1])
+        for joint, motor in zip(joints, motors, strict=True):
+            t = T[robot.serial_joints.index(joint), robot.motor_joints.index(motor)]
+            out.append(1.0 / t if abs(t) > 1e-12 else np.inf)
+    return np.array(out)
 
 
 class _OneStep:
@@ -343,10 +368,20 @@ class _OneStep:
         self.solver = crocoddyl.SolverFDDP(self.problem)
         self.solver.th_stop = LIFT_TH_STOP
 
+    def wrenches(self, feet: list[str]) -> np.ndarray:
+        """Foot wrenches (LOCAL sole frame) of the solver's step, per foot (zero in swing)."""
+        self.problem.calc(list(self.solver.xs), list(self.solver.us))
+        contacts = self.problem.runningDatas[0].differential.multibody.contacts.contacts
+        out = np.zeros((len(feet), 6))
+        for i, name in enumerate(feet):
+            if name in contacts.todict():
+                out[i] = contacts[name].f.vector
+        return out
+
 
 def lift(
     robot: Robot,
-    trajectory: dict,
+    trajectory: ReferenceGait,
     velocity_weight: float = VELOCITY_WEIGHT,
     position_weight: float = POSITION_WEIGHT,
     force_weight: float = FORCE_WEIGHT,
@@ -360,9 +395,8 @@ def lift(
 
     Args:
         robot: the complete variant.
-        trajectory: arrays of the simplified solution, as in a reference gait (``t``, ``q``,
-            ``v``, ``tau``, ``forces``, ``contacts``, ``serial_q``, ``serial_v``): a dict or a
-            :class:`~parawalk.gaits.ReferenceGait`.
+        trajectory: the simplified motion (its ``t``, ``q``, ``v``, ``tau``, ``forces``,
+            ``contacts``, ``serial_q`` and ``serial_v`` are used).
         velocity_weight, position_weight: weights of the serial velocity / position targets.
         force_weight: regularisation of the contact forces toward the simplified ones.
         kd, armature, closure_gains: contact gain, motor armature and loop Baumgarte gains
@@ -381,18 +415,17 @@ def lift(
     if robot.variant != "complete" or not robot.closures:
         raise ValueError(f"lifting needs the complete model, got {robot.name}/{robot.variant}")
     limit_blas_threads(1)
-    get = trajectory.get if isinstance(trajectory, dict) else (lambda k: getattr(trajectory, k))
-    t, qs, vs = np.asarray(get("t")), np.asarray(get("q")), np.asarray(get("v"))
-    forces, contacts = np.asarray(get("forces")), np.asarray(get("contacts"), dtype=bool)
-    sq, sv = np.asarray(get("serial_q")), np.asarray(get("serial_v"))
-    tau_s = np.asarray(get("tau"))
+    qs, vs = trajectory.q, trajectory.v
+    forces, contacts = trajectory.forces, trajectory.contacts
+    sq, sv, tau_s = trajectory.serial_q, trajectory.serial_v, trajectory.tau
     n = forces.shape[0]
-    dt = float(t[1] - t[0])
+    dt = trajectory.dt
     start = time.perf_counter()
 
     # Reachability and reduction ratio of every simplified configuration.
     unreachable: list[tuple[int, str]] = []
-    ratio = np.full((n + 1, 2), np.nan)
+    n_ratios = len(robot.cfg.legs) * len(singular_linkages(robot))
+    ratio = np.full((n + 1, n_ratios), np.nan)
     violations: list[RangeViolation] = []
     q_guess, last_reachable = robot.q0.copy(), robot.q0[robot.q_index(robot.serial_joints)]
     for k in range(n + 1):
@@ -405,13 +438,14 @@ def lift(
             )
             continue
         q_guess, last_reachable = x[: robot.model.nq], sq[k]
-        ratio[k] = knee_ratio(robot, q_guess)
+        ratio[k] = linkage_ratios(robot, q_guess)
 
     weights = {"force": force_weight, "velocity": velocity_weight, "position": position_weight}
     steps: dict[tuple[bool, bool], _OneStep] = {}
     nq, nv = robot.model.nq, robot.model.nv
     xs = np.full((n + 1, nq + nv), np.nan)
     us = np.zeros((n, len(robot.actuated_joints)))
+    wrenches = np.zeros_like(forces)
     failures: list[int] = []
     lifted = 0
     first_bad = unreachable[0][0] if unreachable else n + 1
@@ -419,7 +453,7 @@ def lift(
         xs[0] = complete_state(robot, sq[0], sv[0], qs[0, :7], vs[0, :6])
         u_prev = None
         for k in range(min(n, first_bad - 1)):
-            key = (bool(contacts[k, 0]), bool(contacts[k, 1]))
+            key = tuple(bool(c) for c in contacts[k])
             if key not in steps:
                 steps[key] = _OneStep(robot, key, dt, weights, kd, armature, closure_gains)
             step = steps[key]
@@ -447,6 +481,7 @@ def lift(
             if step.solver.stop > 1e-6 and step.solver.iter >= max_iter:
                 failures.append(k)
             xs[k + 1], us[k], u_prev = x_next, u, u
+            wrenches[k] = step.wrenches(robot.feet_frames)
             lifted = k + 1
 
     iq = robot.q_index(robot.serial_joints)
@@ -459,6 +494,21 @@ def lift(
     lo, hi = robot.position_limits
     motors = xs[: lifted + 1][:, robot.q_index(robot.actuated_joints)]
     excess = float(max(0.0, (lo - motors).max(initial=0.0), (motors - hi).max(initial=0.0)))
+    gait = None
+    if lifted:
+        gait = ReferenceGait.from_states(
+            robot,
+            xs[: lifted + 1],
+            us[:lifted],
+            contacts[: lifted + 1],
+            wrenches[:lifted],
+            dt,
+            metadata={
+                **{k: trajectory.metadata[k] for k in LIFTED_METADATA if k in trajectory.metadata},
+                "variant": robot.variant,
+                "lifted_from": trajectory.variant,
+            },
+        )
     return LiftingResult(
         xs=xs[: lifted + 1],
         us=us[:lifted],
@@ -467,11 +517,13 @@ def lift(
         serial_q_error=q_err,
         serial_v_error=v_err,
         unreachable=unreachable,
-        knee_ratio=ratio,
+        linkage_ratio=ratio,
         torque_ratio=torque_ratio,
         motor_position_excess=excess,
         solver_failures=failures,
         solve_time=time.perf_counter() - start,
         tolerance=tolerance,
         range_violations=violations,
+        gait=gait,
+        linkage_names=tuple(link.name for link in singular_linkages(robot)),
     )

@@ -1,9 +1,12 @@
 """The walking optimal control problem, for the complete or the simplified biped.
 
-The gait is data: a :class:`Gait` (speed, phase durations, number of steps, ground height under
-each step) expands into a :class:`ContactSchedule` (which foot touches the ground at each node,
-where the feet land), and :class:`WalkingProblem` turns both into a ``crocoddyl.ShootingProblem``
-with the reference OCP's costs (see ``docs/ocp.md`` for the table of weights):
+The gait is data: a :class:`~parawalk.gaits.Gait` (speed, phase durations, number of steps,
+ground height under each step) expands into a :class:`~parawalk.gaits.ContactSchedule` (which
+foot touches the ground at each node, where the feet land), and :class:`WalkingProblem` turns
+both into a ``crocoddyl.ShootingProblem`` with the reference OCP's costs
+(:class:`~parawalk.ocp.CostWeights`; see ``docs/ocp.md`` for the table of weights), and gives
+its quasi-static initial guess. The robot's legs, feet, joints and per-joint importances come
+from its spec (``robot.cfg``):
 
 * state regularisation toward the nominal pose (per-joint importances, loop joints weight 0);
 * control regularisation;
@@ -26,263 +29,23 @@ Example::
 
     wp = WalkingProblem(load("battobot", "simplified"), Gait(speed=0.5, n_steps=8))
     result = solve(wp.problem, wp.initial_guess())
+    gait = solution_gait(wp, result.xs, result.us)  # parawalk.ocp.export
 """
 
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
 
 import crocoddyl
 import numpy as np
 import pinocchio as pin
 
-from parawalk.robots import Robot
+from parawalk.gaits.pattern import Gait
+from parawalk.ocp.config import OcpCfg
+from parawalk.ocp.weights import CostWeights, ModelOptions
+from parawalk.robots import VARIANTS, Robot, load
 
-FEET = ("left", "right")
 GRAVITY = 9.81
-# Fastest commanded walk accepted: beyond it the foot would have to travel more than a leg length
-# per step at the reference timing.
-MAX_SPEED = 1.5
-
-
-@dataclass(frozen=True)
-class Gait:
-    """A walking pattern: double support, ``n_steps`` x (single support, double support), double
-    support. The reference walk (8 steps) has 13 + 8 x 27 + 13 = 242 running nodes, 3.63 s.
-
-    Attributes:
-        speed: commanded forward CoM speed (m/s).
-        n_steps: number of single-support phases (steps), alternating feet.
-        single_support_nodes: nodes per single-support phase (26 x 15 ms = 0.39 s).
-        double_support_nodes: nodes per double-support phase between steps.
-        initial_nodes, final_nodes: nodes of double support at the start and at the end.
-        dt: integration step (s).
-        first_swing: the foot that moves first ("left" or "right").
-        step_heights: ground height under the landing foot of each step (m); empty is flat
-            ground. Stairs: see :meth:`stairs`.
-    """
-
-    speed: float = 0.5
-    n_steps: int = 8
-    single_support_nodes: int = 26
-    double_support_nodes: int = 1
-    initial_nodes: int = 13
-    final_nodes: int = 13
-    dt: float = 0.015
-    first_swing: str = "right"
-    step_heights: tuple[float, ...] = ()
-
-    def __post_init__(self) -> None:
-        if not 0.0 <= self.speed <= MAX_SPEED:
-            raise ValueError(f"commanded speed {self.speed} m/s is outside [0, {MAX_SPEED}] m/s")
-        if self.n_steps < 0:
-            raise ValueError(f"n_steps must be >= 0, got {self.n_steps}")
-        for name in (
-            "single_support_nodes",
-            "double_support_nodes",
-            "initial_nodes",
-            "final_nodes",
-        ):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}")
-        if not self.dt > 0.0:
-            raise ValueError(f"dt must be > 0, got {self.dt}")
-        if self.first_swing not in FEET:
-            raise ValueError(f"first_swing must be 'left' or 'right', got {self.first_swing!r}")
-        if self.step_heights and len(self.step_heights) != self.n_steps:
-            raise ValueError(
-                f"step_heights has {len(self.step_heights)} entries for {self.n_steps} steps"
-            )
-
-    @classmethod
-    def stairs(cls, height: float, n_steps: int = 6, **kwargs) -> Gait:
-        """A stair climb: every step lands one stair higher, the last one joins the other foot.
-
-        Uses the stair timing of the reference (single support 0.5 s, double support 0.1 s)
-        unless overridden.
-        """
-        heights = [height * (i + 1) for i in range(n_steps)]
-        if n_steps > 1:
-            heights[-1] = heights[-2]
-        kwargs.setdefault("single_support_nodes", 33)
-        kwargs.setdefault("double_support_nodes", 7)
-        return cls(n_steps=n_steps, step_heights=tuple(heights), **kwargs)
-
-    @property
-    def n_nodes(self) -> int:
-        """Number of running nodes (the shooting problem has one more, terminal)."""
-        return (
-            self.initial_nodes
-            + self.final_nodes
-            + self.n_steps * (self.single_support_nodes + self.double_support_nodes)
-        )
-
-    @property
-    def duration(self) -> float:
-        """Horizon length (s)."""
-        return self.n_nodes * self.dt
-
-    @property
-    def step_period(self) -> float:
-        """Time from one touchdown to the next (s)."""
-        return (self.single_support_nodes + self.double_support_nodes) * self.dt
-
-    @property
-    def step_length(self) -> float:
-        """Expected forward distance between consecutive footprints at the commanded speed:
-        each foot moves twice per stride, the body once per step."""
-        return 2.0 * self.speed * self.step_period
-
-    @property
-    def walking_time(self) -> float:
-        """Time from the first lift-off to the last touchdown (s)."""
-        return (
-            self.n_steps * self.single_support_nodes
-            + max(self.n_steps - 1, 0) * self.double_support_nodes
-        ) * self.dt
-
-    @property
-    def final_height(self) -> float:
-        """Ground height under both feet at the end."""
-        return self.step_heights[-1] if self.step_heights else 0.0
-
-    def as_dict(self) -> dict:
-        """Plain-data view, for metadata."""
-        return dataclasses.asdict(self)
-
-    def schedule(self) -> ContactSchedule:
-        """Expand the gait into per-node contacts and touchdown events."""
-        contacts: list[tuple[bool, bool]] = [(True, True)] * self.initial_nodes
-        ground = [0.0, 0.0]
-        swing_ground: list[float] = [0.0] * self.initial_nodes
-        touchdowns: list[tuple[int, int, float]] = []
-        support_ground: list[float] = [0.0] * self.initial_nodes
-        swing = FEET.index(self.first_swing)
-        for k in range(self.n_steps):
-            height = self.step_heights[k] if self.step_heights else 0.0
-            stance = [True, True]
-            stance[swing] = False
-            contacts += [tuple(stance)] * self.single_support_nodes
-            swing_ground += [height] * self.single_support_nodes
-            support_ground += [ground[1 - swing]] * self.single_support_nodes
-            ground[swing] = height
-            touchdowns.append((len(contacts), swing, height))
-            contacts += [(True, True)] * self.double_support_nodes
-            swing_ground += [0.0] * self.double_support_nodes
-            support_ground += [0.5 * (ground[0] + ground[1])] * self.double_support_nodes
-            swing = 1 - swing
-        contacts += [(True, True)] * self.final_nodes
-        swing_ground += [0.0] * self.final_nodes
-        support_ground += [0.5 * (ground[0] + ground[1])] * self.final_nodes
-        contacts.append((True, True))
-        support_ground.append(0.5 * (ground[0] + ground[1]))
-        return ContactSchedule(
-            contacts=np.array(contacts, dtype=bool),
-            touchdowns=touchdowns,
-            swing_ground=np.array(swing_ground),
-            support_ground=np.array(support_ground),
-        )
-
-
-@dataclass
-class ContactSchedule:
-    """Per-node contact pattern of a :class:`Gait`.
-
-    Attributes:
-        contacts: (N+1, 2) bool, left and right foot in contact at node k (the terminal node
-            is in double support).
-        touchdowns: (node, foot index, ground height) of every landing: node is the first node
-            with that foot back in contact.
-        swing_ground: (N,) ground height under the swing foot's landing place (0 in double
-            support).
-        support_ground: (N+1,) mean ground height under the supporting feet.
-    """
-
-    contacts: np.ndarray
-    touchdowns: list[tuple[int, int, float]]
-    swing_ground: np.ndarray
-    support_ground: np.ndarray
-
-    @property
-    def n_nodes(self) -> int:
-        return int(self.contacts.shape[0] - 1)
-
-
-def _default_leg_q() -> tuple[float, ...]:
-    return (20.0, 3.0, 1.0, 4.0, 1.0, 1.0)
-
-
-def _default_leg_v() -> tuple[float, ...]:
-    return (10.0, 3.0, 1.0, 2.0, 1.0, 1.0)
-
-
-@dataclass(frozen=True)
-class CostWeights:
-    """Weights of the walking OCP (reference values of the paper's runs).
-
-    The per-joint importances are squared into the activation weights of the state residual.
-    Impact weights are divided by ``dt`` when used, since running costs are multiplied by it.
-
-    The centre-of-pressure and friction-cone barriers weigh 1000 here, against 10 and 0 in the
-    paper's runs: their residuals are forces and moments (N, N m), so a weak barrier lets a
-    lightly loaded foot leave the cone or tip over its edge (at weight 10 the complete walk
-    reached a friction ratio of 0.715 against mu 0.7 and a CoP 186 mm from the sole centre on a
-    foot carrying 1 to 5 N). The cone is also tightened by ``friction_margin``: the OCP asks
-    for ``(1 - friction_margin) * friction_mu`` so that the soft barrier keeps the true
-    ``friction_mu``.
-
-    The base's lateral position and yaw get importances 5 and 50 (0 and 0 in the paper's
-    runs): with nothing to hold them, the 8-step walk turned by 29 degrees and drifted 0.12 m
-    sideways, the feet nearly crossing at mid-walk; a reference that a longer walk repeats
-    (:func:`parawalk.gaits.extend.extend_gait`) must go straight.
-    """
-
-    state: float = 0.15
-    control: float = 0.02
-    com_velocity: float = 1000.0
-    com_height: float = 1000.0
-    cop: float = 1000.0
-    force: float = 1.0  # times 1 / (m g)^2
-    impact_altitude: float = 1e4
-    impact_rotation: float = 1e4
-    impact_velocity: float = 1e4
-    fly_high: float = 100.0
-    fly_high_slope: float = 75.0
-    friction: float = 1000.0
-    friction_mu: float = 0.7
-    friction_margin: float = 0.1
-    cop_half_size: float = 0.05
-    terminal_state: float = 100.0
-    base_q: tuple[float, ...] = (0.0, 5.0, 0.0, 50.0, 50.0, 50.0)
-    base_v: tuple[float, ...] = (0.0, 0.0, 0.0, 3.0, 3.0, 1.0)
-    leg_q: tuple[float, ...] = field(default_factory=_default_leg_q)
-    leg_v: tuple[float, ...] = field(default_factory=_default_leg_v)
-
-    def as_dict(self) -> dict:
-        return dataclasses.asdict(self)
-
-
-@dataclass(frozen=True)
-class ModelOptions:
-    """Dynamics settings of the OCP.
-
-    Attributes:
-        contact_kd: Baumgarte velocity gain of the foot contacts (Kp is 0).
-        armature: rotor inertia added on the actuated joints.
-        backend: derivative back-end of the closed-loop model ("analytical" or "pinocchio").
-        closure_kp, closure_kd: Baumgarte gains of the loop closures, default (100, 20). The
-            reference OCP has none (0, 0); explicit Euler then lets the loops drift open, by
-            about 0.1 (log6 norm) over the 3.6 s reference walk, and FDDP stalls (stop 0.1
-            after 200 iterations on the 8-step walk); with the gains the drift stays below 6e-3
-            and the same walk converges in 45 iterations.
-    """
-
-    contact_kd: float = 100.0
-    armature: float = 1e-3
-    backend: str = "analytical"
-    closure_kp: float = 100.0
-    closure_kd: float = 20.0
 
 
 class WalkingProblem:
@@ -309,8 +72,10 @@ class WalkingProblem:
         options: ModelOptions | None = None,
         x0: np.ndarray | None = None,
     ) -> None:
-        if robot.variant not in ("complete", "simplified"):
-            raise ValueError(f"unknown variant {robot.variant!r}; expected complete or simplified")
+        if robot.variant not in VARIANTS:
+            raise ValueError(
+                f"unknown variant {robot.variant!r}; available variants: {', '.join(VARIANTS)}"
+            )
         self.robot = robot
         self.gait = gait or Gait()
         self.weights = weights or CostWeights()
@@ -334,6 +99,19 @@ class WalkingProblem:
         self.terminal_model = self._terminal_model()
         self.problem = crocoddyl.ShootingProblem(self.x0, self.running_models, self.terminal_model)
 
+    @classmethod
+    def from_cfg(cls, cfg: OcpCfg, robot: Robot | None = None) -> WalkingProblem:
+        """The problem of a configuration (``robot``: the loaded robot of ``cfg``, to skip
+        loading it again)."""
+        if robot is None:
+            robot = load(cfg.robot, cfg.variant)
+        elif (robot.name, robot.variant) != (cfg.robot, cfg.variant):
+            raise ValueError(
+                f"the configuration is for {cfg.robot}/{cfg.variant}, the robot is "
+                f"{robot.name}/{robot.variant}"
+            )
+        return cls(robot, cfg.gait, cfg.weights, cfg.options)
+
     # ----- weights ----------------------------------------------------------------------------
     def state_weights(self) -> np.ndarray:
         """Activation weights (squared importances) of the state residual; loop joints 0."""
@@ -341,9 +119,10 @@ class WalkingProblem:
         nv = self.model.nv
         wq, wv = np.zeros(nv), np.zeros(nv)
         wq[:6], wv[:6] = w.base_q, w.base_v
-        serial_v = self.robot.serial_v
-        wq[serial_v] = np.tile(w.leg_q, 2)
-        wv[serial_v] = np.tile(w.leg_v, 2)
+        cfg = self.robot.cfg
+        serial_v = self.robot.serial_v  # leg by leg, as cfg.serial_joint_names
+        wq[serial_v] = np.tile(cfg.ocp_joint_q, len(cfg.legs))
+        wv[serial_v] = np.tile(cfg.ocp_joint_v, len(cfg.legs))
         return np.concatenate([wq, wv]) ** 2
 
     @property
@@ -407,7 +186,12 @@ class WalkingProblem:
 
     # ----- costs ------------------------------------------------------------------------------
     def _add(
-        self, costs: crocoddyl.CostModelSum, name: str, residual, weight: float, activation=None
+        self,
+        costs: crocoddyl.CostModelSum,
+        name: str,
+        residual: crocoddyl.ResidualModelAbstract,
+        weight: float,
+        activation: crocoddyl.ActivationModelAbstract | None = None,
     ) -> None:
         if weight == 0.0:
             return
@@ -474,7 +258,7 @@ class WalkingProblem:
         mg = self.robot.mass * GRAVITY
         share = 1.0 / sum(contacts)
         for i, on in enumerate(contacts):
-            foot, fid = FEET[i], self.feet_ids[i]
+            foot, fid = self.robot.cfg.legs[i], self.feet_ids[i]
             if on:
                 fref = pin.Force(np.array([0.0, 0.0, share * mg]), np.zeros(3))
                 self._add(
@@ -517,7 +301,7 @@ class WalkingProblem:
                 )
         if touchdown is not None:
             i, height = touchdown
-            foot, fid = FEET[i], self.feet_ids[i]
+            foot, fid = self.robot.cfg.legs[i], self.feet_ids[i]
             dt = self.gait.dt
             target = np.array([0.0, 0.0, height])
             self._add(
@@ -606,68 +390,3 @@ class WalkingProblem:
             for k in range(self.schedule.n_nodes)
         ]
         return xs, [u.copy() for u in us]
-
-    # ----- evaluation -------------------------------------------------------------------------
-    def trajectory(self, xs: np.ndarray, us: np.ndarray) -> dict[str, np.ndarray]:
-        """Arrays of a solution in the reference-gait layout (see :mod:`parawalk.gaits`), and
-        ``costs``, the total of each cost term (already multiplied by ``dt``)."""
-        xs, us = np.asarray(xs), np.asarray(us)
-        self.problem.calc(list(xs), list(us))
-        model, data = self.model, self.model.createData()
-        nq, n = model.nq, us.shape[0]
-        forces = np.zeros((n, 2, 6))
-        costs: dict[str, float] = {}
-        for k, d in enumerate(self.problem.runningDatas):
-            contacts = d.differential.multibody.contacts.contacts
-            for i, name in enumerate(self.robot.feet_frames):
-                if name in contacts.todict():
-                    forces[k, i] = contacts[name].f.vector
-            weights = self.running_models[k].differential.costs.costs
-            for name, c in d.differential.costs.costs.todict().items():
-                costs[name] = costs.get(name, 0.0) + weights[name].weight * c.cost * self.gait.dt
-        weights = self.terminal_model.differential.costs.costs
-        for name, c in self.problem.terminalData.differential.costs.costs.todict().items():
-            costs[name] = costs.get(name, 0.0) + weights[name].weight * c.cost
-        feet = np.zeros((n + 1, 2, 7))
-        com = np.zeros((n + 1, 3))
-        for k, x in enumerate(xs):
-            pin.framesForwardKinematics(model, data, x[:nq])
-            com[k] = pin.centerOfMass(model, data, x[:nq])
-            for i, fid in enumerate(self.feet_ids):
-                feet[k, i] = pin.SE3ToXYZQUAT(data.oMf[fid])
-        iq = self.robot.q_index(self.robot.serial_joints)
-        return {
-            "t": np.arange(n + 1) * self.gait.dt,
-            "q": xs[:, :nq].copy(),
-            "v": xs[:, nq:].copy(),
-            "tau": us.copy(),
-            "forces": forces,
-            "contacts": self.schedule.contacts.copy(),
-            "feet": feet,
-            "com": com,
-            "serial_q": xs[:, iq].copy(),
-            "serial_v": xs[:, nq + self.robot.serial_v].copy(),
-            "costs": costs,
-        }
-
-    def metadata(self) -> dict:
-        """Description of this problem for result files: robot, gait, weights, options."""
-        g = self.gait
-        return {
-            "robot": self.robot.name,
-            "variant": self.robot.variant,
-            "speed": g.speed,
-            "dt": g.dt,
-            "n_nodes": g.n_nodes,
-            "step_timing": {
-                "single_support_s": g.single_support_nodes * g.dt,
-                "double_support_s": g.double_support_nodes * g.dt,
-                "initial_s": g.initial_nodes * g.dt,
-                "final_s": g.final_nodes * g.dt,
-                "n_steps": g.n_steps,
-                "first_swing": g.first_swing,
-            },
-            "gait": g.as_dict(),
-            "weights": self.weights.as_dict(),
-            "options": dataclasses.asdict(self.options),
-        }

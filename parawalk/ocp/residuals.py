@@ -57,6 +57,7 @@ class ResidualModelCoMVelocity(crocoddyl.ResidualModelAbstract):
     def calc(
         self, data: ResidualDataCoMVelocity, x: np.ndarray, u: np.ndarray | None = None
     ) -> None:
+        """Residual: CoM velocity minus the reference."""
         model, nq = self.state.pinocchio, self.state.nq
         pin.centerOfMass(model, data.pinocchio, x[:nq], x[nq:])
         data.r[:] = data.pinocchio.vcom[0] - self.vref
@@ -64,6 +65,7 @@ class ResidualModelCoMVelocity(crocoddyl.ResidualModelAbstract):
     def calcDiff(
         self, data: ResidualDataCoMVelocity, x: np.ndarray, u: np.ndarray | None = None
     ) -> None:
+        """Jacobian of the residual with respect to the state."""
         model, nq, nv = self.state.pinocchio, self.state.nq, self.state.nv
         q, v = x[:nq], x[nq:]
         pin.computeForwardKinematicsDerivatives(model, data.pinocchio, q, v, data.zero_a)
@@ -72,6 +74,7 @@ class ResidualModelCoMVelocity(crocoddyl.ResidualModelAbstract):
         data.Rx[:, nv:] = pin.jacobianCenterOfMass(model, data.pinocchio, q, False)
 
     def createData(self, collector: crocoddyl.DataCollectorAbstract) -> ResidualDataCoMVelocity:
+        """The residual's data, sharing the collector's Pinocchio data."""
         return ResidualDataCoMVelocity(self, collector)
 
 
@@ -116,6 +119,7 @@ class ResidualModelFlyHigh(crocoddyl.ResidualModelAbstract):
         self.ground_height = float(ground_height)
 
     def calc(self, data: ResidualDataFlyHigh, x: np.ndarray, u: np.ndarray | None = None) -> None:
+        """Residual: the foot's horizontal velocity, weighted by its height above the ground."""
         model, nq = self.state.pinocchio, self.state.nq
         pd = data.pinocchio
         pin.forwardKinematics(model, pd, x[:nq], x[nq:])
@@ -129,6 +133,7 @@ class ResidualModelFlyHigh(crocoddyl.ResidualModelAbstract):
     def calcDiff(
         self, data: ResidualDataFlyHigh, x: np.ndarray, u: np.ndarray | None = None
     ) -> None:
+        """Jacobian of the residual with respect to the state."""
         model, nq, nv = self.state.pinocchio, self.state.nq, self.state.nv
         pd = data.pinocchio
         pin.computeForwardKinematicsDerivatives(model, pd, x[:nq], x[nq:], data.zero_a)
@@ -146,6 +151,7 @@ class ResidualModelFlyHigh(crocoddyl.ResidualModelAbstract):
         data.Rx[:, nv:] = w * (rot @ dv_dv[:3])[:2]
 
     def createData(self, collector: crocoddyl.DataCollectorAbstract) -> ResidualDataFlyHigh:
+        """The residual's data, sharing the collector's Pinocchio data."""
         return ResidualDataFlyHigh(self, collector)
 
 

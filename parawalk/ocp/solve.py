@@ -3,11 +3,14 @@
 :func:`solve` runs ``crocoddyl.SolverFDDP`` from the quasi-static guess or from a previous
 solution (warm start), with the reference stopping threshold 1e-3, at most 200 iterations and
 ``reg_min = 1e-6``, and returns a :class:`SolveResult` with the trajectory and the solver's
-figures. :class:`ProgressCallback` prints one line per iteration.
+figures. :class:`ProgressCallback` prints one line per iteration. :func:`solve_gait` builds,
+solves and packages the walk of an :class:`~parawalk.ocp.OcpCfg` as a reference gait, with the
+physical checks of :func:`gait_metrics` (what ``parawalk gait`` runs).
 """
 
 from __future__ import annotations
 
+import datetime
 import sys
 import time
 from collections.abc import Sequence
@@ -16,10 +19,16 @@ from typing import TextIO
 
 import crocoddyl
 import numpy as np
+import pinocchio as pin
 
-TH_STOP = 1e-3
-MAX_ITER = 200
-REG_MIN = 1e-6
+import parawalk
+from parawalk.gaits import ReferenceGait
+from parawalk.ocp.config import MAX_ITER, REG_MIN, TH_STOP, OcpCfg
+from parawalk.ocp.export import solution_gait
+from parawalk.ocp.problem import WalkingProblem
+from parawalk.robots import Robot
+from parawalk.utils.config import to_dict
+
 _BLAS_SETTERS = (
     "scipy_openblas_set_num_threads64_",
     "scipy_openblas_set_num_threads",
@@ -66,6 +75,7 @@ class ProgressCallback(crocoddyl.CallbackAbstract):
         self.start = time.perf_counter()
 
     def __call__(self, solver: crocoddyl.SolverAbstract) -> None:
+        """Print the line of the solver's current iteration (the header first)."""
         if solver.iter == 0:
             self.start = time.perf_counter()
             print(
@@ -108,6 +118,7 @@ class SolveResult:
 
     @property
     def time_per_iteration(self) -> float:
+        """Wall-clock seconds per FDDP iteration."""
         return self.solve_time / max(self.iterations, 1)
 
     def status(self) -> dict:
@@ -191,25 +202,26 @@ LOADED = 1.0
 
 
 def gait_metrics(
-    robot, traj: dict[str, np.ndarray], friction_mu: float = 0.7, cop_half_size: float = 0.05
-) -> dict[str, float]:
-    """Physical checks of a walking trajectory (arrays of :meth:`WalkingProblem.trajectory`).
+    robot: Robot, gait: ReferenceGait, friction_mu: float = 0.7, cop_half_size: float = 0.05
+) -> dict[str, float | bool | str]:
+    """Physical checks of a walking motion of ``robot``.
 
     Returns CoM height mean/max/min, the peak torque of each actuator over its limit
     (``torque_ratio``: max over actuators), the largest stance-foot slip between two contact
     nodes (m), the foot speed and tilt at touchdown, the largest tangential/normal force ratio,
     the smallest normal force in contact, the largest CoP distance from the sole centre, and the
-    serial knee range. The friction and CoP checks cover the feet carrying more than ``LOADED``
-    (1 N): on an unloaded foot both ratios are undefined. ``friction_ok`` checks the true cone
-    (the OCP imposes a tighter one, see :class:`~parawalk.ocp.problem.CostWeights`); the CoP
+    range of the first joint of each linkage with dead centres (``knee_min``, ``knee_max`` on
+    the BattoBot: the knee four-bar is singular with the leg extended). The friction and CoP
+    checks cover the feet carrying more than ``LOADED`` (1 N): on an unloaded foot both ratios
+    are undefined. ``friction_ok`` checks the true cone
+    (the OCP imposes a tighter one, see :class:`~parawalk.ocp.CostWeights`); the CoP
     barrier is soft, so ``cop_ok`` allows 5 mm over the sole edge.
     """
-    import pinocchio as pin
 
-    contacts, feet, forces = traj["contacts"], traj["feet"], traj["forces"]
-    dt = float(traj["t"][1] - traj["t"][0])
+    contacts, feet, forces = gait.contacts, gait.feet, gait.forces
+    dt = gait.dt
     slip, td_speed, td_tilt = 0.0, 0.0, 0.0
-    for i in range(2):
+    for i in range(contacts.shape[1]):
         for k in range(1, contacts.shape[0]):
             if contacts[k, i] and contacts[k - 1, i]:
                 slip = max(slip, float(np.linalg.norm(feet[k, i, :3] - feet[k - 1, i, :3])))
@@ -225,12 +237,18 @@ def gait_metrics(
     fz = f[:, 2]
     ft = np.linalg.norm(f[:, :2], axis=1)
     cop = np.abs(np.stack([-f[:, 4], f[:, 3]], axis=1) / np.maximum(fz, 1e-9)[:, None])
-    peak = np.abs(traj["tau"]).max(axis=0)
-    knee = traj["serial_q"][:, [3, 9]]
+    peak = np.abs(gait.tau).max(axis=0)
+    com = gait.com
+    ranges = {}
+    for link in robot.cfg.linkages:
+        if link.dead_centres:
+            joint = gait.serial_q[:, robot.cfg.serial_columns(link.joints[0])]
+            ranges[f"{link.name}_min"] = float(joint.min())
+            ranges[f"{link.name}_max"] = float(joint.max())
     return {
-        "com_height_mean": float(traj["com"][:, 2].mean()),
-        "com_height_max": float(traj["com"][:, 2].max()),
-        "com_height_min": float(traj["com"][:, 2].min()),
+        "com_height_mean": float(com[:, 2].mean()),
+        "com_height_max": float(com[:, 2].max()),
+        "com_height_min": float(com[:, 2].min()),
         "torque_ratio": float((peak / robot.torque_limits).max()),
         "peak_torque_actuator": robot.actuated_joints[int(np.argmax(peak / robot.torque_limits))],
         "stance_slip": slip,
@@ -241,24 +259,27 @@ def gait_metrics(
         "min_normal_force": float(fz_contact.min()) if fz_contact.size else 0.0,
         "cop_max": float(cop.max()) if cop.size else 0.0,
         "cop_ok": bool(cop.size == 0 or cop.max() <= cop_half_size + 5e-3),
-        "knee_min": float(knee.min()),
-        "knee_max": float(knee.max()),
-        "distance": float(traj["com"][-1, 0] - traj["com"][0, 0]),
+        **ranges,
+        "distance": float(com[-1, 0] - com[0, 0]),
     }
 
 
-def format_summary(robot, result: SolveResult, metrics: dict) -> str:
+def format_summary(robot: Robot, result: SolveResult, metrics: dict) -> str:
     """A few lines stating convergence, time and the physical checks."""
     status = "converged" if result.converged else "NOT converged"
+    ranges = "".join(
+        f"; serial {link.name} in [{metrics[f'{link.name}_min']:.2f}, "
+        f"{metrics[f'{link.name}_max']:.2f}] rad"
+        for link in robot.cfg.linkages
+        if link.dead_centres
+    )
     return "\n".join(
         [
             f"{robot.name}/{robot.variant}: {status} in {result.iterations} iterations, "
             f"{result.solve_time:.1f} s ({1e3 * result.time_per_iteration:.0f} ms/iter), "
             f"cost {result.cost:.3f}, stop {result.stop:.1e}, gaps {result.feasibility:.1e}",
             f"  walked {metrics['distance']:.3f} m; CoM height mean "
-            f"{metrics['com_height_mean']:.3f} m, max {metrics['com_height_max']:.3f} m; "
-            "serial knee in "
-            f"[{metrics['knee_min']:.2f}, {metrics['knee_max']:.2f}] rad",
+            f"{metrics['com_height_mean']:.3f} m, max {metrics['com_height_max']:.3f} m" + ranges,
             f"  peak torque {100 * metrics['torque_ratio']:.0f} % of its limit "
             f"({metrics['peak_torque_actuator']}); stance slip "
             f"{1e3 * metrics['stance_slip']:.2f} mm; touchdown speed "
@@ -277,64 +298,56 @@ def format_summary(robot, result: SolveResult, metrics: dict) -> str:
 
 
 def solve_gait(
-    robot,
-    gait,
-    weights=None,
-    max_iter: int = MAX_ITER,
+    cfg: OcpCfg,
+    robot: Robot | None = None,
     verbose: bool = False,
     command: str = "",
-    init=None,
-    options=None,
-):
-    """Build, solve and package one walk: returns (ReferenceGait, SolveResult, summary text).
+    init: tuple[Sequence[np.ndarray], Sequence[np.ndarray]] | None = None,
+) -> tuple[ReferenceGait, SolveResult, str]:
+    """Build, solve and package the walk of ``cfg``: returns (gait, solver result, summary).
 
-    ``weights`` (:class:`CostWeights`) and ``options`` (:class:`ModelOptions`) default to the
-    reference ones; ``init`` is a warm start (xs, us), default the quasi-static guess."""
-    import datetime
-
-    import crocoddyl as _crocoddyl
-    import pinocchio as pin
-
-    import parawalk
-    from parawalk.gaits.reference_gait import ReferenceGait
-    from parawalk.ocp.problem import WalkingProblem
-
-    wp = WalkingProblem(robot, gait, weights, options)
+    ``robot`` is ``cfg``'s robot when already loaded; ``init`` a warm start (xs, us), default
+    the quasi-static guess; ``command`` is recorded in the metadata (how the file was made).
+    The gait's metadata holds the whole configuration (``ocp_cfg``, read back by
+    :meth:`OcpCfg.from_gait`), the robot's spec, the solver's status, the cost terms and the
+    physical checks of :func:`gait_metrics`."""
+    wp = WalkingProblem.from_cfg(cfg, robot)
+    robot = wp.robot
     result = solve(
         wp.problem,
         init or wp.initial_guess(),
-        max_iter=max_iter,
+        max_iter=cfg.max_iter,
+        th_stop=cfg.th_stop,
+        reg_min=cfg.reg_min,
         verbose=verbose,
         label=robot.variant,
     )
-    traj = wp.trajectory(result.xs, result.us)
-    costs = traj.pop("costs")
-    metrics = gait_metrics(robot, traj, wp.weights.friction_mu, wp.weights.cop_half_size)
+    gait = solution_gait(wp, result.xs, result.us)
+    metrics = gait_metrics(robot, gait, cfg.weights.friction_mu, cfg.weights.cop_half_size)
     if robot.closures:
         metrics["closure_residual_max"] = float(
-            max(np.abs(robot.closure_residual(q)).max() for q in traj["q"])
+            max(np.abs(robot.closure_residual(q)).max() for q in gait.q)
         )
-    meta = wp.metadata()
-    meta.update(
+    gait.metadata.update(
         {
+            "ocp_cfg": to_dict(cfg),
             "solver": {
                 **result.status(),
-                "th_stop": TH_STOP,
-                "reg_min": REG_MIN,
-                "max_iter": max_iter,
+                "th_stop": cfg.th_stop,
+                "reg_min": cfg.reg_min,
+                "max_iter": cfg.max_iter,
             },
             "iterations": result.iterations,
             "cost": result.cost,
-            "cost_terms": costs,
             "metrics": metrics,
             "package_version": parawalk.__version__,
             "versions": {
                 "pinocchio": pin.__version__,
-                "crocoddyl": _crocoddyl.__version__,
+                "crocoddyl": crocoddyl.__version__,
                 "numpy": np.__version__,
             },
             "created_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
             "command": command,
         }
     )
-    return ReferenceGait(**traj, metadata=meta), result, format_summary(robot, result, metrics)
+    return gait, result, format_summary(robot, result, metrics)

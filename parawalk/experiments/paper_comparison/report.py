@@ -1,306 +1,61 @@
-"""The paper's comparison of the complete and the simplified model (Sec. V).
+"""The report of the paper's comparison: figures, the paper's findings 1-6, ``summary.md``.
 
-Studies (each on both variants; every simplified solution is lifted onto the complete model):
-
-* ``reference``: flat walk at 0.5 m/s, CoM-height weight 1000;
-* ``com_weight``: the CoM-height weight in {0, 10, 100, 250, 500, 1000, 2500, 5000, 10000};
-* ``speed``: commanded speed 0.1 to 0.7 m/s with the CoM-height weight 500;
-* ``stairs``: stairs of increasing height (single support 0.5 s, double support 0.1 s).
-
-:func:`run_comparison` solves the cases in parallel processes (the reference first: the
-complete-model sweeps on the same contact pattern are warm-started from its solution; the stairs
-of each model are solved in order of height, each from the solution below it), writes
-each trajectory as a reference-gait file under ``cases/``, PNG figures, ``results.json`` and
-``summary.md`` (a table and, for each of the paper's findings 1-6, whether it reproduces, with
-the numbers). ``quick=True`` runs a reduced set on a 4-step walk.
+Everything here reads the records the runner wrote (:mod:`.runner`), nothing solves:
+:func:`write_report` renders a folder's report again from its ``results.json`` (or the gzipped
+copy committed under ``docs/compare``, see :func:`read_results`). The linkage whose ratio and
+dead centres the findings cite is the robot's linkage with dead centres (BattoBot: the knee).
 """
 
 from __future__ import annotations
 
-import dataclasses
+import gzip
 import json
-import multiprocessing
-import os
-import time
-from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from parawalk.robots.battobot.description import KNEE_DEAD_CENTRES
-from parawalk.utils.io import atomic_open, write_json
+from parawalk.experiments.paper_comparison.cases import CLOSURE_TOL, PAPER_PEAK_MOTORS
+from parawalk.robots import DEFAULT_ROBOT, VARIANTS, Linkage, RobotCfg, robot_cfg
+from parawalk.utils.io import atomic_open
 
-COM_WEIGHTS = (0.0, 10.0, 100.0, 250.0, 500.0, 1000.0, 2500.0, 5000.0, 10000.0)
-SPEEDS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7)
-STAIR_HEIGHTS = (0.02, 0.05, 0.08, 0.11)
-QUICK_COM_WEIGHTS = (0.0, 10000.0)
-QUICK_SPEEDS = (0.3, 0.7)
-QUICK_STAIR_HEIGHTS = (0.05,)
-SPEED_STUDY_WEIGHT = 500.0
-REFERENCE_WEIGHT = 1000.0
-#: largest loop-closure residual (log6 norm) of a complete-model solution that counts as closed;
-#: the reference walk reaches 1.2e-3
-CLOSURE_TOL = 1e-2
+#: the figures of the report, in the order the summary lists them
+FIGURES = (
+    "reference_feet_com",
+    "reference_knee",
+    "com_weight_sweep",
+    "speed_sweep",
+    "stairs_sweep",
+)
 
 
-@dataclass(frozen=True)
-class Case:
-    """One OCP of the comparison."""
-
-    study: str
-    variant: str
-    speed: float = 0.5
-    com_weight: float = REFERENCE_WEIGHT
-    stair_height: float = 0.0
-    n_steps: int = 8
-    max_iter: int = 200
-
-    @property
-    def name(self) -> str:
-        return (
-            f"{self.study}_{self.variant}_v{self.speed:.2f}_w{self.com_weight:g}"
-            f"_h{self.stair_height:.3f}"
-        )
-
-    def gait(self):
-        from parawalk.ocp.problem import Gait
-
-        if self.stair_height > 0.0:
-            return Gait.stairs(self.stair_height, n_steps=self.n_steps, speed=self.speed)
-        return Gait(speed=self.speed, n_steps=self.n_steps)
-
-    @property
-    def chain(self) -> tuple[str, str] | None:
-        """Stairs cases of one variant form a chain, solved in order of height, each case
-        warm-started from the one below (continuation: from the quasi-static guess the backward
-        pass fails at 0.08 m and above); ``None`` for the other cases."""
-        return (self.study, self.variant) if self.stair_height > 0.0 else None
+def read_results(path: str | Path) -> dict[str, Any]:
+    """A comparison's ``results.json``, or its gzipped copy (``.json.gz``)."""
+    path = Path(path)
+    opener = gzip.open if path.suffix == ".gz" else open
+    with opener(path, "rt") as f:
+        return json.load(f)
 
 
-def cases(quick: bool = False) -> list[Case]:
-    """All cases of the comparison, the two reference walks first."""
-    n_steps = 4 if quick else 8
-    max_iter = 200  # the reference cap; at 40 most 4-step walks of the BattoBot stopped unconverged
-    weights = QUICK_COM_WEIGHTS if quick else COM_WEIGHTS
-    speeds = QUICK_SPEEDS if quick else SPEEDS
-    stairs = QUICK_STAIR_HEIGHTS if quick else STAIR_HEIGHTS
-    out = []
-    for variant in ("complete", "simplified"):
-        out.append(Case("reference", variant, n_steps=n_steps, max_iter=max_iter))
-    for variant in ("complete", "simplified"):
-        out += [
-            Case("com_weight", variant, com_weight=w, n_steps=n_steps, max_iter=max_iter)
-            for w in weights
-            if w != REFERENCE_WEIGHT
-        ]
-        out += [
-            Case(
-                "speed",
-                variant,
-                speed=s,
-                com_weight=SPEED_STUDY_WEIGHT,
-                n_steps=n_steps,
-                max_iter=max_iter,
-            )
-            for s in speeds
-        ]
-        out += [
-            Case("stairs", variant, stair_height=h, n_steps=min(n_steps, 6), max_iter=max_iter)
-            for h in stairs
-        ]
-    return out
-
-
-def run_case(case: Case, folder: str, warm: str | None = None) -> dict:
-    """Solve one case (and lift it when simplified); write its gait file; return its record.
-
-    ``warm`` is a gait file whose solution starts the solver when it has the case's number of
-    nodes (a solution of the same contact pattern)."""
-    from parawalk.ocp.lifting import knee_ratio, lift
-    from parawalk.ocp.problem import CostWeights, WalkingProblem
-    from parawalk.ocp.solve import gait_metrics, solve_gait
-    from parawalk.robots import load
-
-    robot = load("battobot", case.variant)
-    weights = CostWeights(com_height=case.com_weight)
-    init = None
-    if warm is not None:
-        from parawalk.gaits import ReferenceGait
-
-        ref = ReferenceGait.load(warm)
-        if ref.tau.shape[0] == case.gait().n_nodes:
-            init = (list(np.hstack([ref.q, ref.v])), list(ref.tau))
-    gait_file, result, _ = solve_gait(
-        robot,
-        case.gait(),
-        weights,
-        max_iter=case.max_iter,
-        command=f"parawalk compare ({case.name})",
-        init=init,
-    )
-    path = gait_file.save(Path(folder) / "cases" / f"{case.name}.npz")
-    record = {
-        "case": dataclasses.asdict(case),
-        "name": case.name,
-        "file": str(path),
-        "solver": result.status(),
-        "metrics": gait_file.metadata["metrics"],
-        "costs": gait_file.metadata["cost_terms"],
-        "warm_start": init is not None,
-    }
-    complete = robot if case.variant == "complete" else load("battobot", "complete")
-    if case.variant == "complete":
-        record["knee_ratio"] = [knee_ratio(robot, q).tolist() for q in gait_file.q]
-        record["knee_torque"] = gait_file.tau[:, [3, 9]].tolist()
-        record["motor_peak"] = np.abs(gait_file.tau).max(axis=0).tolist()
-    else:
-        lifted = lift(complete, gait_file)
-        record["lifting"] = lifted.status()
-        record["lifting_report"] = lifted.report()
-        record["knee_ratio"] = np.nan_to_num(lifted.knee_ratio, nan=-1.0).tolist()
-        record["knee_torque"] = lifted.us[:, [3, 9]].tolist()
-        record["motor_peak"] = (
-            np.abs(lifted.us).max(axis=0).tolist() if lifted.us.size else [float("nan")] * 12
-        )
-        if lifted.lifted_nodes == gait_file.tau.shape[0]:
-            wp = WalkingProblem(complete, case.gait(), weights)
-            traj = wp.trajectory(lifted.xs, lifted.us)
-            record["lifted_costs"] = traj.pop("costs")
-            record["lifted_metrics"] = gait_metrics(complete, traj)
-    record["motor_limits"] = complete.torque_limits.tolist()
-    record["motor_names"] = complete.actuated_joints
-    return record
-
-
-def _record_path(case: Case, folder: str | Path) -> Path:
-    return Path(folder) / "cases" / f"{case.name}.json"
-
-
-def finished_record(case: Case, folder: str | Path) -> dict | None:
-    """The record of ``case`` left in ``folder`` by an earlier (possibly interrupted) run, if that
-    run finished the case without error; ``None`` otherwise."""
-    path = _record_path(case, folder)
-    try:
-        record = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError):
-        return None
-    if record.get("case") != dataclasses.asdict(case) or "error" in record:
-        return None
-    if not Path(record.get("file", "")).is_file():
-        return None
-    return record
-
-
-def _worker(args: tuple[Case, str, str | None]) -> dict:
-    case, folder, warm = args
-    done = finished_record(case, folder)
-    if done is not None:
-        print(f"  {case.name}: done in an earlier run, kept", flush=True)
-        return done
-    start = time.perf_counter()
-    try:
-        record = run_case(case, folder, warm)
-    except Exception as exc:  # one failed case must not lose the others
-        record = {
-            "case": dataclasses.asdict(case),
-            "name": case.name,
-            "error": f"{type(exc).__name__}: {exc}",
-        }
-    record["wall_time"] = time.perf_counter() - start
-    write_json(_record_path(case, folder), record, default=float)
-    print(
-        f"  {case.name}: "
-        + (
-            record.get("error")
-            or f"{'converged' if record['solver']['converged'] else 'not converged'} in "
-            f"{record['solver']['iterations']} it, {record['wall_time']:.0f} s"
-        ),
-        flush=True,
-    )
-    return record
-
-
-def _chain_worker(args: tuple[list[Case], str]) -> list[dict]:
-    """Solve a chain of cases in order, each warm-started from the previous one's solution."""
-    chain, folder = args
-    records, warm = [], None
-    for case in chain:
-        record = _worker((case, folder, warm))
-        records.append(record)
-        warm = record.get("file")
-    return records
-
-
-def run_comparison(
-    folder: str | Path = "results/compare",
-    quick: bool = False,
-    jobs: int | None = None,
-    redo: bool = False,
-) -> dict:
-    """Run every case, then write the figures, ``results.json`` and ``summary.md``.
-
-    Each finished case leaves its gait file and its record (``cases/<case>.json``) in
-    ``folder`` as soon as it is done, so that an interrupted comparison rerun into the same
-    folder only solves the cases that are missing or failed (``redo`` solves them all)."""
-    import crocoddyl
-    import pinocchio as pin
-
-    import parawalk
-
+def write_report(results: dict[str, Any], folder: str | Path, plot: bool = True) -> Path:
+    """Write ``summary.md`` (and, with ``plot``, the figures) of ``results`` into ``folder``;
+    without ``plot`` the summary lists the figures already there. Returns the summary's path."""
     folder = Path(folder)
-    (folder / "cases").mkdir(parents=True, exist_ok=True)
-    jobs = jobs or os.cpu_count() or 1
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    all_cases = cases(quick)
-    if redo:
-        for case in all_cases:
-            _record_path(case, folder).unlink(missing_ok=True)
-    start = time.perf_counter()
-    ctx = multiprocessing.get_context("spawn")
-    print(f"comparison: {len(all_cases)} cases on {jobs} processes -> {folder}", flush=True)
-    with ctx.Pool(jobs, maxtasksperchild=1) as pool:
-        refs = pool.map(_worker, [(c, str(folder), None) for c in all_cases[:2]])
-        warm = refs[0].get("file")
-        flat = [c for c in all_cases[2:] if c.chain is None]
-        rest = pool.map(
-            _worker,
-            [(c, str(folder), warm if c.variant == "complete" else None) for c in flat],
-            chunksize=1,
-        )
-        chains: dict[tuple[str, str], list[Case]] = {}
-        for c in sorted(all_cases[2:], key=lambda c: c.stair_height):
-            if c.chain is not None:
-                chains.setdefault(c.chain, []).append(c)
-        chained = pool.map(_chain_worker, [(ch, str(folder)) for ch in chains.values()])
-    records = refs + rest + [r for ch in chained for r in ch]
-    results = {
-        "robot": "battobot",
-        "quick": quick,
-        "wall_time": time.perf_counter() - start,
-        "versions": {
-            "parawalk": parawalk.__version__,
-            "pinocchio": pin.__version__,
-            "crocoddyl": crocoddyl.__version__,
-            "numpy": np.__version__,
-        },
-        "parameters": {
-            "com_weights": QUICK_COM_WEIGHTS if quick else COM_WEIGHTS,
-            "speeds": QUICK_SPEEDS if quick else SPEEDS,
-            "stair_heights": QUICK_STAIR_HEIGHTS if quick else STAIR_HEIGHTS,
-            "speed_study_weight": SPEED_STUDY_WEIGHT,
-            "reference_weight": REFERENCE_WEIGHT,
-        },
-        "cases": records,
-    }
-    write_json(folder / "results.json", results, default=float)
-    figures = make_figures(records, folder)
-    with atomic_open(folder / "summary.md") as f:
+    if plot:
+        figures = make_figures(results["cases"], folder)
+    else:
+        figures = {n: f"{n}.png" for n in FIGURES if (folder / f"{n}.png").is_file()}
+    path = folder / "summary.md"
+    with atomic_open(path) as f:
         f.write(summary_markdown(results, figures))
-    print(f"wrote {folder / 'summary.md'}", flush=True)
-    return results
+    return path
 
 
-# ----- analysis ----------------------------------------------------------------------------------
+def _watched(cfg: RobotCfg) -> Linkage:
+    """The linkage whose ratio, torque and dead centres the comparison follows."""
+    return next(link for link in cfg.linkages if link.dead_centres)
+
+
 def _ok(records: list[dict]) -> list[dict]:
     return [r for r in records if "error" not in r]
 
@@ -354,7 +109,8 @@ def _lift_ok(record: dict) -> bool:
 
 
 def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
-    """PNG figures of the comparison; returns name -> path."""
+    """PNG figures of the comparison; returns name -> file name (in ``folder``). The reference
+    walks' figures need their gait files, the sweeps only the records."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -365,15 +121,15 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
     figures: dict[str, str] = {}
     colors = {"complete": "tab:blue", "simplified": "tab:orange"}
 
-    def save(fig, name: str) -> None:
+    def save(fig: plt.Figure, name: str) -> None:
         path = folder / f"{name}.png"
         fig.tight_layout()
         fig.savefig(path, dpi=110)
         plt.close(fig)
-        figures[name] = str(path)
+        figures[name] = path.name
 
     refs = {v: _select(records, "reference", v) for v in colors}
-    if all(refs.values()):
+    if all(refs.values()) and all(Path(r[0]["file"]).is_file() for r in refs.values()):
         gaits = {v: ReferenceGait.load(refs[v][0]["file"]) for v in colors}
         fig, axes = plt.subplots(2, 1, figsize=(8, 6))
         for v, g in gaits.items():
@@ -472,8 +228,11 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
     return figures
 
 
-def findings(records: list[dict]) -> list[str]:
-    """The paper's findings 1-6, each with the numbers of this run and a verdict."""
+def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[str]:
+    """The paper's findings 1-6, each with the numbers of this run on ``robot`` and a verdict."""
+    cfg = robot_cfg(robot)
+    link = _watched(cfg)
+    lowest = f"{link.name}_min"
     out: list[str] = []
     ref_c = _select(records, "reference", "complete")
     ref_s = _select(records, "reference", "simplified")
@@ -488,7 +247,7 @@ def findings(records: list[dict]) -> list[str]:
             f"(complete), max {ms:.3f} vs {mc:.3f} m; distance walked {dist[1]:.2f} vs "
             f"{dist[0]:.2f} m. Finding 1 (simplified raises the CoM) **{verdict}**."
         )
-    sweeps = {v: _sweep(records, "com_weight", v, "com_weight") for v in ("complete", "simplified")}
+    sweeps = {v: _sweep(records, "com_weight", v, "com_weight") for v in VARIANTS}
     if all(len(r) > 1 for r in sweeps.values()):
         span = {
             v: np.ptp([r["metrics"]["com_height_mean"] for r in recs]) for v, recs in sweeps.items()
@@ -507,8 +266,8 @@ def findings(records: list[dict]) -> list[str]:
         knee_c = [_knee_peak(r) for r in sweeps["complete"]]
         ratio_s = max(_ratio_max(r) for r in sweeps["simplified"])
         ratio_c = max(_ratio_max(r) for r in sweeps["complete"])
-        flex_s = min(r["metrics"]["knee_min"] for r in sweeps["simplified"])
-        flex_c = min(r["metrics"]["knee_min"] for r in sweeps["complete"])
+        flex_s = min(r["metrics"][lowest] for r in sweeps["simplified"])
+        flex_c = min(r["metrics"][lowest] for r in sweeps["complete"])
         verdict = (
             "reproduces"
             if np.nanmax(knee_s) > 1.1 * np.nanmax(knee_c) and ratio_s > ratio_c
@@ -519,13 +278,13 @@ def findings(records: list[dict]) -> list[str]:
             f"{np.nanmax(knee_s):.1f} Nm vs {np.nanmax(knee_c):.1f} Nm for the complete "
             f"ones; largest knee reduction ratio used {ratio_s:.2f} vs {ratio_c:.2f}; "
             f"straightest knee {flex_s:.3f} vs {flex_c:.3f} rad (dead centre "
-            f"{KNEE_DEAD_CENTRES[0]:.3f}). Finding 3 (the simplified model drives the knee "
+            f"{link.dead_centres[0]:.3f}). Finding 3 (the simplified model drives the knee "
             f"toward its singularity and a torque peak) **{verdict}**."
         )
-    speeds = {v: _sweep(records, "speed", v, "speed") for v in ("complete", "simplified")}
+    speeds = {v: _sweep(records, "speed", v, "speed") for v in VARIANTS}
     if all(len(r) > 1 for r in speeds.values()):
 
-        def slope(recs):
+        def slope(recs: list[dict]) -> float:
             x = [r["case"]["speed"] for r in recs]
             return float(np.polyfit(x, [r["metrics"]["com_height_mean"] for r in recs], 1)[0])
 
@@ -557,7 +316,7 @@ def findings(records: list[dict]) -> list[str]:
             f"{ {k: round(v, 3) for k, v in excess.items()} } rad); complete peak motor "
             f"torque at most {100 * effort:.0f} % of a limit. Finding 4 **{verdict}**."
         )
-    stairs = {v: _sweep(records, "stairs", v, "stair_height") for v in ("complete", "simplified")}
+    stairs = {v: _sweep(records, "stairs", v, "stair_height") for v in VARIANTS}
     if all(stairs.values()):
         infeasible = [r["case"]["stair_height"] for r in stairs["simplified"] if not _lift_ok(r)]
         ratio_c = [_ratio_max(r) for r in stairs["complete"]]
@@ -582,8 +341,10 @@ def findings(records: list[dict]) -> list[str]:
         cop_l = sum(v for k, v in cl.items() if k.endswith("_cop"))
         peaks = np.asarray(ref_s[0]["motor_peak"])
         names = ref_s[0]["motor_names"]
-        hip = max(peaks[i] for i, n in enumerate(names) if "hip_pitch" in n)
-        ankle = max(peaks[i] for i, n in enumerate(names) if "ankle_motor" in n)
+        hip, ankle = (
+            max(peaks[names.index(m)] for m in cfg.per_leg(motors))
+            for _, motors in PAPER_PEAK_MOTORS
+        )
         change = 100 * (u_l - u_c) / u_c if u_c else float("nan")
         verdict = "reproduces" if change > 5 else "does not reproduce"
         out.append(
@@ -605,6 +366,9 @@ def findings(records: list[dict]) -> list[str]:
 def summary_markdown(results: dict, figures: dict[str, str]) -> str:
     """The Markdown summary: table of cases, findings, figures, versions."""
     records = results["cases"]
+    cfg = robot_cfg(results["robot"])
+    link = _watched(cfg)
+    name = link.name
     lines = [
         "# Complete vs simplified model: the paper's comparison",
         "",
@@ -613,11 +377,12 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
         "",
         "Only converged cases whose loops stayed closed (closure residual at most "
         f"{CLOSURE_TOL:g}) are results: the others are marked in the table and in the figures, "
-        "and left out of the findings. The knee four-bar's dead centres are at flexion "
-        f"{KNEE_DEAD_CENTRES[0]:.3f} and {KNEE_DEAD_CENTRES[1]:.3f} rad.",
+        f"and left out of the findings. The {name} linkage's dead centres are at {name} angles "
+        + " and ".join(f"{a:.3f}" for a in link.dead_centres)
+        + " rad.",
         "",
-        "| case | variant | CoM mean (m) | CoM max (m) | knee min (rad) | peak motor / limit "
-        "| knee ratio max | cost | feasible | converged | iterations | solve time (s) |",
+        f"| case | variant | CoM mean (m) | CoM max (m) | {name} min (rad) | peak motor / limit "
+        f"| {name} ratio max | cost | feasible | converged | iterations | solve time (s) |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in records:
@@ -638,19 +403,21 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
         converged = "yes" if s["converged"] else f"**no** (stop {s['stop']:.1e})"
         lines.append(
             f"| {label} | {c['variant']} | {m['com_height_mean']:.3f} | {m['com_height_max']:.3f}"
-            f" | {m['knee_min']:.3f} | {_peak_motor(r):.2f} | {_ratio_max(r):.2f} | "
+            f" | {m[f'{name}_min']:.3f} | {_peak_motor(r):.2f} | {_ratio_max(r):.2f} | "
             f"{s['cost']:.2f} | {feasible} | {converged} | {s['iterations']} | "
             f"{s['solve_time']:.0f} |"
         )
+    limits = next((r["motor_limits"] for r in records if "motor_limits" in r), [])
+    leg = "/".join(f"{x:g}" for x in limits[: len(cfg.motors)])
     lines += [
         "",
         "Peak motor torque: the complete model's motor torques, or the lifted ones for "
-        "the simplified model (12 motors, limits 48/48/88/88/36/36 Nm).",
+        f"the simplified model ({len(cfg.motor_names)} motors, limits {leg} Nm).",
         "",
         "## Paper findings",
         "",
     ]
-    lines += findings(records)
+    lines += findings(records, results["robot"])
     lines += ["", "## Figures", ""] + [f"- {name}: `{path}`" for name, path in figures.items()]
     lifted = [r for r in _ok(records) if "lifting_report" in r]
     if lifted:

@@ -1,0 +1,225 @@
+"""Solving the cases of the paper's comparison: process pool, warm starts, resumable records.
+
+Each case (:func:`run_case`) is solved, its simplified solutions lifted onto the complete model,
+and its gait file and record (``cases/<case>.json``) written as soon as it is done; a rerun into
+the same folder keeps the finished records (:func:`finished_record`).
+:func:`run_comparison` solves the reference walks first (the complete-model sweeps on the same
+contact pattern are warm-started from its solution), the stairs of each model in order of
+height, each from the solution below it, then writes the report (:mod:`.report`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import multiprocessing
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from parawalk.experiments.paper_comparison.cases import (
+    COM_WEIGHTS,
+    QUICK_COM_WEIGHTS,
+    QUICK_SPEEDS,
+    QUICK_STAIR_HEIGHTS,
+    REFERENCE_WEIGHT,
+    SPEED_STUDY_WEIGHT,
+    SPEEDS,
+    STAIR_HEIGHTS,
+    Case,
+    cases,
+)
+from parawalk.experiments.paper_comparison.report import write_report
+from parawalk.gaits import ReferenceGait
+from parawalk.ocp import WalkingProblem, lift, solution_gait
+from parawalk.ocp.lifting import linkage_ratios, singular_linkages
+from parawalk.ocp.solve import gait_metrics, solve_gait
+from parawalk.robots import DEFAULT_ROBOT, load
+from parawalk.utils.io import write_json
+
+
+def run_case(case: Case, folder: str, warm: str | None = None) -> dict[str, Any]:
+    """Solve one case (and lift it when simplified); write its gait file; return its record.
+
+    ``warm`` is a gait file whose solution starts the solver when it has the case's number of
+    nodes (a solution of the same contact pattern). The record's ``knee_ratio`` and
+    ``knee_torque`` are those of the robot's linkage with dead centres (BattoBot: the knee)."""
+    cfg = case.cfg()
+    robot = load(case.robot, case.variant)
+    init = None
+    if warm is not None:
+        ref = ReferenceGait.load(warm)
+        if ref.n_intervals == cfg.gait.n_nodes:
+            init = (list(ref.xs), list(ref.tau))
+    gait_file, result, _ = solve_gait(
+        cfg, robot, command=f"parawalk compare ({case.name})", init=init
+    )
+    path = gait_file.save(Path(folder) / "cases" / f"{case.name}.npz")
+    record = {
+        "case": dataclasses.asdict(case),
+        "name": case.name,
+        "file": str(path),
+        "solver": result.status(),
+        "metrics": gait_file.metadata["metrics"],
+        "costs": gait_file.metadata["cost_terms"],
+        "warm_start": init is not None,
+    }
+    complete = robot if case.variant == "complete" else load(case.robot, "complete")
+    watched = [
+        complete.actuated_joints.index(m)
+        for link in singular_linkages(complete)
+        for m in complete.cfg.per_leg(link.motors[:1])
+    ]
+    if case.variant == "complete":
+        record["knee_ratio"] = [linkage_ratios(robot, q).tolist() for q in gait_file.q]
+        record["knee_torque"] = gait_file.tau[:, watched].tolist()
+        record["motor_peak"] = np.abs(gait_file.tau).max(axis=0).tolist()
+    else:
+        lifted = lift(complete, gait_file)
+        record["lifting"] = lifted.status()
+        record["lifting_report"] = lifted.report()
+        record["knee_ratio"] = np.nan_to_num(lifted.linkage_ratio, nan=-1.0).tolist()
+        record["knee_torque"] = lifted.us[:, watched].tolist()
+        record["motor_peak"] = (
+            np.abs(lifted.us).max(axis=0).tolist()
+            if lifted.us.size
+            else [float("nan")] * len(complete.actuated_joints)
+        )
+        if lifted.lifted_nodes == gait_file.n_intervals:
+            wp = WalkingProblem(complete, cfg.gait, cfg.weights)
+            on_complete = solution_gait(wp, lifted.xs, lifted.us)
+            record["lifted_costs"] = on_complete.metadata["cost_terms"]
+            record["lifted_metrics"] = gait_metrics(complete, on_complete)
+    record["motor_limits"] = complete.torque_limits.tolist()
+    record["motor_names"] = complete.actuated_joints
+    return record
+
+
+def _record_path(case: Case, folder: str | Path) -> Path:
+    return Path(folder) / "cases" / f"{case.name}.json"
+
+
+def finished_record(case: Case, folder: str | Path) -> dict[str, Any] | None:
+    """The record of ``case`` left in ``folder`` by an earlier (possibly interrupted) run, if that
+    run finished the case without error; ``None`` otherwise."""
+    path = _record_path(case, folder)
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+    if record.get("case") != dataclasses.asdict(case) or "error" in record:
+        return None
+    if not Path(record.get("file", "")).is_file():
+        return None
+    return record
+
+
+def _worker(args: tuple[Case, str, str | None]) -> dict[str, Any]:
+    case, folder, warm = args
+    done = finished_record(case, folder)
+    if done is not None:
+        print(f"  {case.name}: done in an earlier run, kept", flush=True)
+        return done
+    start = time.perf_counter()
+    try:
+        record = run_case(case, folder, warm)
+    except Exception as exc:  # one failed case must not lose the others
+        record = {
+            "case": dataclasses.asdict(case),
+            "name": case.name,
+            "error": f"{type(exc).__name__}: {exc}",
+        }
+    record["wall_time"] = time.perf_counter() - start
+    write_json(_record_path(case, folder), record, default=float)
+    print(
+        f"  {case.name}: "
+        + (
+            record.get("error")
+            or f"{'converged' if record['solver']['converged'] else 'not converged'} in "
+            f"{record['solver']['iterations']} it, {record['wall_time']:.0f} s"
+        ),
+        flush=True,
+    )
+    return record
+
+
+def _chain_worker(args: tuple[list[Case], str]) -> list[dict[str, Any]]:
+    """Solve a chain of cases in order, each warm-started from the previous one's solution."""
+    chain, folder = args
+    records, warm = [], None
+    for case in chain:
+        record = _worker((case, folder, warm))
+        records.append(record)
+        warm = record.get("file")
+    return records
+
+
+def run_comparison(
+    folder: str | Path = "results/compare",
+    quick: bool = False,
+    jobs: int | None = None,
+    redo: bool = False,
+    robot: str = DEFAULT_ROBOT,
+) -> dict[str, Any]:
+    """Run every case on ``robot``, then write the figures, ``results.json`` and ``summary.md``.
+
+    Each finished case leaves its gait file and its record (``cases/<case>.json``) in
+    ``folder`` as soon as it is done, so that an interrupted comparison rerun into the same
+    folder only solves the cases that are missing or failed (``redo`` solves them all)."""
+    import crocoddyl
+    import pinocchio as pin
+
+    import parawalk
+
+    folder = Path(folder)
+    (folder / "cases").mkdir(parents=True, exist_ok=True)
+    jobs = jobs or os.cpu_count() or 1
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    all_cases = cases(quick, robot)
+    if redo:
+        for case in all_cases:
+            _record_path(case, folder).unlink(missing_ok=True)
+    start = time.perf_counter()
+    ctx = multiprocessing.get_context("spawn")
+    print(f"comparison: {len(all_cases)} cases on {jobs} processes -> {folder}", flush=True)
+    with ctx.Pool(jobs, maxtasksperchild=1) as pool:
+        refs = pool.map(_worker, [(c, str(folder), None) for c in all_cases[:2]])
+        warm = refs[0].get("file")
+        flat = [c for c in all_cases[2:] if c.chain is None]
+        rest = pool.map(
+            _worker,
+            [(c, str(folder), warm if c.variant == "complete" else None) for c in flat],
+            chunksize=1,
+        )
+        chains: dict[tuple[str, str], list[Case]] = {}
+        for c in sorted(all_cases[2:], key=lambda c: c.stair_height):
+            if c.chain is not None:
+                chains.setdefault(c.chain, []).append(c)
+        chained = pool.map(_chain_worker, [(ch, str(folder)) for ch in chains.values()])
+    records = refs + rest + [r for ch in chained for r in ch]
+    results = {
+        "robot": robot,
+        "quick": quick,
+        "wall_time": time.perf_counter() - start,
+        "versions": {
+            "parawalk": parawalk.__version__,
+            "pinocchio": pin.__version__,
+            "crocoddyl": crocoddyl.__version__,
+            "numpy": np.__version__,
+        },
+        "parameters": {
+            "com_weights": QUICK_COM_WEIGHTS if quick else COM_WEIGHTS,
+            "speeds": QUICK_SPEEDS if quick else SPEEDS,
+            "stair_heights": QUICK_STAIR_HEIGHTS if quick else STAIR_HEIGHTS,
+            "speed_study_weight": SPEED_STUDY_WEIGHT,
+            "reference_weight": REFERENCE_WEIGHT,
+        },
+        "cases": records,
+    }
+    write_json(folder / "results.json", results, default=float)
+    write_report(results, folder)
+    print(f"wrote {folder / 'summary.md'}", flush=True)
+    return results

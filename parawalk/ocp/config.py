@@ -1,0 +1,70 @@
+"""What ``parawalk gait`` solves: one walking OCP as data (:class:`OcpCfg`).
+
+An :class:`OcpCfg` names the robot and its variant and holds the gait, the cost weights, the
+dynamics settings and the solver's settings. It is written whole into the metadata of every gait
+file the OCP produces (``metadata["ocp_cfg"]``, beside the robot's own spec in
+``metadata["robot_cfg"]``), so a solved walk says exactly how to solve it again:
+
+Example::
+
+    cfg = OcpCfg(variant="simplified", gait=Gait(speed=0.5, n_steps=2))
+    gait, result, summary = solve_gait(cfg)
+    again = OcpCfg.from_gait(gait)          # == cfg
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from parawalk.gaits.pattern import Gait
+from parawalk.gaits.reference_gait import ReferenceGait
+from parawalk.ocp.weights import CostWeights, ModelOptions
+from parawalk.robots import DEFAULT_ROBOT, VARIANTS, robot_cfg
+from parawalk.utils.config import from_dict
+
+#: FDDP's reference settings: stopping threshold, iteration cap, smallest regularisation
+TH_STOP = 1e-3
+MAX_ITER = 200
+REG_MIN = 1e-6
+
+
+@dataclass(frozen=True)
+class OcpCfg:
+    """One walking OCP and how it is solved.
+
+    Attributes:
+        robot: a robot of :data:`parawalk.robots.ROBOTS`.
+        variant: its model, one of :data:`parawalk.robots.VARIANTS`.
+        gait: the walking pattern (speed, steps, timing, stairs).
+        weights: the cost weights.
+        options: the dynamics settings (contact and closure gains, armature, back-end).
+        max_iter: FDDP iteration cap (the reference 200).
+        th_stop: FDDP stopping threshold (the reference 1e-3).
+        reg_min: FDDP's smallest regularisation (the reference 1e-6).
+    """
+
+    robot: str = DEFAULT_ROBOT
+    variant: str = "complete"
+    gait: Gait = field(default_factory=Gait)
+    weights: CostWeights = field(default_factory=CostWeights)
+    options: ModelOptions = field(default_factory=ModelOptions)
+    max_iter: int = MAX_ITER
+    th_stop: float = TH_STOP
+    reg_min: float = REG_MIN
+
+    def __post_init__(self) -> None:
+        robot_cfg(self.robot)  # an unknown robot is an error that lists the robots
+        if self.variant not in VARIANTS:
+            raise ValueError(
+                f"unknown variant {self.variant!r}; available variants: {', '.join(VARIANTS)}"
+            )
+        if self.max_iter < 0:
+            raise ValueError(f"max_iter must be >= 0, got {self.max_iter}")
+
+    @classmethod
+    def from_gait(cls, gait: ReferenceGait) -> OcpCfg | None:
+        """The configuration a gait was solved from (``metadata["ocp_cfg"]``; an extended walk
+        keeps its source's); ``None`` for a gait that records none (files written before the
+        configuration was stored, lifted motions)."""
+        data = gait.metadata.get("ocp_cfg")
+        return None if data is None else from_dict(cls, data)
