@@ -1,21 +1,32 @@
-"""The ``parawalk`` command line.
+"""The ``parawalk`` command line, generated from the configuration tree.
 
-Each part of the package contributes its subcommands through a ``register(subparsers)`` function
-in its own ``cli`` module, so this file only assembles them:
+Each part of the package contributes its commands as dataclasses in its own ``cli`` module
+(``COMMANDS = {name: Command}``); `tyro <https://brentyi.github.io/tyro/>`_ turns each into a
+command whose options are the dataclass's fields, nested configurations included (``--task.sim.
+timestep``, ``--train.ppo.lr``), with their documentation as help and their defaults from the one
+place they are defined. This file only assembles them:
 
 - ``parawalk model``: robot summary and reduction-ratio plot (:mod:`parawalk.robots.cli`);
-- ``parawalk gait`` / ``compare``: walking OCPs, the paper's comparison (:mod:`parawalk.ocp.cli`);
+- ``parawalk gait``: a walking OCP (:mod:`parawalk.ocp.cli`);
+- ``parawalk compare``: the paper's comparison (:mod:`parawalk.experiments.cli`);
 - ``parawalk replay`` / ``play``: gaits and policies in MuJoCo (:mod:`parawalk.envs.cli`);
 - ``parawalk train`` / ``eval`` / ``export`` / ``bench``: PPO (:mod:`parawalk.training.cli`);
 - ``parawalk demo``: the main job of the README.
+
+Two options come before the fields: ``--config FILE`` reads a command's configuration (its
+``cfg`` field: a run's ``config.json``, a gait's OCP configuration) as the defaults that the
+other options then override, and ``--preset NAME`` starts from one of a command's ``PRESETS``
+(``parawalk train --preset warm``).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib
 import os
 import sys
+from typing import Any
 
 # MuJoCo picks its OpenGL back-end when it is first imported: without a display, render
 # off-screen through EGL unless the user chose otherwise.
@@ -25,36 +36,126 @@ if not os.environ.get("DISPLAY"):
 COMMAND_MODULES = (
     "parawalk.robots.cli",
     "parawalk.ocp.cli",
+    "parawalk.experiments.cli",
     "parawalk.envs.cli",
     "parawalk.training.cli",
     "parawalk.demo",
 )
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="parawalk",
-        description="Closed-chain dynamics, optimal control and RL for walkers with parallel "
-        "actuation.",
-    )
-    subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+def commands() -> dict[str, type]:
+    """Every command of the installed parts of the package, by name."""
+    table: dict[str, type] = {}
     for name in COMMAND_MODULES:
         try:
             module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
+        except ModuleNotFoundError as exc:  # a part whose optional dependencies are missing
             if exc.name != name:
                 raise
             continue
-        module.register(subparsers)
-    return parser
+        table.update(module.COMMANDS)
+    return table
+
+
+def _usage(table: dict[str, type]) -> str:
+    from parawalk import __version__
+
+    lines = [
+        f"usage: parawalk COMMAND [--config FILE] [--preset NAME] [OPTIONS]   (parawalk "
+        f"{__version__})",
+        "",
+        "Closed-chain dynamics, optimal control and RL for walkers with parallel actuation.",
+        "",
+        "commands:",
+    ]
+    for name, cls in table.items():
+        summary = (cls.__doc__ or "").strip().splitlines()[0]
+        lines.append(f"  {name:<9}{summary}")
+    lines += ["", "`parawalk COMMAND --help` lists a command's options and their defaults."]
+    return "\n".join(lines)
+
+
+def _defaults(name: str, cls: type, argv: list[str]) -> tuple[Any, list[str]]:
+    """The command's starting point: a preset, a configuration file, both, or the defaults."""
+    pre = argparse.ArgumentParser(add_help=False)
+    pre.add_argument("--config")
+    pre.add_argument("--preset")
+    known, rest = pre.parse_known_args(argv)
+    if known.config is None and known.preset is None:
+        return None, rest
+    import tyro
+
+    presets = getattr(cls, "PRESETS", {})
+    if known.preset is not None and known.preset not in presets:
+        raise ValueError(
+            f"unknown preset {known.preset!r}; presets of {name}: {', '.join(presets) or 'none'}"
+        )
+    if known.preset is not None:
+        default = presets[known.preset]
+    else:
+        default = cls(
+            **{
+                f.name: tyro.MISSING
+                for f in dataclasses.fields(cls)
+                if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+            }
+        )
+    if known.config is not None:
+        from parawalk.utils.config import load
+
+        field = {f.name: f for f in dataclasses.fields(cls)}.get("cfg")
+        if field is None:
+            raise ValueError(f"{name} takes no --config")
+        cfg_type = _field_type(cls, "cfg")
+        default = dataclasses.replace(default, cfg=load(cfg_type, known.config))
+    return default, rest
+
+
+def _field_type(cls: type, name: str) -> type:
+    import typing
+
+    hint = typing.get_type_hints(cls, include_extras=True)[name]
+    while typing.get_origin(hint) is typing.Annotated:
+        hint = typing.get_args(hint)[0]
+    return hint
+
+
+def parse(name: str, argv: list[str]) -> Any:
+    """The command ``parawalk NAME ARGV...`` as an instance of its dataclass, not yet run.
+
+    Raises:
+        ValueError: an unknown command or preset, or a configuration file that does not fit.
+        SystemExit: ``--help``, or an option that tyro has rejected with its own message.
+    """
+    import tyro
+
+    table = commands()
+    if name not in table:
+        raise ValueError(f"unknown command {name!r}; commands: {', '.join(table)}")
+    default, rest = _defaults(name, table[name], argv)
+    return tyro.cli(table[name], prog=f"parawalk {name}", args=rest, default=default)
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    """Run ``parawalk COMMAND ...``; returns the exit status (2 on a usage or input error)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if not argv or argv[0] in ("-h", "--help"):
+        print(_usage(commands()), file=sys.stdout if argv else sys.stderr)
+        return 0 if argv else 2
+    if argv[0] == "--version":
+        from parawalk import __version__
+
+        print(f"parawalk {__version__}")
+        return 0
+    name = argv[0]
     try:
-        return int(args.func(args) or 0)
+        try:
+            command = parse(name, argv[1:])
+        except SystemExit as exc:  # --help, or a bad option that tyro has already explained
+            return exc.code if isinstance(exc.code, int) else 2
+        return int(command.run() or 0)
     except (ValueError, FileNotFoundError, RuntimeError) as exc:
-        print(f"parawalk {args.command}: error: {exc}", file=sys.stderr)
+        print(f"parawalk {name}: error: {exc}", file=sys.stderr)
         return 2
 
 

@@ -9,32 +9,40 @@ Everything is written under ``--out`` (default ``results/demo``), and the paths 
 
 from __future__ import annotations
 
-import argparse
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Annotated
+
+import tyro
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("demo", help="robot summary, reduction ratios, quick OCP comparison")
-    p.add_argument("-o", "--out", type=Path, default=Path("results/demo"))
-    p.set_defaults(func=run)
+@dataclass
+class Demo:
+    """The README's main job: robot summary, reduction ratios, quick OCP comparison."""
+
+    out: Annotated[Path, tyro.conf.arg(aliases=("-o",))] = Path("results/demo")
+    """folder of every result"""
+
+    def run(self) -> int:
+        """Run the steps in turn; stop at the first that fails."""
+        from parawalk.cli import main
+
+        out = self.out
+        out.mkdir(parents=True, exist_ok=True)
+        steps = [
+            ["model", "--variant", "complete", "--plot", str(out / "reduction_ratios.png")],
+            ["compare", "--quick", "-o", str(out / "compare")],
+        ]
+        for argv in steps:
+            print(f"\n$ parawalk {' '.join(argv)}", flush=True)
+            status = main(argv)
+            if status:
+                return status
+        print(f"\nDemo results are in {out.resolve()}:")
+        for path in sorted(out.rglob("*")):
+            if path.suffix in {".png", ".md", ".mp4"}:
+                print(f"  {path}")
+        return 0
 
 
-def run(args: argparse.Namespace) -> int:
-    from parawalk.cli import main
-
-    out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    steps = [
-        ["model", "--variant", "complete", "--plot", str(out / "reduction_ratios.png")],
-        ["compare", "--quick", "-o", str(out / "compare")],
-    ]
-    for argv in steps:
-        print(f"\n$ parawalk {' '.join(argv)}", flush=True)
-        status = main(argv)
-        if status:
-            return status
-    print(f"\nDemo results are in {out.resolve()}:")
-    for path in sorted(out.rglob("*")):
-        if path.suffix in {".png", ".md", ".mp4"}:
-            print(f"  {path}")
-    return 0
+COMMANDS = {"demo": Demo}

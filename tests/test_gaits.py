@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import shlex
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
+import tyro
 
 from parawalk.cli import main
 from parawalk.gaits import (
@@ -20,6 +22,7 @@ from parawalk.gaits import (
 )
 from parawalk.gaits.reference_gait import ARRAY_KEYS
 from parawalk.ocp import OcpCfg
+from parawalk.ocp.cli import Gait as GaitCommand
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS, load
 from parawalk.utils.config import to_dict
 
@@ -159,10 +162,12 @@ def test_cli_gait(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
             "gait",
             "--variant",
             "simplified",
-            "--speed",
+            "--gait.speed",
             "0.3",
-            "--steps",
+            "--gait.n-steps",
             "2",
+            "--weights.com-height",
+            "900",
             "--quiet",
             "-o",
             str(out),
@@ -173,10 +178,14 @@ def test_cli_gait(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     assert "converged" in text and f"wrote {out}" in text
     gait = ReferenceGait.load(out)
     assert gait.metadata["solver"]["converged"] and gait.metadata["speed"] == 0.3
-    assert gait.metadata["command"].startswith("parawalk gait")
     # the whole configuration and the robot's spec are in the file, read back identically
     cfg = OcpCfg.from_gait(gait)
     assert cfg.variant == "simplified" and cfg.gait.speed == 0.3 and cfg.gait.n_steps == 2
+    assert cfg.weights.com_height == 900.0
+    # the recorded command gives the same configuration again
+    command = shlex.split(gait.metadata["command"])
+    assert command[:2] == ["parawalk", "gait"]
+    assert tyro.cli(GaitCommand, args=command[2:]).cfg == cfg
     assert gait.metadata["robot_cfg"] == json.loads(json.dumps(to_dict(load(cfg.robot).cfg)))
     assert gait.layout == GaitLayout.of(load(cfg.robot, cfg.variant))
 
@@ -185,7 +194,9 @@ def test_cli_gait_errors(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     assert main(["gait", "--variant", "reduced", "-o", str(tmp_path / "g.npz")]) == 2
     assert "unknown variant" in capsys.readouterr().err
     assert (
-        main(["gait", "--variant", "simplified", "--speed", "9", "-o", str(tmp_path / "g.npz")])
+        main(
+            ["gait", "--variant", "simplified", "--gait.speed", "9", "-o", str(tmp_path / "g.npz")]
+        )
         == 2
     )
     assert "speed" in capsys.readouterr().err

@@ -6,109 +6,119 @@
 - ``parawalk play [--gait FILE] [--policy PATH] -o out.mp4``: render the reference (zero
   residual) or a policy rollout to MP4, or to MuJoCo's viewer with ``--human``.
 
-Without a display, set ``MUJOCO_GL=egl`` (or ``osmesa``) for the MP4s.
+Both take the whole task configuration (``--task.no-feedforward``, ``--task.sim.timestep
+0.0005``..., or ``--config task.json``). Without a display, set ``MUJOCO_GL=egl`` (or
+``osmesa``) for the MP4s.
 """
 
 from __future__ import annotations
 
-import argparse
+import dataclasses
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Annotated, Literal
+
+import tyro
 
 from parawalk.envs.config import TaskCfg
-from parawalk.robots import VARIANTS
+
+Actuation = Literal["complete", "simplified"]
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``replay`` and ``play`` subcommands."""
-    p = subparsers.add_parser(
-        "replay",
-        help="replay a reference gait in MuJoCo and report tracking, closures and torques",
-        description="Play a reference gait in the simulator (feed-forward torque + PD tracking, "
-        "zero residual action) and report how long the robot stays up.",
-    )
-    p.add_argument("gait", type=Path, help="gait file (.npz, see parawalk.gaits.reference_gait)")
-    p.add_argument(
-        "--actuation",
-        choices=VARIANTS,
-        help="model to simulate (default: the gait's variant)",
-    )
-    p.add_argument("--no-feedforward", action="store_true", help="PD only, no OCP torques")
-    p.add_argument("--video", type=Path, help="also write an MP4 of the replay")
-    p.set_defaults(func=_replay)
+def _actuation(task: TaskCfg, given: str | None, gait: Path | None) -> TaskCfg:
+    """The task on the given actuation, else on the gait file's variant, else the task's own."""
+    if given is None and gait is not None:
+        from parawalk.gaits.reference_gait import ReferenceGait
 
-    p = subparsers.add_parser(
-        "play",
-        help="render a reference gait or a policy rollout to MP4 (or the viewer)",
-        description="Roll out a policy (or the zero residual: the reference itself) from the "
-        "start of the reference gait and render it.",
-    )
-    p.add_argument("--gait", type=Path, help="gait file (default: the shipped walk)")
-    p.add_argument(
-        "--policy",
-        type=Path,
-        help="policy: a run directory, policy.pt or .onnx (parawalk.policies.load_policy)",
-    )
-    p.add_argument("--actuation", choices=VARIANTS, help="model to simulate")
-    p.add_argument("-o", "--output", type=Path, default=Path("play.mp4"), help="MP4 to write")
-    p.add_argument("--width", type=int, default=640)
-    p.add_argument("--height", type=int, default=480)
-    p.add_argument("--human", action="store_true", help="MuJoCo's viewer instead of a file")
-    p.set_defaults(func=_play)
+        if not gait.is_file():
+            raise FileNotFoundError(f"gait file not found: {gait}")
+        given = ReferenceGait.load(gait).variant or None
+    task = dataclasses.replace(task, actuation=given or task.actuation)
+    return task if gait is None else dataclasses.replace(task, gait=str(gait))
 
 
-def _gait_variant(path: Path | None) -> str | None:
-    """The variant a gait file was computed for (``None`` without a file or a variant)."""
-    if path is None:
-        return None
-    from parawalk.gaits.reference_gait import ReferenceGait
+@dataclass
+class Replay:
+    """Replay a reference gait in MuJoCo and report tracking, closures and torques."""
 
-    if not path.is_file():
-        raise FileNotFoundError(f"gait file not found: {path}")
-    return ReferenceGait.load(path).variant or None
+    gait: tyro.conf.Positional[Path]
+    """gait file (.npz, see parawalk.gaits.reference_gait)"""
+    actuation: Actuation | None = None
+    """model to simulate (default: the gait's variant)"""
+    video: Path | None = None
+    """also write an MP4 of the replay"""
+    cfg: Annotated[TaskCfg, tyro.conf.arg(name="task")] = field(default_factory=TaskCfg)
+    """the task (feed-forward, PD targets, simulation settings)"""
 
+    def run(self) -> int:
+        """Replay from the gait's start until it ends or the robot falls."""
+        from parawalk.envs.rendering import write_mp4
+        from parawalk.envs.replay import replay_gait
 
-def _replay(args: argparse.Namespace) -> int:
-    from parawalk.envs.rendering import write_mp4
-    from parawalk.envs.replay import replay_gait
-
-    actuation = args.actuation or _gait_variant(args.gait) or TaskCfg().actuation
-    report = replay_gait(
-        args.gait,
-        actuation,
-        config=TaskCfg(feedforward=not args.no_feedforward),
-        render=args.video is not None,
-    )
-    print(report.summary())
-    if args.video:
-        print(f"wrote {write_mp4(report.frames, args.video, fps=report.fps)}")
-    return 0
-
-
-def _play(args: argparse.Namespace) -> int:
-    policy = None
-    actuation = args.actuation
-    if args.policy is not None:
-        from parawalk.policies import load_policy
-
-        policy = load_policy(args.policy)
-        actuation = actuation or policy.metadata.get("actuation")
-    actuation = actuation or _gait_variant(args.gait) or TaskCfg().actuation
-    if args.human:
-        from parawalk.envs.rendering import view
-        from parawalk.envs.walk_env import WalkEnv
-
-        env = WalkEnv(actuation=actuation, gait=args.gait, render_mode="human")
-        try:
-            view(env, policy)
-        finally:
-            env.close()
+        task = _actuation(self.cfg, self.actuation, self.gait)
+        report = replay_gait(task.gait, task.actuation, config=task, render=self.video is not None)
+        print(report.summary())
+        if self.video:
+            print(f"wrote {write_mp4(report.frames, self.video, fps=report.fps)}")
         return 0
-    from parawalk.envs.rendering import write_mp4
-    from parawalk.envs.replay import replay_gait
 
-    report = replay_gait(
-        args.gait, actuation, policy=policy, render=True, width=args.width, height=args.height
-    )
-    print(report.summary())
-    print(f"wrote {write_mp4(report.frames, args.output, fps=report.fps)}")
-    return 0
+
+@dataclass
+class Play:
+    """Render a reference gait or a policy rollout to MP4 (or MuJoCo's viewer)."""
+
+    gait: Path | None = None
+    """gait file (default: the task's, else the shipped walk)"""
+    policy: Path | None = None
+    """policy: a run directory, policy.pt or .onnx (parawalk.policies.load_policy)"""
+    actuation: Actuation | None = None
+    """model to simulate (default: the policy's, else the gait's variant)"""
+    output: Annotated[Path, tyro.conf.arg(aliases=("-o",))] = Path("play.mp4")
+    """MP4 to write"""
+    width: int = 640
+    """image width (pixels)"""
+    height: int = 480
+    """image height (pixels)"""
+    human: bool = False
+    """MuJoCo's viewer instead of a file"""
+    cfg: Annotated[TaskCfg, tyro.conf.arg(name="task")] = field(default_factory=TaskCfg)
+    """the task (feed-forward, PD targets, simulation settings)"""
+
+    def run(self) -> int:
+        """Roll out from the start of the reference and render it."""
+        policy = None
+        actuation = self.actuation
+        if self.policy is not None:
+            from parawalk.policies import load_policy
+
+            policy = load_policy(self.policy)
+            actuation = actuation or policy.metadata.get("actuation")
+        task = _actuation(self.cfg, actuation, self.gait)
+        if self.human:
+            from parawalk.envs.rendering import view
+            from parawalk.envs.walk_env import WalkEnv
+
+            env = WalkEnv(config=task, render_mode="human")
+            try:
+                view(env, policy)
+            finally:
+                env.close()
+            return 0
+        from parawalk.envs.rendering import write_mp4
+        from parawalk.envs.replay import replay_gait
+
+        report = replay_gait(
+            task.gait,
+            task.actuation,
+            policy=policy,
+            config=task,
+            render=True,
+            width=self.width,
+            height=self.height,
+        )
+        print(report.summary())
+        print(f"wrote {write_mp4(report.frames, self.output, fps=report.fps)}")
+        return 0
+
+
+COMMANDS = {"replay": Replay, "play": Play}

@@ -2,35 +2,39 @@
 
 from __future__ import annotations
 
-import argparse
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
-from parawalk.robots import Robot
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "model", help="summary of a robot variant; --plot writes the reduction-ratio figure"
-    )
-    p.add_argument("--robot", default="battobot")
-    p.add_argument("--variant", default="complete")
-    p.add_argument(
-        "--plot", type=Path, metavar="PNG", help="write the knee and ankle reduction ratios here"
-    )
-    p.set_defaults(func=run)
+from parawalk.robots import DEFAULT_ROBOT, Robot
 
 
-def run(args: argparse.Namespace) -> int:
-    from parawalk.robots import load
+@dataclass
+class Model:
+    """Summary of a robot variant; --plot writes its linkages' reduction ratios (PNG)."""
 
-    robot = load(args.robot, args.variant)
-    print(robot.summary())
-    if args.plot is not None:
-        if args.variant != "complete":
-            robot = load(args.robot, "complete")
-        plot_reduction_ratios(robot, args.plot)
-        print(f"reduction-ratio figure: {args.plot}")
-    return 0
+    robot: str = DEFAULT_ROBOT
+    """robot name (``parawalk.robots.ROBOTS``)"""
+    variant: Literal["complete", "simplified"] = "complete"
+    """model to summarise"""
+    plot: Path | None = None
+    """write the reduction-ratio figure (complete model) to this PNG"""
+
+    def run(self) -> int:
+        """Print the summary and write the figure."""
+        from parawalk.robots import load
+
+        robot = load(self.robot, self.variant)
+        print(robot.summary())
+        if self.plot is not None:
+            if self.variant != "complete":
+                robot = load(self.robot, "complete")
+            plot_reduction_ratios(robot, self.plot)
+            print(f"reduction-ratio figure: {self.plot}")
+        return 0
+
+
+COMMANDS = {"model": Model}
 
 
 def plot_reduction_ratios(robot: Robot, path: Path) -> None:

@@ -110,3 +110,25 @@ def load(cls: type[T], path: str | Path) -> T:
         return from_dict(cls, data)
     except ValueError as exc:
         raise ValueError(f"{path}: {exc}") from exc
+
+
+def to_flags(cfg: Any, default: Any, prefix: str = "") -> list[str]:
+    """Command-line options (the generated CLI's, ``--gait.speed 0.7``) that turn ``default``
+    into ``cfg``: the fields that differ, by their path in the tree, so that a result file can
+    record the command that reproduces it."""
+    flags: list[str] = []
+    for f in dataclasses.fields(cfg):
+        value, base = getattr(cfg, f.name), getattr(default, f.name)
+        name = f"{prefix}{f.name.replace('_', '-')}"
+        if value == base:
+            continue
+        if dataclasses.is_dataclass(value) and type(value) is type(base):
+            flags += to_flags(value, base, f"{name}.")
+        elif isinstance(value, bool):
+            head, _, leaf = name.rpartition(".")
+            flags.append(f"--{name}" if value else f"--{head + '.' if head else ''}no-{leaf}")
+        elif isinstance(value, tuple):
+            flags += [f"--{name}", *(repr(v) if isinstance(v, float) else str(v) for v in value)]
+        else:
+            flags += [f"--{name}", repr(value) if isinstance(value, float) else str(value)]
+    return flags

@@ -1,0 +1,40 @@
+"""``parawalk compare``: the paper's comparison of the complete and simplified models."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated
+
+import tyro
+
+from parawalk.robots import DEFAULT_ROBOT
+
+
+@dataclass
+class Compare:
+    """Complete vs simplified model: reference walk, CoM-weight, speed and stair sweeps."""
+
+    output: Annotated[Path, tyro.conf.arg(aliases=("-o",))] = Path("results/compare")
+    """output folder (figures, results.json, summary.md, one record per case)"""
+    quick: bool = False
+    """a reduced set: 4-step walks, 12 cases"""
+    jobs: int | None = None
+    """parallel processes (default: the cores)"""
+    redo: bool = False
+    """solve every case again (default: keep the cases an earlier run into the same folder
+    finished, so an interrupted comparison resumes)"""
+    robot: str = DEFAULT_ROBOT
+    """robot to compare (parawalk.robots.ROBOTS)"""
+
+    def run(self) -> int:
+        """Solve the cases and write the report."""
+        from parawalk.experiments.paper_comparison import run_comparison
+
+        run_comparison(
+            self.output, quick=self.quick, jobs=self.jobs, redo=self.redo, robot=self.robot
+        )
+        return 0
+
+
+COMMANDS = {"compare": Compare}

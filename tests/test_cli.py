@@ -1,0 +1,87 @@
+"""The generated command line: every command, presets, configuration files, errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from parawalk.cli import commands, main, parse
+from parawalk.envs.config import TaskCfg
+from parawalk.ocp import OcpCfg
+from parawalk.training.config import PRESETS, RunCfg
+from parawalk.utils.config import save, to_dict
+
+
+@pytest.mark.parametrize("name", sorted(commands()))
+def test_every_command_has_help_with_defaults(name: str, capsys: pytest.CaptureFixture) -> None:
+    assert main([name, "--help"]) == 0
+    text = capsys.readouterr().out
+    assert f"parawalk {name}" in text and "default" in text
+
+
+def test_top_level_usage_version_and_unknown_command(capsys: pytest.CaptureFixture) -> None:
+    assert main(["--help"]) == 0
+    out = capsys.readouterr().out
+    assert all(name in out for name in commands())
+    assert main([]) == 2
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.startswith("parawalk ")
+    assert main(["fly"]) == 2
+    assert "unknown command 'fly'" in capsys.readouterr().err
+
+
+def test_python_dash_m_runs_the_same_command_line() -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "parawalk", "--version"], capture_output=True, text=True
+    )
+    assert proc.returncode == 0 and proc.stdout.startswith("parawalk ")
+
+
+def test_train_options_follow_the_configuration_tree() -> None:
+    cmd = parse("train", ["--task.actuation", "simplified", "--train.ppo.lr", "1e-4"])
+    assert cmd.cfg.task.actuation == "simplified" and cmd.cfg.train.ppo.lr == 1e-4
+    scratch = PRESETS["scratch"]
+    assert cmd.cfg.train == replace(scratch, ppo=replace(scratch.ppo, lr=1e-4))
+    assert parse("train", []).cfg == RunCfg()  # the defaults are the configuration's own
+
+
+def test_train_preset_and_config_file(tmp_path: Path) -> None:
+    warm = parse("train", ["--preset", "warm", "--train.seed", "3"])
+    assert warm.cfg.train == replace(PRESETS["warm"], seed=3)
+    run = RunCfg(task=TaskCfg(action_scale=0.1), train=PRESETS["warm"])
+    path = save(run, tmp_path / "config.json")
+    again = parse("train", ["--config", str(path), "--train.steps", "4096"])
+    assert again.cfg.task == run.task and again.cfg.train.steps == 4096
+    assert again.cfg.train.ppo == run.train.ppo
+    with pytest.raises(ValueError, match="presets of train: scratch, warm"):
+        parse("train", ["--preset", "lukewarm"])
+
+
+def test_a_config_file_that_does_not_fit_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    path = tmp_path / "cfg.json"
+    path.write_text(json.dumps({**to_dict(OcpCfg()), "max_iterz": 3}))
+    assert main(["gait", "--config", str(path), "-o", str(tmp_path / "g.npz")]) == 2
+    err = capsys.readouterr().err
+    assert "max_iterz" in err and "cfg.json" in err
+    assert main(["model", "--config", str(path)]) == 2
+    assert "takes no --config" in capsys.readouterr().err
+
+
+def test_gait_config_file_then_options(tmp_path: Path) -> None:
+    cfg = OcpCfg(variant="simplified", max_iter=3)
+    path = save(cfg, tmp_path / "ocp.json")
+    cmd = parse("gait", ["--config", str(path), "--gait.speed", "0.3", "-o", "g.npz"])
+    assert cmd.cfg.variant == "simplified" and cmd.cfg.max_iter == 3
+    assert cmd.cfg.gait.speed == 0.3 and cmd.output == Path("g.npz")
+
+
+def test_bad_option_value_is_a_usage_error(capsys: pytest.CaptureFixture) -> None:
+    assert main(["train", "--train.algo", "dqn"]) == 2
+    assert "dqn" in capsys.readouterr().err
