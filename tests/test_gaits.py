@@ -192,7 +192,8 @@ def test_cli_gait(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
 
 def test_cli_gait_errors(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     assert main(["gait", "--variant", "reduced", "-o", str(tmp_path / "g.npz")]) == 2
-    assert "unknown variant" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "reduced" in err and "simplified" in err  # the choices are listed
     assert (
         main(
             ["gait", "--variant", "simplified", "--gait.speed", "9", "-o", str(tmp_path / "g.npz")]

@@ -11,7 +11,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from parawalk.robots import ClosureError, battobot, load, load_from_file
+from parawalk.robots import VARIANTS, ClosureError, battobot, load, load_from_file
 
 
 @pytest.fixture(scope="module")
@@ -42,7 +42,7 @@ def mujoco_state(robot, q):
     return d
 
 
-@pytest.mark.parametrize("variant", ["complete", "simplified"])
+@pytest.mark.parametrize("variant", VARIANTS)
 def test_engines_agree(variant):
     robot = load("battobot", variant)
     m, model = robot.mj_model, robot.model

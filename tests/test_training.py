@@ -27,6 +27,7 @@ pytest.importorskip("rsl_rl")
 
 from parawalk.envs.config import TaskCfg, TerminationCfg  # noqa: E402
 from parawalk.policies import export_onnx, load_policy  # noqa: E402
+from parawalk.robots import VARIANTS  # noqa: E402
 from parawalk.training import checkpoints as ck  # noqa: E402
 from parawalk.training.config import (  # noqa: E402
     PolicyCfg,
@@ -408,7 +409,7 @@ def test_selection_walks_the_deployment_robot(tmp_path: Path) -> None:
     pytest.importorskip("parawalk.envs.walk_env")
     from parawalk.training.evaluate import PolicySelector
 
-    for robot in ("complete", "simplified"):
+    for robot in VARIANTS:
         selector = PolicySelector(tiny_walk(steps=16, select_robot=robot), tmp_path, episodes=1)
         assert selector.env.unwrapped.cfg.actuation == robot
         selector.close()

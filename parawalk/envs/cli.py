@@ -16,13 +16,12 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated
 
 import tyro
 
 from parawalk.envs.config import TaskCfg
-
-Actuation = Literal["complete", "simplified"]
+from parawalk.robots import Variant
 
 
 def _actuation(task: TaskCfg, given: str | None, gait: Path | None) -> TaskCfg:
@@ -43,7 +42,7 @@ class Replay:
 
     gait: tyro.conf.Positional[Path]
     """gait file (.npz, see parawalk.gaits.reference_gait)"""
-    actuation: Actuation | None = None
+    actuation: Variant | None = None
     """model to simulate (default: the gait's variant)"""
     video: Path | None = None
     """also write an MP4 of the replay"""
@@ -71,7 +70,7 @@ class Play:
     """gait file (default: the task's, else the shipped walk)"""
     policy: Path | None = None
     """policy: a run directory, policy.pt or .onnx (parawalk.policies.load_policy)"""
-    actuation: Actuation | None = None
+    actuation: Variant | None = None
     """model to simulate (default: the policy's, else the gait's variant)"""
     output: Annotated[Path, tyro.conf.arg(aliases=("-o",))] = Path("play.mp4")
     """MP4 to write"""

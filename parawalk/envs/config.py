@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from parawalk.robots import DEFAULT_ROBOT
+from parawalk.robots import DEFAULT_ROBOT, Variant
 
 
 @dataclass(frozen=True)
@@ -146,7 +146,7 @@ class TaskCfg:
     robot: str = DEFAULT_ROBOT
     #: the model simulated, a variant of :data:`parawalk.robots.VARIANTS`: ``"complete"``
     #: (motors through the linkages) or ``"simplified"`` (serial joints)
-    actuation: str = "complete"
+    actuation: Variant = "complete"
     #: reference gait file (``.npz``); ``None``: the robot's shipped walk of the actuation if
     #: there is one, else standing; ``"standing"``: a standing reference at the nominal pose
     gait: str | None = None

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from parawalk.gaits.pattern import Gait
 from parawalk.gaits.reference_gait import ReferenceGait
 from parawalk.ocp.weights import CostWeights, ModelOptions
-from parawalk.robots import DEFAULT_ROBOT, VARIANTS, robot_cfg
+from parawalk.robots import DEFAULT_ROBOT, VARIANTS, Variant, robot_cfg
 from parawalk.utils.config import from_dict
 
 #: FDDP's reference settings: stopping threshold, iteration cap, smallest regularisation
@@ -44,7 +44,7 @@ class OcpCfg:
     """
 
     robot: str = DEFAULT_ROBOT
-    variant: str = "complete"
+    variant: Variant = "complete"
     gait: Gait = field(default_factory=Gait)
     weights: CostWeights = field(default_factory=CostWeights)
     options: ModelOptions = field(default_factory=ModelOptions)

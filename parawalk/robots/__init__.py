@@ -26,7 +26,7 @@ import pinocchio as pin
 from parawalk.robots import battobot
 from parawalk.robots.closed_loop_kinematics import ClosureError
 from parawalk.robots.robot import Robot
-from parawalk.robots.spec import VARIANTS, Linkage, RobotCfg
+from parawalk.robots.spec import VARIANTS, Linkage, RobotCfg, Variant
 
 #: the robots, by name: each is a folder exporting ``ROBOT_CFG``, ``VARIANT_FILES`` and
 #: ``generate`` (see ``docs/robots.md``)
@@ -44,6 +44,7 @@ __all__ = [
     "load",
     "load_from_file",
     "robot_cfg",
+    "Variant",
 ]
 
 

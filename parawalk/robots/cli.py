@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
 
-from parawalk.robots import DEFAULT_ROBOT, Robot
+from parawalk.robots import DEFAULT_ROBOT, Robot, Variant
 
 
 @dataclass
@@ -15,7 +14,7 @@ class Model:
 
     robot: str = DEFAULT_ROBOT
     """robot name (``parawalk.robots.ROBOTS``)"""
-    variant: Literal["complete", "simplified"] = "complete"
+    variant: Variant = "complete"
     """model to summarise"""
     plot: Path | None = None
     """write the reduction-ratio figure (complete model) to this PNG"""

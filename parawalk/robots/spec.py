@@ -12,11 +12,14 @@ Joint names are leg-local in the spec (``"knee"``) and prefixed by the leg in th
 
 from __future__ import annotations
 
+import typing
 from dataclasses import dataclass, field
 
 #: the two models of every robot: ``complete`` (tree + loop closures, actuated on the motors) and
 #: ``simplified`` (loop joints frozen, fictive actuators on the serial joints)
-VARIANTS = ("complete", "simplified")
+Variant = typing.Literal["complete", "simplified"]
+#: the same, as a tuple (the one place the variants are named)
+VARIANTS: tuple[Variant, ...] = typing.get_args(Variant)
 
 
 @dataclass(frozen=True)

@@ -38,7 +38,7 @@ from pathlib import Path
 from typing import Any
 
 from parawalk.envs.config import TaskCfg
-from parawalk.robots import robot_cfg
+from parawalk.robots import VARIANTS, Variant, robot_cfg
 from parawalk.training import checkpoints as ck
 from parawalk.training.config import Algo, Init, RunCfg, TrainCfg, preset
 from parawalk.training.evaluate import LINKAGE_MIN, LINKAGE_PEAKS, evaluate, singular_linkages
@@ -72,8 +72,8 @@ class BenchCfg:
     seeds: int = 1
     #: seeds of the warm-start cells (default: ``seeds``); warm starts are the cells compared most
     warm_seeds: int | None = None
-    #: the robot models trained on, one cell each
-    actuations: tuple[str, ...] = ("simplified", "complete")
+    #: the robot models trained on, one cell each (the simplified one first: the baseline)
+    actuations: tuple[Variant, ...] = VARIANTS[::-1]
     #: the starts, one cell each
     inits: tuple[Init, ...] = ("scratch", "warm")
     #: mean training-episode return a cell must reach (see the module docstring)

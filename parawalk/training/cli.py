@@ -25,10 +25,9 @@ from typing import Annotated, ClassVar, Literal
 
 import tyro
 
+from parawalk.robots import Variant
 from parawalk.training.bench import BenchCfg
 from parawalk.training.config import Init, RunCfg, preset
-
-Variant = Literal["complete", "simplified"]
 
 
 @dataclass
