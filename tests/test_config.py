@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
+import importlib
 import json
+import pkgutil
 from dataclasses import dataclass, field
 
 import pytest
@@ -108,3 +111,71 @@ def test_robot_cfg_checks_its_own_consistency():
         RobotCfg(**base).linkage("knee")
     with pytest.raises(ValueError, match="available robots"):
         robot_cfg("no_such_robot")
+
+
+def _configs() -> list:
+    """One non-default instance of every top-level configuration of the package."""
+    from parawalk.envs.config import RandomizationCfg, RewardsCfg, RewardTermCfg, SimCfg, TaskCfg
+    from parawalk.gaits.pattern import Gait
+    from parawalk.ocp import CostWeights, ModelOptions, OcpCfg
+    from parawalk.training.bench import BenchCfg
+    from parawalk.training.config import RunCfg, preset
+
+    task = TaskCfg(
+        actuation="simplified",
+        gait="walk.npz",
+        action_scale=0.1,
+        rewards=RewardsCfg(com=RewardTermCfg(0.3, 0.02)),
+        sim=SimCfg(timestep=0.0005, closure_solref=(0.001, 0.7)),
+        randomization=RandomizationCfg(enabled=True, friction_range=(0.5, 0.9)),
+    )
+    ocp = OcpCfg(
+        variant="simplified",
+        gait=Gait.stairs(0.04, n_steps=3, speed=0.3),
+        weights=CostWeights(com_height=500.0, base_q=(0.0, 1.0, 2.0, 3.0, 4.0, 5.0)),
+        options=ModelOptions(backend="pinocchio", closure_kp=0.0),
+        max_iter=7,
+    )
+    warm = preset("warm")
+    return [
+        robot_cfg("battobot"),
+        task,
+        ocp,
+        RunCfg(task=task, train=warm),
+        BenchCfg(steps=4096, actuations=("complete",), task=task, warm=warm),
+    ]
+
+
+def _config_types(cfg, seen: set) -> set:
+    seen.add(type(cfg))
+    for f in dataclasses.fields(cfg):
+        value = getattr(cfg, f.name)
+        if dataclasses.is_dataclass(value):
+            _config_types(value, seen)
+    return seen
+
+
+@pytest.mark.parametrize("cfg", _configs(), ids=lambda c: type(c).__name__)
+def test_every_configuration_round_trips_through_its_file(cfg, tmp_path):
+    assert _json_round_trip(cfg) == cfg
+    assert load_cfg(type(cfg), save(cfg, tmp_path / "cfg.json")) == cfg
+
+
+def test_the_round_trip_covers_every_configuration_class():
+    import parawalk
+
+    covered: set = set()
+    for cfg in _configs():
+        _config_types(cfg, covered)
+    defined = set()
+    for module_info in pkgutil.walk_packages(parawalk.__path__, "parawalk."):
+        module = importlib.import_module(module_info.name)
+        for obj in vars(module).values():
+            if (
+                isinstance(obj, type)
+                and dataclasses.is_dataclass(obj)
+                and obj.__name__.endswith("Cfg")
+                and obj.__module__ == module.__name__
+            ):
+                defined.add(obj)
+    assert defined <= covered, f"configurations without a round-trip test: {defined - covered}"
