@@ -13,6 +13,7 @@ Imitation terms use the serial joints for both models, so the two are scored ali
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -65,7 +66,7 @@ class RewardContext:
 # ----- kernels ---------------------------------------------------------------------------------
 def imitation(err: float, weight: float, scale: float | None) -> float:
     """``weight * exp(-err / scale²)``: ``weight`` at no error, towards 0 as it grows."""
-    return float(weight * np.exp(-err / scale**2))
+    return weight * math.exp(-err / scale**2)
 
 
 def penalty(err: float, weight: float, scale: float | None) -> float:
@@ -76,12 +77,12 @@ def penalty(err: float, weight: float, scale: float | None) -> float:
 # ----- terms: raw errors and penalties ---------------------------------------------------------
 def joint_pos(c: RewardContext) -> float:
     """Serial-joint positions: mean squared error (rad²)."""
-    return float(np.mean((c.sim.serial_q - c.ref.serial_q) ** 2))
+    return float(((c.sim.serial_q - c.ref.serial_q) ** 2).mean())
 
 
 def joint_vel(c: RewardContext) -> float:
     """Serial-joint velocities: mean squared error ((rad/s)²)."""
-    return float(np.mean((c.sim.serial_v - c.ref.serial_v) ** 2))
+    return float(((c.sim.serial_v - c.ref.serial_v) ** 2).mean())
 
 
 def feet_pos(c: RewardContext) -> float:
@@ -92,17 +93,17 @@ def feet_pos(c: RewardContext) -> float:
     """
     feet = c.sim.feet - c.sim.base_pos
     feet_ref = c.ref.feet - c.ref.base_pos
-    return float(np.mean(np.sum((feet - feet_ref) ** 2, axis=1)))
+    return float(((feet - feet_ref) ** 2).sum(axis=1).mean())
 
 
 def com(c: RewardContext) -> float:
     """Centre of mass: squared distance (m²)."""
-    return float(np.sum((c.sim.com - c.ref.com) ** 2))
+    return float(((c.sim.com - c.ref.com) ** 2).sum())
 
 
 def base_orientation(c: RewardContext) -> float:
     """Base orientation: squared rotation angle between the base and the reference's (rad²)."""
-    angle = 2.0 * np.arccos(min(1.0, abs(float(np.dot(c.sim.base_quat, c.ref.base_quat)))))
+    angle = 2.0 * math.acos(min(1.0, abs(float(c.sim.base_quat @ c.ref.base_quat))))
     return angle**2
 
 
@@ -113,22 +114,22 @@ def base_height(c: RewardContext) -> float:
 
 def base_position(c: RewardContext) -> float:
     """Base horizontal position: squared distance (m²)."""
-    return float(np.sum((c.sim.base_pos[:2] - c.ref.base_pos[:2]) ** 2))
+    return float(((c.sim.base_pos[:2] - c.ref.base_pos[:2]) ** 2).sum())
 
 
 def base_velocity(c: RewardContext) -> float:
     """Base horizontal velocity in the world frame: squared error ((m/s)²)."""
-    return float(np.sum((c.sim.base_vel[:2] - c.ref.base_vel[:2]) ** 2))
+    return float(((c.sim.base_vel[:2] - c.ref.base_vel[:2]) ** 2).sum())
 
 
 def torque(c: RewardContext) -> float:
     """Actuator effort: mean of (force / limit)², in [0, 1] below the limits."""
-    return float(np.mean((c.actuator_force / c.torque_limits) ** 2))
+    return float(((c.actuator_force / c.torque_limits) ** 2).mean())
 
 
 def action_rate(c: RewardContext) -> float:
     """Action smoothness: mean squared change of the action (at most 4 in [-1, 1])."""
-    return float(np.mean((c.action - c.previous_action) ** 2))
+    return float(((c.action - c.previous_action) ** 2).mean())
 
 
 #: a kernel: (error, weight, scale) -> weighted term
