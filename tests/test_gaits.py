@@ -20,6 +20,7 @@ from parawalk.gaits import (
     ReferenceGait,
     default_gait_path,
 )
+from parawalk.gaits.pattern import Gait
 from parawalk.gaits.reference_gait import ARRAY_KEYS
 from parawalk.ocp import OcpCfg
 from parawalk.ocp.cli import Gait as GaitCommand
@@ -133,15 +134,20 @@ def test_bad_files(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
-def test_shipped_gaits(variant: str, robots) -> None:
+def test_shipped_gaits(variant: str, robots, tmp_path: Path) -> None:
     path = default_gait_path(variant)
     if not path.is_file():
         pytest.skip(f"{path.name} not generated yet")
     assert path.stat().st_size < 2_000_000
     gait = ReferenceGait.load(path)
     robot = robots(variant)
-    # written before gait files stored their layout and configuration
-    assert gait.layout is None and OcpCfg.from_gait(gait) is None
+    # self-describing: the layout of its robot, and the configuration it was solved from
+    assert gait.layout == GaitLayout.of(robot)
+    assert OcpCfg.from_gait(gait) == OcpCfg(variant=variant, gait=Gait(speed=0.5, n_steps=8))
+    # a file without a layout (written before layouts were stored) still loads
+    dataclasses.replace(gait, layout=None).save(tmp_path / "legacy.npz")
+    legacy = ReferenceGait.load(tmp_path / "legacy.npz")
+    assert legacy.layout is None and np.array_equal(legacy.q, gait.q)
     assert gait.variant == variant and gait.q.shape[1] == robot.model.nq
     assert gait.metadata["speed"] == 0.5
     assert gait.com[-1, 0] - gait.com[0, 0] > 1.0  # it walked
