@@ -11,7 +11,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from parawalk.robots import VARIANTS, ClosureError, battobot, load, load_from_file
+from parawalk.robots import VARIANTS, ClosureError, battobot, load, load_from_file, weld_closures
+from parawalk.robots.closed_loop_kinematics import closure_residual
 
 
 @pytest.fixture(scope="module")
@@ -313,3 +314,120 @@ def test_model_cli_prints_summary_and_writes_plot(tmp_path, capsys):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert main(["model", "--robot", "nope"]) == 2
     assert "unknown robot" in capsys.readouterr().err
+
+
+def _vec(values: np.ndarray) -> str:
+    """Numbers as an MJCF attribute, to the last digit."""
+    return " ".join(f"{float(x):.17g}" for x in values)
+
+
+def _pose(parent: pin.SE3, child: pin.SE3) -> str:
+    """MJCF ``pos`` and ``quat`` (w x y z) of ``child`` in ``parent`` (both world poses)."""
+    rel = parent.actInv(child)
+    x, y, z, w = pin.Quaternion(rel.rotation).coeffs()
+    return f'pos="{_vec(rel.translation)}" quat="{_vec([w, x, y, z])}"'
+
+
+def _double_four_bar() -> str:
+    """A crank driving two planar four-bars (crank, coupler, rocker, ground), each cut at the
+    crank pin and closed by a weld whose body1 is the crank: every joint sits away from its
+    body's origin and the bodies are rotated, as nothing forces a robot file to do otherwise."""
+    A, B = np.array([0.0, 0.0, 0.0]), np.array([0.05, 0.0, 0.15])
+    C, D = np.array([0.35, 0.0, 0.2]), np.array([0.4, 0.0, 0.0])
+    rng = np.random.default_rng(3)
+
+    def frame(point: np.ndarray) -> pin.SE3:  # a body frame near the joint, turned at random
+        return pin.SE3(pin.exp3(rng.uniform(-1.0, 1.0, 3)), point + rng.uniform(-0.05, 0.05, 3))
+
+    def joint(name: str, body: pin.SE3, point: np.ndarray) -> str:
+        axis = body.rotation.T @ np.array([0.0, 1.0, 0.0])
+        pos = body.actInv(point)
+        return (
+            f'<joint name="{name}" type="hinge" pos="{_vec(pos)}" '
+            f'axis="{_vec(axis)}" damping="0.05"/>'
+        )
+
+    def geom(body: pin.SE3, a: np.ndarray, b: np.ndarray) -> str:
+        ends = np.concatenate([body.actInv(a), body.actInv(b)])
+        return f'<geom type="capsule" size="0.01" mass="0.1" fromto="{_vec(ends)}"/>'
+
+    # One root body at the world's frame: Pinocchio 4.0's MJCF parser reads one tree and drops
+    # the pose of a root body without joints.
+    ground = pin.SE3.Identity()
+    crank = frame(A)
+    bodies = [
+        f'<body name="crank" {_pose(ground, crank)}>{joint("crank", crank, A)}'
+        f"{geom(crank, A, B)}{geom(crank, B, B + [0, 0.2, 0])}</body>"
+    ]
+    welds = []
+    for side, dy in (("a", 0.0), ("b", 0.2)):
+        shift = np.array([0.0, dy, 0.0])
+        rocker, coupler, tip = frame(D + shift), frame(C + shift), frame(B + shift)
+        bodies.append(
+            f'<body name="rocker_{side}" {_pose(ground, rocker)}>'
+            f"{joint(f'rocker_{side}', rocker, D + shift)}{geom(rocker, D + shift, C + shift)}"
+            f'<body name="coupler_{side}" {_pose(rocker, coupler)}>'
+            f"{joint(f'coupler_{side}', coupler, C + shift)}{geom(coupler, C + shift, B + shift)}"
+            f'<body name="tip_{side}" {_pose(coupler, tip)}>'
+            f"{joint(f'tip_{side}', tip, B + shift)}{geom(tip, B + shift, B + shift + 0.01)}"
+            "</body></body></body>"
+        )
+        anchor = _vec(tip.actInv(B + shift))
+        welds.append(
+            f'<weld name="lock_{side}" body1="crank" body2="tip_{side}" anchor="{anchor}" '
+            'solref="0.004 1"/>'
+        )
+    return (
+        '<mujoco><option gravity="0 0 0" timestep="0.001"><flag contact="disable"/></option>'
+        '<worldbody><body name="ground">'
+        + "".join(bodies)
+        + "</body></worldbody><equality>"
+        + "".join(welds)
+        + '</equality><actuator><position joint="crank" kp="50"/></actuator></mujoco>'
+    )
+
+
+def test_weld_closures_hold_with_joints_offset_from_their_bodies(tmp_path):
+    """On a file whose joints are offset from their bodies and whose two welds share body1, the
+    closures built from MuJoCo's welds are zero where MuJoCo closes the loops, and their points
+    are MuJoCo's weld points at any configuration."""
+    path = tmp_path / "double_four_bar.xml"
+    path.write_text(_double_four_bar())
+    m = mujoco.MjModel.from_xml_path(str(path))
+    model = pin.buildModelFromMJCF(str(path))
+    closures = weld_closures(m, model, path)
+    assert [c.name for c in closures] == ["lock_a", "lock_b"]
+    data, d = model.createData(), mujoco.MjData(m)
+
+    def to_q(qpos: np.ndarray) -> np.ndarray:
+        q = pin.neutral(model)
+        for j in range(1, model.njoints):
+            q[model.joints[j].idx_q] = qpos[m.joint(model.names[j]).qposadr[0]]
+        return q
+
+    # MuJoCo closes the loops: the crank held at 0.3 rad, the rest settles under the welds.
+    d.ctrl[0] = 0.3
+    for _ in range(3000):
+        mujoco.mj_step(m, d)
+    mujoco.mj_forward(m, d)
+    assert abs(d.qpos[m.joint("crank").qposadr[0]] - 0.3) < 1e-3
+    assert np.max(np.abs(d.efc_pos[d.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY])) < 1e-10
+    residual = closure_residual(model, data, closures, to_q(d.qpos))
+    assert np.max(np.abs(residual)) < 1e-10
+    # Anywhere, open or closed, the two engines put the weld frames at the same place.
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        d.qpos[:] = rng.uniform(-0.5, 0.5, m.nq)
+        mujoco.mj_kinematics(m, d)
+        pin.forwardKinematics(model, data, to_q(d.qpos))
+        for i, c in enumerate(closures):
+            b1, b2, eq = m.eq_obj1id[i], m.eq_obj2id[i], m.eq_data[i]
+            point1 = d.xpos[b1] + d.xmat[b1].reshape(3, 3) @ eq[3:6]
+            point2 = d.xpos[b2] + d.xmat[b2].reshape(3, 3) @ eq[0:3]
+            rel = pin.Quaternion(eq[6], eq[7], eq[8], eq[9]).toRotationMatrix()
+            oMc1 = data.oMi[c.joint1_id] * c.joint1_placement
+            oMc2 = data.oMi[c.joint2_id] * c.joint2_placement
+            np.testing.assert_allclose(oMc1.translation, point1, atol=1e-12)
+            np.testing.assert_allclose(oMc2.translation, point2, atol=1e-12)
+            np.testing.assert_allclose(oMc1.rotation, d.xmat[b1].reshape(3, 3) @ rel, atol=1e-12)
+            np.testing.assert_allclose(oMc2.rotation, d.xmat[b2].reshape(3, 3), atol=1e-12)

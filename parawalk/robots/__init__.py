@@ -45,6 +45,7 @@ __all__ = [
     "load_from_file",
     "robot_cfg",
     "Variant",
+    "weld_closures",
 ]
 
 
@@ -68,6 +69,63 @@ def load(name: str = DEFAULT_ROBOT, variant: str = "complete") -> Robot:
     return load_from_file(ROBOTS[name].VARIANT_FILES[variant], name, variant)
 
 
+def weld_closures(
+    mj_model: mujoco.MjModel, model: pin.Model, source: str | Path = "the robot file"
+) -> list[pin.RigidConstraintModel]:
+    """The 6D loop closures of ``model`` (Pinocchio, read from the MJCF file ``source``) that
+    MuJoCo's welds of ``mj_model`` (the same file) impose, one per weld, named after it.
+
+    Each closure is built from the weld as MuJoCo compiled it: ``eq_data`` holds the anchor in
+    body2, the weld point in body1 and the orientation of body2 relative to body1, all in the
+    *body* frames. Pinocchio attaches a body to the last of its joints, whose frame sits where
+    the MJCF joint is (``pos``), not at the body's origin; the body's frame in Pinocchio gives its
+    placement in that joint's frame, so the closure points are expressed in the joint frames
+    whatever the joints' offsets in their bodies, and the two joints of a closure are those of
+    the weld's two bodies (several welds may share a body). MuJoCo 4.0 pins the ``relpose``
+    position of a weld in body1 to its ``anchor`` in body2, where Pinocchio's MJCF parser reads
+    ``relpose`` as the pose of body2 in body1: reading the compiled weld keeps both engines
+    closing the loop at the same point.
+
+    Raises:
+        ValueError: a weld joins a body that ``model`` does not have (``source`` is named).
+    """
+    closures = []
+    for i in range(mj_model.neq):
+        if mj_model.eq_type[i] != mujoco.mjtEq.mjEQ_WELD:
+            continue
+        name = mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_EQUALITY, i) or f"weld {i}"
+        # The body frames of the weld's bodies in their Pinocchio joints (the world: universe).
+        frames = []
+        for body in (mj_model.eq_obj1id[i], mj_model.eq_obj2id[i]):
+            if body == 0:
+                frames.append((0, pin.SE3.Identity()))
+                continue
+            body_name = mj_model.body(body).name
+            if not model.existFrame(body_name, pin.FrameType.BODY):
+                raise ValueError(
+                    f"malformed robot file {source}: weld {name!r} joins body {body_name!r}, "
+                    "which the Pinocchio model does not have"
+                )
+            frame = model.frames[model.getFrameId(body_name, pin.FrameType.BODY)]
+            frames.append((frame.parentJoint, frame.placement))
+        (joint1, body1), (joint2, body2) = frames
+        # eq_data = (anchor in body2, point in body1, orientation of body2 in body1, torquescale)
+        eq = mj_model.eq_data[i]
+        rel = pin.Quaternion(eq[6], eq[7], eq[8], eq[9]).toRotationMatrix()
+        closure = pin.RigidConstraintModel(
+            pin.ContactType.CONTACT_6D,
+            model,
+            joint1,
+            body1 * pin.SE3(rel, eq[3:6].copy()),
+            joint2,
+            body2 * pin.SE3(np.eye(3), eq[0:3].copy()),
+            pin.ReferenceFrame.LOCAL,
+        )
+        closure.name = name
+        closures.append(closure)
+    return closures
+
+
 def load_from_file(path: str | Path, name: str, variant: str, q0: str | None = "home") -> Robot:
     """Build a :class:`Robot` from an MJCF file (``q0`` names the keyframe of the nominal pose;
     ``None`` uses Pinocchio's neutral configuration)."""
@@ -78,27 +136,9 @@ def load_from_file(path: str | Path, name: str, variant: str, q0: str | None = "
         mj_model = mujoco.MjModel.from_xml_path(str(path))
     except ValueError as exc:
         raise ValueError(f"malformed robot file {path}: {exc}") from exc
-    model, constraints = pin.buildModelAndLegacyConstraintsFromMJCF(str(path))
+    model = pin.buildModelFromMJCF(str(path))
     cfg = robot_cfg(name)
-
-    closures = []
-    for i in range(mj_model.neq):
-        if mj_model.eq_type[i] != mujoco.mjtEq.mjEQ_WELD:
-            continue
-        body1 = mj_model.eq_obj1id[i]
-        joint1 = mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_JOINT, mj_model.body_jntadr[body1])
-        match = [c for c in constraints if model.names[c.joint1_id] == joint1]
-        if len(match) != 1:
-            raise ValueError(f"malformed robot file {path}: weld {i} has no matching closure")
-        closure = match[0]
-        closure.name = mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_EQUALITY, i)
-        # The weld point as MuJoCo simulates it: eq_data = (anchor in body2, point in body1,
-        # orientation of body2 relative to body1, torquescale).
-        eq = mj_model.eq_data[i]
-        rel = pin.Quaternion(eq[6], eq[7], eq[8], eq[9]).toRotationMatrix()
-        closure.joint1_placement = pin.SE3(rel, eq[3:6].copy())
-        closure.joint2_placement = pin.SE3(np.eye(3), eq[0:3].copy())
-        closures.append(closure)
+    closures = weld_closures(mj_model, model, path)
 
     actuated = [
         mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_JOINT, mj_model.actuator_trnid[a, 0])

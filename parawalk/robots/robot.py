@@ -1,8 +1,10 @@
 """The robot object returned by :func:`parawalk.robots.load`.
 
-One MJCF file per variant is the source that both engines read: MuJoCo directly, Pinocchio through
-its MJCF parser (welds become 6D ``RigidConstraintModel`` closures). The file's ``home`` keyframe is
-the nominal closed configuration.
+One MJCF file per variant is the source that both engines read: MuJoCo directly, Pinocchio's
+kinematic tree through its MJCF parser. The loop closures are not the parser's: each of MuJoCo's
+compiled welds becomes a 6D ``RigidConstraintModel`` between the Pinocchio joints of its two bodies
+(:func:`parawalk.robots.weld_closures`). The file's ``home`` keyframe is the nominal closed
+configuration.
 
 Conventions between the engines: Pinocchio stores quaternions (x, y, z, w), MuJoCo (w, x, y, z);
 Pinocchio's free-flyer velocity is (linear, angular) in the base frame, MuJoCo's is linear in the
@@ -34,7 +36,8 @@ class Robot:
             (serial chain, loop joints frozen, fictive actuators on the serial joints).
         mjcf_path: the MJCF file both engines were built from.
         model: Pinocchio model (free-flyer base).
-        closures: 6D loop closures (``RigidConstraintModel``, LOCAL), named after the MJCF welds.
+        closures: 6D loop closures (``RigidConstraintModel``, LOCAL), one per MJCF weld, named
+            after it and built from MuJoCo's compiled weld (:func:`parawalk.robots.weld_closures`).
         mj_model: MuJoCo model.
         actuated_joints: names of the joints that carry actuators (the 12 motors for
             ``complete``, the 12 serial joints for ``simplified``), in actuator order.
