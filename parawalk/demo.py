@@ -1,47 +1,73 @@
-"""``parawalk demo``: the main job of the README, on the embedded robot and defaults.
+"""``parawalk demo``: the main job of the README, end to end on the embedded robot and defaults.
 
-1. the robot summary and its linkages' reduction ratios (``parawalk model --plot``);
-2. the quick version of the paper's comparison (``parawalk compare --quick``): walking OCPs on
-   the complete and the simplified model, lifting, figures and a Markdown table.
+1. the robot and its linkages' reduction ratios (``parawalk model --plot``);
+2. a short walking OCP of both models, the simplified solution lifted onto the complete robot,
+   and the side-by-side table of the paper's comparison (``parawalk compare --quick --studies
+   reference --n-steps 2``);
+3. the shipped policy walking the complete robot in MuJoCo (``parawalk play``), as a video.
 
-Everything is written under ``--out`` (default ``results/demo``), and the paths are printed.
+Everything is written under ``--out`` (default ``results/demo``); the paths are printed, then
+the commands of the full comparison and of a training. About four minutes on two cores.
 """
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated
 
 import tyro
 
+NEXT_STEPS = """\
+Next:
+  parawalk compare -o results/compare              the paper's whole comparison (about an hour)
+  parawalk train --preset warm --task.actuation complete --train.algo rsl-rl --train.steps 600000
+                                                   a warm-started PPO run (about half an hour)
+  parawalk COMMAND --help                          every option of a command, with its default"""
+
 
 @dataclass
 class Demo:
-    """The README's main job: robot summary, reduction ratios, quick OCP comparison."""
+    """The README's main job: the robot, a short OCP of both models, the shipped policy walking."""
 
     out: Annotated[Path, tyro.conf.arg(aliases=("-o",))] = Path("results/demo")
     """folder of every result"""
+
+    def steps(self) -> list[list[str]]:
+        """The ``parawalk`` commands of the demo, in order."""
+        out = self.out
+        return [
+            ["model", "--variant", "complete", "--plot", str(out / "reduction_ratios.png")],
+            [
+                "compare",
+                "--quick",
+                "--studies",
+                "reference",
+                "--n-steps",
+                "2",
+                "-o",
+                str(out / "compare"),
+            ],
+            ["play", "-o", str(out / "walk.mp4"), "--width", "480", "--height", "360"],
+        ]
 
     def run(self) -> int:
         """Run the steps in turn; stop at the first that fails."""
         from parawalk.cli import main
 
-        out = self.out
-        out.mkdir(parents=True, exist_ok=True)
-        steps = [
-            ["model", "--variant", "complete", "--plot", str(out / "reduction_ratios.png")],
-            ["compare", "--quick", "-o", str(out / "compare")],
-        ]
-        for argv in steps:
+        start = time.perf_counter()
+        self.out.mkdir(parents=True, exist_ok=True)
+        for argv in self.steps():
             print(f"\n$ parawalk {' '.join(argv)}", flush=True)
             status = main(argv)
             if status:
                 return status
-        print(f"\nDemo results are in {out.resolve()}:")
-        for path in sorted(out.rglob("*")):
+        print(f"\nDemo done in {time.perf_counter() - start:.0f} s; results in {self.out}:")
+        for path in sorted(self.out.rglob("*")):
             if path.suffix in {".png", ".md", ".mp4"}:
                 print(f"  {path}")
+        print(NEXT_STEPS)
         return 0
 
 

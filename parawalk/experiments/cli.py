@@ -8,6 +8,7 @@ from typing import Annotated
 
 import tyro
 
+from parawalk.experiments.paper_comparison.cases import STUDIES, Study
 from parawalk.robots import DEFAULT_ROBOT
 
 
@@ -26,13 +27,23 @@ class Compare:
     finished, so an interrupted comparison resumes)"""
     robot: str = DEFAULT_ROBOT
     """robot to compare (parawalk.robots.ROBOTS)"""
+    studies: tuple[Study, ...] = STUDIES
+    """the studies to run; the reference walks of both models are always solved"""
+    n_steps: int | None = None
+    """steps of every walk (default: 8, or 4 with --quick)"""
 
     def run(self) -> int:
         """Solve the cases and write the report."""
         from parawalk.experiments.paper_comparison import run_comparison
 
         run_comparison(
-            self.output, quick=self.quick, jobs=self.jobs, redo=self.redo, robot=self.robot
+            self.output,
+            quick=self.quick,
+            jobs=self.jobs,
+            redo=self.redo,
+            robot=self.robot,
+            studies=self.studies,
+            n_steps=self.n_steps,
         )
         return 0
 

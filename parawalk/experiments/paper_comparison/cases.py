@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import dataclasses
+import typing
 from dataclasses import dataclass
 
 from parawalk.gaits import Gait
 from parawalk.ocp import CostWeights, OcpCfg
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS
 
+#: the studies of the comparison (the reference walks are always solved: the others start from
+#: them and the report compares against them)
+Study = typing.Literal["reference", "com_weight", "speed", "stairs"]
+STUDIES: tuple[Study, ...] = typing.get_args(Study)
 COM_WEIGHTS = (0.0, 10.0, 100.0, 250.0, 500.0, 1000.0, 2500.0, 5000.0, 10000.0)
 SPEEDS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7)
 STAIR_HEIGHTS = (0.02, 0.05, 0.08, 0.11)
@@ -85,9 +90,24 @@ class Case:
         return (self.study, self.variant) if self.stair_height > 0.0 else None
 
 
-def cases(quick: bool = False, robot: str = DEFAULT_ROBOT) -> list[Case]:
-    """All cases of the comparison on ``robot``, the reference walks first (one per variant)."""
-    n_steps = 4 if quick else 8
+def cases(
+    quick: bool = False,
+    robot: str = DEFAULT_ROBOT,
+    studies: tuple[str, ...] = STUDIES,
+    n_steps: int | None = None,
+) -> list[Case]:
+    """The cases of ``studies`` on ``robot``, the reference walks first (one per variant), with
+    ``n_steps`` steps per walk (default 8, 4 for the ``quick`` set; stairs at most 6).
+
+    Raises:
+        ValueError: an unknown study (the message lists them).
+    """
+    unknown = sorted(set(studies) - set(STUDIES))
+    if unknown:
+        raise ValueError(f"unknown studies {unknown}; the studies: {', '.join(STUDIES)}")
+    if n_steps is not None and n_steps < 1:
+        raise ValueError(f"a walk of the comparison needs at least one step, not {n_steps}")
+    n_steps = n_steps or (4 if quick else 8)
     max_iter = 200  # the reference cap; at 40 most 4-step walks of the BattoBot stopped unconverged
     weights = QUICK_COM_WEIGHTS if quick else COM_WEIGHTS
     speeds = QUICK_SPEEDS if quick else SPEEDS
@@ -114,4 +134,4 @@ def cases(quick: bool = False, robot: str = DEFAULT_ROBOT) -> list[Case]:
             Case("stairs", variant, stair_height=h, n_steps=min(n_steps, 6), max_iter=max_iter)
             for h in stairs
         ]
-    return [dataclasses.replace(c, robot=robot) for c in out]
+    return [dataclasses.replace(c, robot=robot) for c in out if c.study in {"reference", *studies}]

@@ -29,6 +29,7 @@ from parawalk.experiments.paper_comparison.cases import (
     SPEED_STUDY_WEIGHT,
     SPEEDS,
     STAIR_HEIGHTS,
+    STUDIES,
     Case,
     cases,
 )
@@ -163,8 +164,11 @@ def run_comparison(
     jobs: int | None = None,
     redo: bool = False,
     robot: str = DEFAULT_ROBOT,
+    studies: tuple[str, ...] = STUDIES,
+    n_steps: int | None = None,
 ) -> dict[str, Any]:
-    """Run every case on ``robot``, then write the figures, ``results.json`` and ``summary.md``.
+    """Run the cases of ``studies`` on ``robot`` (the reference walks always), then write the
+    figures, ``results.json`` and ``summary.md``; ``n_steps`` overrides the set's walk length.
 
     Each finished case leaves its gait file and its record (``cases/<case>.json``) in
     ``folder`` as soon as it is done, so that an interrupted comparison rerun into the same
@@ -178,7 +182,7 @@ def run_comparison(
     (folder / "cases").mkdir(parents=True, exist_ok=True)
     jobs = jobs or os.cpu_count() or 1
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    all_cases = cases(quick, robot)
+    all_cases = cases(quick, robot, studies, n_steps)
     if redo:
         for case in all_cases:
             _record_path(case, folder).unlink(missing_ok=True)
@@ -203,6 +207,7 @@ def run_comparison(
     results = {
         "robot": robot,
         "quick": quick,
+        "studies": ["reference", *(s for s in studies if s != "reference")],
         "wall_time": time.perf_counter() - start,
         "versions": {
             "parawalk": parawalk.__version__,
