@@ -115,9 +115,17 @@ def test_bad_files(tmp_path: Path) -> None:
     with pytest.raises(FileNotFoundError, match="gait file not found"):
         ReferenceGait.load(tmp_path / "none.npz")
     (tmp_path / "junk.npz").write_bytes(b"not a zip")
-    with pytest.raises(GaitFileError, match="junk.npz"):
+    with pytest.raises(GaitFileError, match="junk.npz: not a gait file") as info:
         ReferenceGait.load(tmp_path / "junk.npz")
+    assert "allow_pickle" not in str(info.value)  # NumPy's advice for a pickle, not for a gait
+    (tmp_path / "empty.npz").write_bytes(b"")
+    with pytest.raises(GaitFileError, match="empty.npz: empty file"):
+        ReferenceGait.load(tmp_path / "empty.npz")
     path = _gait().save(tmp_path / "walk.npz")
+    for size in (4, 100, path.stat().st_size // 2, path.stat().st_size - 10):
+        (tmp_path / "cut.npz").write_bytes(path.read_bytes()[:size])
+        with pytest.raises(GaitFileError, match="cut.npz: truncated or damaged"):
+            ReferenceGait.load(tmp_path / "cut.npz")
     with np.load(path) as npz:
         content = dict(npz)
     meta = json.loads(str(content["metadata"]))

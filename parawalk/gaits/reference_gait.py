@@ -44,6 +44,8 @@ Example::
 from __future__ import annotations
 
 import json
+import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -57,6 +59,8 @@ from parawalk.utils.io import atomic_open
 
 FORMAT_VERSION = 1
 ARRAY_KEYS = ("t", "q", "v", "tau", "forces", "contacts", "feet", "com", "serial_q", "serial_v")
+#: the first bytes of a ``.npz`` file (a zip archive's first local header)
+_ZIP_MAGIC = b"PK\x03\x04"
 ASSETS = Path(__file__).resolve().parent.parent / "assets" / "gaits"
 #: names of the coordinates of Pinocchio's multi-coordinate joints (configuration, velocity)
 _COORDINATES = {
@@ -319,17 +323,26 @@ class ReferenceGait:
 
         Raises:
             FileNotFoundError: no file at ``path``.
-            GaitFileError: not a gait file, a missing key, a wrong shape or another format
-                version (the message names the file and the problem).
+            GaitFileError: an empty, truncated or damaged file, a file that is no ``.npz``
+                archive, a missing key, a wrong shape or another format version (the message
+                names the file and the problem).
         """
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"gait file not found: {path}")
+        with path.open("rb") as f:
+            head = f.read(len(_ZIP_MAGIC))
+        if not head:
+            raise GaitFileError(f"{path}: empty file, not a gait file")
+        if head != _ZIP_MAGIC:  # NumPy would take it for a pickle and suggest allow_pickle
+            raise GaitFileError(f"{path}: not a gait file (not a .npz archive)")
         try:
             with np.load(path, allow_pickle=False) as npz:
                 content = {k: npz[k] for k in npz.files}
-        except (OSError, ValueError) as exc:
-            raise GaitFileError(f"{path}: not a readable .npz gait file ({exc})") from exc
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error) as exc:
+            raise GaitFileError(
+                f"{path}: truncated or damaged .npz gait file ({type(exc).__name__}: {exc})"
+            ) from exc
         missing = [k for k in (*ARRAY_KEYS, "metadata") if k not in content]
         if missing:
             raise GaitFileError(f"{path}: missing arrays {missing}")
