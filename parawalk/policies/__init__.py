@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Policy", "export_onnx", "load_policy", "torch_policy"]
+__all__ = ["Policy", "export_onnx", "load_policy", "read_json", "torch_policy"]
 
 
 class Policy:
@@ -40,11 +40,24 @@ class Policy:
         return action if obs.ndim == 2 else action[0]
 
 
+def read_json(path: Path, what: str) -> dict[str, Any]:
+    """A JSON object written next to a saved policy (its description); a damaged one is a
+    ``ValueError`` naming the file."""
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{path}: truncated or damaged {what} ({exc})") from exc
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: not a {what} (a JSON object)")
+    return data
+
+
 def load_policy(path: str | Path) -> Policy:
     """Load a policy from a run directory, a ``policy.pt``/``policy.json`` pair or an ONNX file.
 
     Raises:
         FileNotFoundError: nothing loadable at ``path``.
+        ValueError: an empty or damaged policy file (the message names it).
     """
     path = Path(path)
     if path.suffix == ".onnx":
@@ -52,9 +65,12 @@ def load_policy(path: str | Path) -> Policy:
 
         if not path.is_file():
             raise FileNotFoundError(f"no policy at {path}")
-        session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+        try:
+            session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+        except Exception as exc:  # onnxruntime's errors share no narrower base
+            raise ValueError(f"{path}: not a readable ONNX policy ({exc})") from exc
         meta_path = path.with_suffix(".json")
-        meta = json.loads(meta_path.read_text()) if meta_path.is_file() else {}
+        meta = read_json(meta_path, "policy description") if meta_path.is_file() else {}
         return Policy(lambda obs: session.run(None, {"obs": obs})[0], meta)
 
     from parawalk.policies.networks import load_policy_net

@@ -11,13 +11,14 @@ A saved policy is two files: ``policy.pt`` (a ``state_dict``: tensors only, read
 
 from __future__ import annotations
 
-import json
+import pickle
 from pathlib import Path
 from typing import Any
 
 import torch
 from torch import nn
 
+from parawalk.policies import read_json
 from parawalk.utils.io import atomic_open, write_json
 
 ACTIVATIONS: dict[str, type[nn.Module]] = {"elu": nn.ELU, "tanh": nn.Tanh}
@@ -104,6 +105,27 @@ def save_policy(path: str | Path, net: PolicyNet, metadata: dict[str, Any]) -> P
     return path / "policy.pt"
 
 
+def load_tensors(path: str | Path, what: str, device: str = "cpu") -> Any:
+    """The tensors, numbers and strings of a file written with ``torch.save`` (a policy, a
+    checkpoint), read without unpickling code (``weights_only=True``).
+
+    Raises:
+        FileNotFoundError: no file at ``path``.
+        ValueError: an empty, truncated or damaged file, or one that is not ``what`` (the
+            message names the file: torch's own would not).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no {what} at {path}")
+    if path.stat().st_size == 0:
+        raise ValueError(f"{path}: empty file, not a {what}")
+    try:
+        return torch.load(path, map_location=device, weights_only=True)
+    except (EOFError, RuntimeError, KeyError, OSError, pickle.UnpicklingError) as exc:
+        reason = " ".join(str(exc).split(". ")[0].split()) or type(exc).__name__
+        raise ValueError(f"{path}: truncated or damaged {what} ({reason})") from exc
+
+
 def policy_files(path: str | Path) -> tuple[Path, Path]:
     """``(policy.pt, policy.json)`` of a run directory, a policy directory or either file."""
     path = Path(path)
@@ -117,10 +139,26 @@ def policy_files(path: str | Path) -> tuple[Path, Path]:
 
 
 def load_policy_net(path: str | Path) -> tuple[PolicyNet, dict[str, Any]]:
-    """The :class:`PolicyNet` saved at ``path`` (see :func:`policy_files`) and its metadata."""
+    """The :class:`PolicyNet` saved at ``path`` (see :func:`policy_files`) and its metadata.
+
+    Raises:
+        FileNotFoundError: no ``policy.pt`` or ``policy.json`` there.
+        ValueError: either file is empty, damaged, or they do not fit each other (the message
+            names the file).
+    """
     weights, meta_path = policy_files(path)
-    meta = json.loads(meta_path.read_text())
-    arch = meta["architecture"]
-    net = PolicyNet(arch["obs_dim"], arch["act_dim"], tuple(arch["hidden"]), arch["activation"])
-    net.load_state_dict(torch.load(weights, map_location="cpu", weights_only=True))
+    meta = read_json(meta_path, "policy description")
+    try:
+        arch = meta["architecture"]
+        net = PolicyNet(arch["obs_dim"], arch["act_dim"], tuple(arch["hidden"]), arch["activation"])
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ValueError(f"{meta_path}: no valid 'architecture' ({exc!r})") from exc
+    state = load_tensors(weights, "policy")
+    try:
+        net.load_state_dict(state)
+    except (RuntimeError, TypeError, AttributeError) as exc:
+        reason = " ".join(str(exc).split())
+        raise ValueError(
+            f"{weights}: does not fit the architecture in {meta_path} ({reason})"
+        ) from exc
     return net.eval(), meta
