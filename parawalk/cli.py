@@ -24,14 +24,8 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import importlib
-import os
 import sys
 from typing import Any
-
-# MuJoCo picks its OpenGL back-end when it is first imported: without a display, render
-# off-screen through EGL unless the user chose otherwise.
-if not os.environ.get("DISPLAY"):
-    os.environ.setdefault("MUJOCO_GL", "egl")
 
 COMMAND_MODULES = (
     "parawalk.robots.cli",

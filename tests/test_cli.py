@@ -85,3 +85,25 @@ def test_gait_config_file_then_options(tmp_path: Path) -> None:
 def test_bad_option_value_is_a_usage_error(capsys: pytest.CaptureFixture) -> None:
     assert main(["train", "--train.algo", "dqn"]) == 2
     assert "dqn" in capsys.readouterr().err
+
+
+def test_rendering_from_python_needs_no_mujoco_gl() -> None:
+    """Without a display and without MUJOCO_GL, importing parawalk picks an off-screen back-end
+    before MuJoCo is imported, as the command line does."""
+    import ctypes.util
+    import os
+
+    if not (ctypes.util.find_library("EGL") or ctypes.util.find_library("OSMesa")):
+        pytest.skip("no off-screen OpenGL library on this machine")
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY")}
+    script = (
+        "import parawalk, gymnasium as gym\n"
+        "env = gym.make('parawalk/Walk-v0', render_mode='rgb_array', width=64, height=48)\n"
+        "env.reset(seed=0)\n"
+        "print(env.render().shape)\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "(48, 64, 3)"
