@@ -11,9 +11,10 @@ import pytest
 
 from parawalk.experiments.paper_comparison import Case, findings, finished_record, summary_markdown
 from parawalk.experiments.paper_comparison.runner import _worker
-from parawalk.gaits import Gait
-from parawalk.ocp import CostWeights, OcpCfg, WalkingProblem, solution_gait
-from parawalk.ocp.solve import gait_metrics, solve
+from parawalk.gaits import Gait, ReferenceGait, default_gait_path
+from parawalk.gaits.feasibility import gait_feasibility
+from parawalk.ocp import CostWeights, OcpCfg, WalkingProblem, lift, solution_gait
+from parawalk.ocp.solve import gait_metrics, solve, solve_gait
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS, load
 from parawalk.utils.config import from_dict, to_dict
 
@@ -48,11 +49,19 @@ def test_stairs_heights() -> None:
         ({"dt": 0.0}, "dt"),
         ({"first_swing": "middle"}, "first_swing"),
         ({"n_steps": 2, "step_heights": (0.1,)}, "step_heights"),
+        ({"n_steps": 2, "step_heights": (0.1, 0.4)}, "step 2 rises 0.3 m"),
+        ({"n_steps": 1, "step_heights": (float("nan"),)}, "step_heights"),
     ],
 )
 def test_bad_gaits(kwargs: dict, message: str) -> None:
     with pytest.raises(ValueError, match=message):
         Gait(**kwargs)
+
+
+@pytest.mark.parametrize("height", [0.0, -0.5, 0.5])
+def test_stairs_go_up_by_at_most_the_highest_stair(height: float) -> None:
+    with pytest.raises(ValueError, match="stair height"):
+        Gait.stairs(height)
 
 
 def test_unknown_variant() -> None:
@@ -222,3 +231,77 @@ def test_ocp_cfg_round_trips_and_rebuilds_the_problem(robots, tiny_gait: Gait) -
         OcpCfg(variant="reduced")
     with pytest.raises(ValueError, match="is for"):
         WalkingProblem.from_cfg(cfg, robots("complete"))
+
+
+def test_an_infeasible_solution_is_marked_in_its_gait(robots, tiny_gait: Gait) -> None:
+    """FDDP stopped early: the gait records that it is infeasible, and why."""
+    cfg = OcpCfg(variant="simplified", gait=tiny_gait, max_iter=2)
+    gait, result, summary = solve_gait(cfg, robots("simplified"))
+    assert not result.converged
+    mark = gait.metadata["feasibility"]
+    assert mark["feasible"] is False and "did not converge" in mark["reasons"][0]
+    assert "marked infeasible: FDDP did not converge" in summary
+    converged, result, summary = solve_gait(dataclasses.replace(cfg, max_iter=200))
+    assert result.converged and converged.metadata["feasibility"] == {
+        "feasible": True,
+        "reasons": [],
+    }
+    assert "marked infeasible" not in summary
+
+
+@pytest.mark.parametrize(
+    "metadata, reason",
+    [
+        ({"solver": {"converged": False, "stop": 0.7, "iterations": 200}}, "did not converge"),
+        ({"metrics": {"torque_ratio": 1.68, "peak_torque_actuator": "hip"}}, "168 % of"),
+        ({"metrics": {"friction_ok": False, "friction_ratio": 0.9}}, "friction cone"),
+        ({"metrics": {"cop_ok": False, "cop_max": 0.07}}, "outside the sole"),
+        ({"metrics": {"closure_residual_max": 0.21}}, "loop closures open"),
+        ({"feasibility": {"feasible": False, "reasons": ["lifting: ankle out"]}}, "ankle out"),
+    ],
+)
+def test_each_infeasibility_is_named(metadata: dict, reason: str) -> None:
+    verdict = gait_feasibility(metadata)
+    assert not verdict.feasible and any(reason in r for r in verdict.reasons), verdict
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_the_shipped_walks_are_feasible(variant: str) -> None:
+    gait = ReferenceGait.load(default_gait_path(variant))
+    assert gait_feasibility(gait.metadata).feasible
+
+
+@pytest.mark.parametrize(
+    "argv, option",
+    [
+        (["--gait.n-steps", "0"], "--gait.n-steps"),
+        (["--stair-height", "-0.5"], "--stair-height"),
+        (["--stair-height", "0.5"], "--stair-height"),
+    ],
+)
+def test_gait_command_refuses_a_walk_without_steps_or_impossible_stairs(
+    argv: list[str], option: str, tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    """Refused in one line naming the option, before the robot is loaded or anything written."""
+    from parawalk.cli import main
+
+    out = tmp_path / "g.npz"
+    assert main(["gait", "--variant", "simplified", *argv, "-o", str(out), "--quiet"]) == 2
+    captured = capsys.readouterr()
+    err = captured.err.strip()
+    assert "\n" not in err and err.startswith("parawalk gait: error: ") and option in err, err
+    assert "battobot/simplified" not in captured.out and not out.exists()
+
+
+def test_a_lifted_motion_out_of_the_linkages_range_is_marked(robots, tiny_gait: Gait) -> None:
+    """The lifted gait carries the lifting's verdict, so the environment refuses it too."""
+    simplified, complete = robots("simplified"), robots("complete")
+    wp = WalkingProblem(simplified, tiny_gait)
+    result = solve(wp.problem, wp.initial_guess())
+    walk = solution_gait(wp, result.xs, result.us)
+    serial_q = walk.serial_q.copy()
+    serial_q[8:, complete.cfg.serial_columns("knee")[0]] = 0.2  # past the knee's dead centre
+    lifted = lift(complete, dataclasses.replace(walk, serial_q=serial_q))
+    verdict = gait_feasibility(lifted.gait.metadata)
+    assert not lifted.feasible and verdict.reasons == lifted.reasons
+    assert "out of the linkages' range (first: node 8)" in verdict.reasons[0]

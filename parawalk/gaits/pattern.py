@@ -22,6 +22,10 @@ import numpy as np
 # Fastest commanded walk accepted: beyond it the foot would have to travel more than a leg length
 # per step at the reference timing.
 MAX_SPEED = 1.5
+# Highest stair accepted (m), and the largest rise from one foothold to the next: the comparison's
+# climbs go to 0.11 m (the OCP finds none above 0.08 m on the complete model), and 0.2 m is near
+# half a leg (the BattoBot's is 0.46 m from hip to sole).
+MAX_STAIR_HEIGHT = 0.2
 
 
 @dataclass(frozen=True)
@@ -31,7 +35,8 @@ class Gait:
 
     Attributes:
         speed: commanded forward CoM speed (m/s).
-        n_steps: number of single-support phases (steps), alternating feet.
+        n_steps: number of single-support phases (steps), alternating feet; 0 is a stand in
+            double support (the ``parawalk gait`` command writes walks: at least one step).
         single_support_nodes: nodes per single-support phase (26 x 15 ms = 0.39 s).
         double_support_nodes: nodes per double-support phase between steps.
         initial_nodes, final_nodes: nodes of double support at the start and at the end.
@@ -39,7 +44,8 @@ class Gait:
         first_swing: index in the robot's legs (``RobotCfg.legs``) of the leg that moves first;
             1 is the second leg (BattoBot's right leg, the reference walk's first swing).
         step_heights: ground height under the landing foot of each step (m); empty is flat
-            ground. Stairs: see :meth:`stairs`.
+            ground. Each step rises or falls by at most ``MAX_STAIR_HEIGHT`` from the previous
+            foothold. Stairs: see :meth:`stairs`.
     """
 
     speed: float = 0.5
@@ -75,6 +81,14 @@ class Gait:
             raise ValueError(
                 f"step_heights has {len(self.step_heights)} entries for {self.n_steps} steps"
             )
+        if not np.all(np.isfinite(self.step_heights)):
+            raise ValueError(f"step_heights must be finite, got {self.step_heights}")
+        for k, rise in enumerate(np.diff(self.step_heights, prepend=0.0)):
+            if abs(rise) > MAX_STAIR_HEIGHT:
+                raise ValueError(
+                    f"step {k + 1} rises {rise:.3g} m from the previous foothold: at most "
+                    f"{MAX_STAIR_HEIGHT} m"
+                )
 
     @classmethod
     def stairs(cls, height: float, n_steps: int = 6, **kwargs: Any) -> Gait:
@@ -82,7 +96,16 @@ class Gait:
 
         Uses the stair timing of the reference (single support 0.5 s, double support 0.1 s)
         unless overridden.
+
+        Raises:
+            ValueError: ``height`` is not in (0, ``MAX_STAIR_HEIGHT``] m (flat ground is a
+                plain :class:`Gait`).
         """
+        if not 0.0 < height <= MAX_STAIR_HEIGHT:
+            raise ValueError(
+                f"stair height {height} m is outside (0, {MAX_STAIR_HEIGHT}] m: stairs climb, "
+                "at most that much per step"
+            )
         heights = [height * (i + 1) for i in range(n_steps)]
         if n_steps > 1:
             heights[-1] = heights[-2]

@@ -8,7 +8,10 @@ Every field of :class:`~parawalk.ocp.config.OcpCfg` is an option, by its path in
     parawalk gait --config cfg.json -o walk.npz       # an OcpCfg file; the options override it
 
 The solution is written as a reference gait (:mod:`parawalk.gaits.reference_gait`) whose
-metadata holds the whole configuration and the command that reproduces it.
+metadata holds the whole configuration, the command that reproduces it and its mark
+(``feasibility``: not converged, over a torque limit, out of the friction cone or the sole, loops
+open), which the environment, ``parawalk replay`` and ``parawalk play`` refuse unless told
+``--task.allow-infeasible-reference``. The command exits 1 on a gait marked infeasible.
 """
 
 from __future__ import annotations
@@ -34,18 +37,30 @@ class Gait:
     cfg: Annotated[OcpCfg, tyro.conf.arg(name="")] = field(default_factory=OcpCfg)
     """the OCP: robot, variant, gait, weights, dynamics and solver settings"""
     stair_height: float = 0.0
-    """climb stairs of this height (m), every step one stair up with the stair timing of the
-    reference (single support 0.5 s, double support 0.1 s); 0 is flat ground"""
+    """climb stairs of this height (m, at most 0.2), every step one stair up with the stair
+    timing of the reference (single support 0.5 s, double support 0.1 s); 0 is flat ground"""
     quiet: bool = False
     """no per-iteration progress"""
 
     def run(self) -> int:
-        """Solve, write the gait, print its summary; exit 1 if FDDP did not converge."""
+        """Solve, write the gait, print its summary; exit 1 if the gait is marked infeasible
+        (FDDP did not converge, or a physical check failed: see
+        :mod:`parawalk.gaits.feasibility`).
+
+        Raises:
+            ValueError: a walk without steps or stairs out of range (naming the option), before
+                anything is solved.
+        """
         from parawalk.gaits.pattern import Gait as GaitPattern
         from parawalk.ocp.solve import solve_gait
         from parawalk.robots import load
 
         cfg = self.cfg
+        if cfg.gait.n_steps < 1:
+            raise ValueError(
+                f"--gait.n-steps {cfg.gait.n_steps}: a walk takes at least one step (the "
+                "environment's standing reference is --task.gait standing)"
+            )
         if self.stair_height:
             # the gait's own fields, the stair timing and step heights replacing its own
             kept = {
@@ -53,7 +68,10 @@ class Gait:
                 for k, v in to_dict(cfg.gait).items()
                 if k not in ("step_heights", "single_support_nodes", "double_support_nodes")
             }
-            stairs = GaitPattern.stairs(self.stair_height, **kept)
+            try:
+                stairs = GaitPattern.stairs(self.stair_height, **kept)
+            except ValueError as exc:
+                raise ValueError(f"--stair-height {self.stair_height}: {exc}") from None
             cfg = dataclasses.replace(cfg, gait=stairs)
         robot = load(cfg.robot, cfg.variant)
         gait = cfg.gait
@@ -66,11 +84,11 @@ class Gait:
         if self.stair_height:
             argv += ["--stair-height", repr(self.stair_height)]
         command = shlex.join([*argv, "-o", str(self.output)])
-        gait_file, result, summary = solve_gait(cfg, robot, verbose=not self.quiet, command=command)
+        gait_file, _, summary = solve_gait(cfg, robot, verbose=not self.quiet, command=command)
         path = gait_file.save(self.output)
         print(summary)
         print(f"wrote {path}")
-        return 0 if result.converged else 1
+        return 0 if gait_file.metadata["feasibility"]["feasible"] else 1
 
 
 COMMANDS = {"gait": Gait}

@@ -37,6 +37,7 @@ import numpy as np
 import pinocchio as pin
 
 from parawalk.gaits import ReferenceGait
+from parawalk.gaits.feasibility import Feasibility
 from parawalk.robots import ClosureError, Linkage, Robot
 
 FORCE_WEIGHT = 1e-3
@@ -124,7 +125,9 @@ class LiftingResult:
             reproducing the simplified one.
         range_violations: where the unreachable nodes leave the linkages' range.
         gait: the lifted motion on the complete model, with the foot wrenches of its one-step
-            solutions and the simplified motion's contacts (``None`` when no interval lifted).
+            solutions and the simplified motion's contacts, marked with :attr:`reasons`
+            (``metadata["feasibility"]``, see :mod:`parawalk.gaits.feasibility`); ``None`` when
+            no interval lifted.
         linkage_names: the linkages with dead centres whose ratios ``linkage_ratio`` holds.
     """
 
@@ -157,17 +160,37 @@ class LiftingResult:
         return bool(np.nanmax(ratio) > SINGULAR_RATIO) if ratio.size else False
 
     @property
+    def reasons(self) -> tuple[str, ...]:
+        """What keeps the lifted motion from being the complete robot's, readable (empty when
+        it is feasible): unreachable nodes, intervals not lifted, tracking error over the
+        tolerance, torques over a limit, motors out of range, a linkage near its singularity."""
+        out = []
+        if self.unreachable:
+            out.append(
+                f"lifting: {len(self.unreachable)} nodes out of the linkages' range (first: "
+                f"node {self.unreachable[0][0]})"
+            )
+        if self.lifted_nodes < self.n_intervals:
+            out.append(f"lifting: {self.lifted_nodes}/{self.n_intervals} intervals lifted")
+        if self.max_tracking_error > self.tolerance:
+            out.append(
+                f"lifting: serial tracking error {self.max_tracking_error:.2g} rad > "
+                f"{self.tolerance:g}"
+            )
+        torque = float(self.torque_ratio.max(initial=0.0))
+        if torque > 1.0:
+            out.append(f"lifting: motor torque {100 * torque:.0f} % of its limit")
+        if self.motor_position_excess > 0.0:
+            out.append(f"lifting: motor range exceeded by {self.motor_position_excess:.3f} rad")
+        if self.near_singular:
+            out.append(f"lifting: a linkage's reduction ratio above {SINGULAR_RATIO:g}")
+        return tuple(out)
+
+    @property
     def feasible(self) -> bool:
         """Every node reachable, tracked within tolerance, torques and motor ranges within
-        limits, away from the singularity."""
-        return (
-            not self.unreachable
-            and self.lifted_nodes == self.n_intervals
-            and self.max_tracking_error <= self.tolerance
-            and float(self.torque_ratio.max(initial=0.0)) <= 1.0
-            and self.motor_position_excess <= 0.0
-            and not self.near_singular
-        )
+        limits, away from the singularity (no :attr:`reasons`)."""
+        return not self.reasons
 
     def status(self) -> dict:
         """Plain-data summary."""
@@ -509,7 +532,7 @@ def lift(
                 "lifted_from": trajectory.variant,
             },
         )
-    return LiftingResult(
+    result = LiftingResult(
         xs=xs[: lifted + 1],
         us=us[:lifted],
         lifted_nodes=lifted,
@@ -527,3 +550,6 @@ def lift(
         gait=gait,
         linkage_names=tuple(link.name for link in singular_linkages(robot)),
     )
+    if gait is not None:  # the lifted gait carries the verdict (see parawalk.gaits.feasibility)
+        gait.metadata["feasibility"] = Feasibility(result.reasons).to_metadata()
+    return result

@@ -23,6 +23,7 @@ import pinocchio as pin
 
 import parawalk
 from parawalk.gaits import ReferenceGait
+from parawalk.gaits.feasibility import Feasibility, assess
 from parawalk.ocp.config import MAX_ITER, REG_MIN, TH_STOP, OcpCfg
 from parawalk.ocp.export import solution_gait
 from parawalk.ocp.problem import WalkingProblem
@@ -264,8 +265,9 @@ def gait_metrics(
     }
 
 
-def format_summary(robot: Robot, result: SolveResult, metrics: dict) -> str:
-    """A few lines stating convergence, time and the physical checks."""
+def format_summary(robot: Robot, result: SolveResult, metrics: dict, verdict: Feasibility) -> str:
+    """A few lines stating convergence, time and the physical checks, and the gait's mark when
+    ``verdict`` finds it infeasible."""
     status = "converged" if result.converged else "NOT converged"
     ranges = "".join(
         f"; serial {link.name} in [{metrics[f'{link.name}_min']:.2f}, "
@@ -293,6 +295,11 @@ def format_summary(robot: Robot, result: SolveResult, metrics: dict) -> str:
                 if "closure_residual_max" in metrics
                 else ""
             ),
+            *(
+                [f"  marked infeasible: {'; '.join(verdict.reasons)}"]
+                if not verdict.feasible
+                else []
+            ),
         ]
     )
 
@@ -309,8 +316,9 @@ def solve_gait(
     ``robot`` is ``cfg``'s robot when already loaded; ``init`` a warm start (xs, us), default
     the quasi-static guess; ``command`` is recorded in the metadata (how the file was made).
     The gait's metadata holds the whole configuration (``ocp_cfg``, read back by
-    :meth:`OcpCfg.from_gait`), the robot's spec, the solver's status, the cost terms and the
-    physical checks of :func:`gait_metrics`."""
+    :meth:`OcpCfg.from_gait`), the robot's spec, the solver's status, the cost terms, the
+    physical checks of :func:`gait_metrics` and the verdict on them (``feasibility``, see
+    :mod:`parawalk.gaits.feasibility`): the environment refuses a gait marked infeasible."""
     wp = WalkingProblem.from_cfg(cfg, robot)
     robot = wp.robot
     result = solve(
@@ -350,4 +358,6 @@ def solve_gait(
             "command": command,
         }
     )
-    return gait, result, format_summary(robot, result, metrics)
+    verdict = assess(gait.metadata)
+    gait.metadata["feasibility"] = verdict.to_metadata()
+    return gait, result, format_summary(robot, result, metrics, verdict)
