@@ -95,7 +95,8 @@ def test_rendering_from_python_needs_no_mujoco_gl() -> None:
 
     if not (ctypes.util.find_library("EGL") or ctypes.util.find_library("OSMesa")):
         pytest.skip("no off-screen OpenGL library on this machine")
-    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY")}
+    unset = ("MUJOCO_GL", "PYOPENGL_PLATFORM", "DISPLAY")
+    env = {k: v for k, v in os.environ.items() if k not in unset}
     script = (
         "import parawalk, gymnasium as gym\n"
         "env = gym.make('parawalk/Walk-v0', render_mode='rgb_array', width=64, height=48)\n"
