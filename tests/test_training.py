@@ -135,7 +135,7 @@ def test_train_checkpoint_resume(algo: str, tmp_path: Path) -> None:
     steps = 256 if algo == "rsl-rl" else first["num_timesteps"]
     assert steps >= 256
     assert ck.load_run_config(run) == tiny(algo)
-    with pytest.raises(FileExistsError):
+    with pytest.raises(ValueError, match="already holds a run.*--resume"):
         train(tiny(algo), run, progress=False)
 
     train(run_dir=run, resume=True, steps=512, progress=False)
@@ -432,3 +432,48 @@ def test_rsl_rl_critic_keeps_its_own_learning_rate(tmp_path: Path) -> None:
     (run / "config.json").write_text(json.dumps(options))
     with pytest.raises(ValueError, match="critic had its own learning rate"):
         train(run_dir=run, resume=True, steps=768, progress=False)
+
+
+@pytest.mark.parametrize(
+    ("section", "field", "value"),
+    [
+        ("ppo", "lr", -1.0),
+        ("ppo", "critic_lr", 0.0),
+        ("ppo", "desired_kl", -0.01),
+        ("ppo", "gamma", 1.5),
+        ("ppo", "gae_lambda", -0.1),
+        ("ppo", "clip_range", 0.0),
+        ("ppo", "entropy_coef", -1.0),
+        ("ppo", "n_steps", 0),
+        ("policy", "hidden", (16, 0)),
+        ("policy", "hidden", ()),
+        ("warm", "lr", 0.0),
+        ("warm", "episodes", 0),
+        ("warm", "batch_size", 0),
+        ("warm", "action_noise", -0.1),
+        ("train", "norm_episodes", 0),
+        ("train", "select_every", -1),
+        ("ppo", "lr", float("nan")),
+    ],
+)
+def test_every_rate_and_size_is_checked(section: str, field: str, value: object) -> None:
+    """A bad rate or size is refused when the configuration is made, naming the field."""
+    classes = {"ppo": PpoCfg, "policy": PolicyCfg, "warm": WarmStartCfg, "train": TrainCfg}
+    with pytest.raises(ValueError, match=rf"{section}\.{field}"):
+        classes[section](**{field: value})
+
+
+def test_rejected_runs_write_nothing(tmp_path: Path) -> None:
+    """A run refused by its directory or its task leaves the directory as it was."""
+    run = tmp_path / "run"
+    bad = dataclasses.replace(tiny("sb3"), task=dataclasses.replace(TOY_TASK, gait="no.npz"))
+    with pytest.raises(FileNotFoundError, match="task.gait: gait file not found: no.npz"):
+        train(bad, run, progress=False)
+    assert not run.exists()
+    (tmp_path / "file").write_text("")
+    with pytest.raises(ValueError, match="is a file"):
+        train(tiny("sb3"), tmp_path / "file", progress=False)
+    run = train(tiny("sb3", steps=64), run, progress=False)
+    (run / ck.CONFIG).unlink()  # the files of a run without its configuration
+    with pytest.raises(ValueError, match="holds the files of a run.*checkpoint.pt"):
+        train(tiny("sb3", steps=64), run, progress=False)

@@ -170,7 +170,8 @@ def format_table(result: dict[str, Any]) -> str:
 
 
 def plot_curves(result: dict[str, Any], path: Path) -> None:
-    """Mean training-episode return against environment steps, one line per cell."""
+    """Mean training-episode return against environment steps, one line per cell, every
+    checkpoint marked (so that a cell with a single one shows)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -190,6 +191,8 @@ def plot_curves(result: dict[str, Any], path: Path) -> None:
             [p["env_steps"] for p in curve],
             [p["mean_return"] for p in curve],
             color=colors[r["actuation"], r["init"]],
+            marker="o",  # a curve of one checkpoint is a point, which a bare line would not show
+            markersize=3,
             label=label,
         )
     ax.axhline(result["bench"]["threshold"], color="k", ls="--", lw=0.8, label="threshold")

@@ -10,6 +10,7 @@ A run directory holds::
     checkpoint.pt   learner state: networks, optimiser, counters (tensors and numbers only)
     policy.pt/.json the deployable actor (see parawalk.policies)
     progress.csv    one line per checkpoint: env steps, wall time, mean episode return and length
+    selection.csv   scores of the policies evaluated by the selection; best/ the best of them
     tb/             TensorBoard logs
 
 Every file is written to a temporary name in the same directory and then renamed, so a run killed
@@ -20,6 +21,7 @@ interval. Checkpoints hold only tensors, numbers and strings and are read with
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +31,8 @@ from parawalk.utils import config
 from parawalk.utils.io import atomic_open, versions, write_json
 
 CHECKPOINT = "checkpoint.pt"
+#: scores of the policies the selection evaluated during training
+SELECTION = "selection.csv"
 #: sub-directory of a run holding the best policy kept by the selection during training
 BEST = "best"
 CONFIG = "config.json"
@@ -52,15 +56,39 @@ def policy_dir(run_dir: str | Path, which: str = "best") -> tuple[Path, str]:
     return run_dir, "final"
 
 
+def check_new_run_dir(run_dir: str | Path) -> None:
+    """Refuse to start a new run where one is: ``run_dir`` may be missing or a folder without
+    a run (no ``config.json``, checkpoint or training history; files of its own are kept).
+
+    Raises:
+        ValueError: ``run_dir`` is a file, or already holds a run (resume it or choose
+            another directory) or the files of one.
+    """
+    run_dir = Path(run_dir)
+    if run_dir.exists() and not run_dir.is_dir():
+        raise ValueError(f"--run-dir {run_dir} is a file, not a directory")
+    if (run_dir / CONFIG).exists():
+        raise ValueError(
+            f"{run_dir} already holds a run ({CONFIG}): continue it with --resume, or give "
+            "another --run-dir"
+        )
+    found = [CHECKPOINT] if (run_dir / CHECKPOINT).exists() else []
+    found += history(run_dir)
+    if found:
+        raise ValueError(
+            f"{run_dir} holds the files of a run ({', '.join(found)}) but no {CONFIG}: a new "
+            "run would overwrite them; give another --run-dir"
+        )
+
+
 def init_run_dir(run_dir: str | Path, run: RunCfg) -> Path:
     """Create a fresh run directory with its config, its robot's spec, versions and seed.
 
     Raises:
-        FileExistsError: the directory already holds a run (resume it or choose another).
+        ValueError: the directory already holds a run (see :func:`check_new_run_dir`).
     """
     run_dir = Path(run_dir)
-    if (run_dir / CONFIG).exists():
-        raise FileExistsError(f"{run_dir} already holds a run; pass --resume or another --run-dir")
+    check_new_run_dir(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     save_run_config(run_dir, run)
     config.save(robot_cfg(run.task.robot), run_dir / ROBOT)
@@ -70,6 +98,51 @@ def init_run_dir(run_dir: str | Path, run: RunCfg) -> Path:
     with atomic_open(run_dir / PROGRESS) as f:
         f.write(PROGRESS_HEADER)
     return run_dir
+
+
+def history(run_dir: str | Path) -> list[str]:
+    """What a run directory holds of its training beyond the start: learning-curve points,
+    selection scores, a best policy, a policy trained past step 0 (each as a few words).
+
+    A run killed during its preparation or before its first checkpoint has none of them.
+    """
+    run_dir = Path(run_dir)
+    found = []
+    points = read_progress(run_dir) if (run_dir / PROGRESS).is_file() else []
+    if points:
+        found.append(f"{PROGRESS} ({len(points)} points, to {points[-1]['env_steps']:.0f} steps)")
+    if (run_dir / SELECTION).exists():
+        found.append(SELECTION)
+    if (run_dir / BEST).exists():
+        found.append(f"{BEST}/")
+    meta = run_dir / "policy.json"
+    if meta.is_file():
+        try:
+            trained = json.loads(meta.read_text()).get("env_steps", 1) > 0
+        except (json.JSONDecodeError, AttributeError, TypeError):
+            trained = True  # unreadable: count it, never overwrite what cannot be checked
+        if trained:
+            found.append("policy.pt")
+    return found
+
+
+def check_resumable(run_dir: str | Path) -> None:
+    """Refuse to resume a run without ``checkpoint.pt`` whose training left a history: resuming
+    would train again from step 0 and overwrite it. With the configuration alone (a run killed
+    during its preparation) resuming starts the run over, which loses nothing.
+
+    Raises:
+        ValueError: no checkpoint but a history (the message names what is there).
+    """
+    run_dir = Path(run_dir)
+    found = [] if (run_dir / CHECKPOINT).is_file() else history(run_dir)
+    if found:
+        raise ValueError(
+            f"{run_dir} has no {CHECKPOINT} to resume from but holds the history of a training "
+            f"({', '.join(found)}), which resuming from step 0 would overwrite: restore "
+            f"{CHECKPOINT}, or start a new run from its configuration (--config "
+            f"{run_dir / CONFIG} --run-dir another)"
+        )
 
 
 def save_run_config(run_dir: str | Path, run: RunCfg) -> None:
@@ -95,15 +168,21 @@ def save_checkpoint(run_dir: str | Path, state: dict[str, Any]) -> None:
 
 
 def load_checkpoint(path: str | Path, device: str = "cpu") -> dict[str, Any]:
-    """Read a checkpoint without unpickling code (``weights_only=True``)."""
-    import torch
+    """Read a checkpoint without unpickling code (``weights_only=True``).
+
+    Raises:
+        FileNotFoundError: no checkpoint there.
+        ValueError: an empty or damaged checkpoint (the message names the file).
+    """
+    from parawalk.policies.networks import load_tensors
 
     path = Path(path)
     if path.is_dir():
         path = path / CHECKPOINT
-    if not path.is_file():
-        raise FileNotFoundError(f"no checkpoint at {path}")
-    return torch.load(path, map_location=device, weights_only=True)
+    state = load_tensors(path, "checkpoint", device)
+    if not isinstance(state, dict):
+        raise ValueError(f"{path}: not a checkpoint (no learner state)")
+    return state
 
 
 def append_progress(

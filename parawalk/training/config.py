@@ -15,6 +15,7 @@ values. Scaling to a GPU or a cluster is a matter of ``device`` and ``num_envs``
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -33,6 +34,20 @@ def _check_choice(name: str, value: object, choices: object) -> None:
     options = getattr(choices, "__args__", choices)
     if value not in options:
         raise ValueError(f"{name} must be one of {', '.join(map(str, options))}, not {value!r}")
+
+
+def _check_positive(section: str, **values: float | None) -> None:
+    """Raise ``ValueError`` naming the first of ``values`` that is not a positive number
+    (``None`` passes: the field's "off")."""
+    for name, value in values.items():
+        if value is not None and not value > 0:
+            raise ValueError(f"{section}.{name} must be positive, not {value!r}")
+
+
+def _check_range(section: str, name: str, value: float, low: float, high: float) -> None:
+    """Raise ``ValueError`` unless ``low <= value <= high``."""
+    if not low <= value <= high:
+        raise ValueError(f"{section}.{name} must be in [{low:g}, {high:g}], not {value!r}")
 
 
 @dataclass(frozen=True)
@@ -71,10 +86,20 @@ class PpoCfg:
     n_steps: int = 256
 
     def __post_init__(self) -> None:
-        if min(self.n_steps, self.n_epochs, self.num_mini_batches) < 1:
-            raise ValueError("n_steps, n_epochs and num_mini_batches must be positive")
-        if not self.reward_scale > 0.0:
-            raise ValueError(f"reward_scale must be positive, not {self.reward_scale}")
+        _check_positive(
+            "ppo",
+            lr=self.lr,
+            critic_lr=self.critic_lr,
+            desired_kl=self.desired_kl,
+            n_epochs=self.n_epochs,
+            num_mini_batches=self.num_mini_batches,
+            clip_range=self.clip_range,
+            reward_scale=self.reward_scale,
+            n_steps=self.n_steps,
+        )
+        _check_range("ppo", "gamma", self.gamma, 0.0, 1.0)
+        _check_range("ppo", "gae_lambda", self.gae_lambda, 0.0, 1.0)
+        _check_range("ppo", "entropy_coef", self.entropy_coef, 0.0, math.inf)
 
 
 @dataclass(frozen=True)
@@ -90,6 +115,8 @@ class PolicyCfg:
 
     def __post_init__(self) -> None:
         _check_choice("activation", self.activation, Activation)
+        if not self.hidden or min(self.hidden) < 1:
+            raise ValueError(f"policy.hidden must be positive layer sizes, not {self.hidden}")
 
 
 @dataclass(frozen=True)
@@ -111,6 +138,17 @@ class WarmStartCfg:
     #: Adam learning rate of both regressions
     lr: float = 1e-3
 
+    def __post_init__(self) -> None:
+        _check_positive(
+            "warm",
+            episodes=self.episodes,
+            bc_epochs=self.bc_epochs,
+            critic_epochs=self.critic_epochs,
+            batch_size=self.batch_size,
+            lr=self.lr,
+        )
+        _check_range("warm", "action_noise", self.action_noise, 0.0, math.inf)
+
 
 @dataclass(frozen=True)
 class TrainCfg:
@@ -123,7 +161,9 @@ class TrainCfg:
     #: gait plus critic pretraining, see :mod:`parawalk.training.warm_start`); start from the
     #: matching :func:`preset`, whose PPO step size suits it
     init: Init = "scratch"
-    #: total environment steps (summed over the parallel environments)
+    #: total environment steps (summed over the parallel environments); a run trains whole PPO
+    #: iterations of ``num_envs * ppo.n_steps`` steps, so this is rounded up to a multiple of
+    #: that batch (:attr:`trained_steps`)
     steps: int = 200_000
     #: seed of the networks, the environments and the sampling
     seed: int = 0
@@ -168,10 +208,16 @@ class TrainCfg:
         _check_choice("init", self.init, Init)
         _check_choice("vector_env", self.vector_env, VectorEnvKind)
         _check_choice("select_robot", self.select_robot, VARIANTS)
-        if min(self.steps, self.num_envs, self.checkpoint_every, self.torch_threads) < 1:
-            raise ValueError("steps, num_envs, checkpoint_every and torch_threads must be positive")
-        if self.select_every < 0 or self.select_episodes < 1:
-            raise ValueError("select_every must be >= 0 and select_episodes >= 1")
+        _check_positive(
+            "train",
+            steps=self.steps,
+            num_envs=self.num_envs,
+            torch_threads=self.torch_threads,
+            checkpoint_every=self.checkpoint_every,
+            select_episodes=self.select_episodes,
+            norm_episodes=self.norm_episodes,
+        )
+        _check_range("train", "select_every", self.select_every, 0, math.inf)
 
     @property
     def batch_size(self) -> int:
@@ -180,8 +226,13 @@ class TrainCfg:
 
     @property
     def iterations(self) -> int:
-        """PPO iterations needed to reach ``steps`` (the last one may overshoot)."""
+        """PPO iterations needed to reach ``steps``: a run trains whole iterations."""
         return -(-self.steps // self.batch_size)
+
+    @property
+    def trained_steps(self) -> int:
+        """Environment steps a run takes: ``steps`` rounded up to whole PPO iterations."""
+        return self.iterations * self.batch_size
 
 
 #: The two starts of a run and the PPO constants that suit each; everything else at

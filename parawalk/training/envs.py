@@ -14,6 +14,8 @@
 
 from __future__ import annotations
 
+import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -92,14 +94,28 @@ def save_normalizers(path: str | Path, actor: ObsNormalizer, critic: ObsNormaliz
 
 
 def load_normalizers(path: str | Path) -> tuple[ObsNormalizer, ObsNormalizer | None]:
-    """The actor's and (if saved) the critic's normalisers written by :func:`save_normalizers`."""
-    with np.load(path, allow_pickle=False) as data:
-        actor = ObsNormalizer(data["actor_mean"], data["actor_std"])
-        critic = (
-            ObsNormalizer(data["critic_mean"], data["critic_std"])
-            if "critic_mean" in data
-            else None
-        )
+    """The actor's and (if saved) the critic's normalisers written by :func:`save_normalizers`.
+
+    Raises:
+        FileNotFoundError: no file at ``path``.
+        ValueError: an empty, truncated or damaged file (the message names it).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no observation normalisation at {path}")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            actor = ObsNormalizer(data["actor_mean"], data["actor_std"])
+            critic = (
+                ObsNormalizer(data["critic_mean"], data["critic_std"])
+                if "critic_mean" in data
+                else None
+            )
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as exc:
+        reason = str(exc) or type(exc).__name__
+        raise ValueError(
+            f"{path}: truncated or damaged observation normalisation ({reason})"
+        ) from exc
     return actor, critic
 
 

@@ -271,7 +271,15 @@ def evaluate(
 
     Writes ``eval_<robot>.json`` (and ``eval_<robot>.mp4``) into ``out_dir`` (default: the run
     directory) and returns the summary and the episodes.
+
+    Raises:
+        ValueError: ``seeds`` below 1 or a negative ``reset_noise`` (before anything is read),
+            or a damaged file of the run (the message names it).
     """
+    if seeds < 1:
+        raise ValueError(f"--seeds must be at least 1 (episodes to evaluate), not {seeds}")
+    if not reset_noise >= 0.0:
+        raise ValueError(f"--reset-noise must be >= 0 (rad), not {reset_noise}")
     run_dir = Path(run_dir)
     run = ck.load_run_config(run_dir)
     out = Path(out_dir) if out_dir is not None else run_dir

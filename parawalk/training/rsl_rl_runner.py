@@ -272,7 +272,7 @@ class RslRlRunner:
         """Train to ``steps``; ``on_checkpoint()`` on :class:`RunRunner`'s schedule."""
 
         def report() -> None:
-            progress.n = min(self.env_steps, self.run.train.steps)
+            progress.n = min(self.env_steps, self.run.train.trained_steps)
             progress.refresh()
 
         remaining = self.run.train.iterations - self.runner.iterations

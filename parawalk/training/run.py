@@ -24,7 +24,6 @@ runs are compared at equal cost.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import time
 from collections.abc import Callable
@@ -34,15 +33,16 @@ from typing import Any, Protocol
 import numpy as np
 
 from parawalk.envs import ENV_ID
+from parawalk.policies import read_json
 from parawalk.policies.networks import PolicyNet, copy_linear_weights, linear_layers, save_policy
 from parawalk.training import checkpoints as ck
 from parawalk.training.config import RunCfg
-from parawalk.training.envs import ObsNormalizer, load_normalizers, save_normalizers
+from parawalk.training.envs import ObsNormalizer, load_normalizers, make_env, save_normalizers
 from parawalk.utils.io import atomic_open, write_json
 
 NORMALIZER = "normalizer.npz"
 WARM_START = "warm_start.pt"
-SELECTION = "selection.csv"
+PREPARE = "prepare.json"
 
 
 class Learner(Protocol):
@@ -106,7 +106,7 @@ def _prepare(run: RunCfg, run_dir: Path) -> dict[str, Any]:
             torch.save({"actor": actor.state_dict(), "critic": critic.state_dict()}, f)
     save_normalizers(run_dir / NORMALIZER, actor_norm, critic_norm)
     info["prepare_time_s"] = time.perf_counter() - start
-    write_json(run_dir / "prepare.json", info)
+    write_json(run_dir / PREPARE, info)
     return info
 
 
@@ -151,7 +151,9 @@ class _Selection:
         self.last = env_steps
         self._selector: Any = None
         best = run_dir / ck.BEST / "policy.json"
-        self.best = json.loads(best.read_text()).get("selection") if best.is_file() else None
+        self.best = (
+            read_json(best, "policy description").get("selection") if best.is_file() else None
+        )
 
     def consider(self, net: PolicyNet, meta: dict[str, Any]) -> None:
         """Score ``net`` if ``select_every`` iterations have passed; keep it if it is the best."""
@@ -169,7 +171,7 @@ class _Selection:
         if self._selector is None:
             self._selector = PolicySelector(self.run, self.run_dir, cfg.select_episodes)
         score = self._selector.score(torch_policy(net, meta))
-        ck.append_csv(self.run_dir / SELECTION, {"env_steps": steps, **score})
+        ck.append_csv(self.run_dir / ck.SELECTION, {"env_steps": steps, **score})
         if PolicySelector.better(score, self.best):
             self.best = score
             save_policy(self.run_dir / ck.BEST, net, {**meta, "selection": score})
@@ -198,6 +200,40 @@ def _reference(run: RunCfg, run_dir: Path) -> RunCfg:
     return dataclasses.replace(run, task=dataclasses.replace(task, gait=gait))
 
 
+def check_run(run: RunCfg) -> None:
+    """Check what a run needs before anything is written or computed: its reference gait (a
+    file that exists, loads, and is of the task's robot and actuation) and its task (one
+    environment is made, and closed, so that whatever it refuses is refused at once).
+
+    Raises:
+        FileNotFoundError: the reference gait file is missing (the message names ``task.gait``).
+        ValueError: a damaged gait file or one of another robot or actuation
+            (:class:`~parawalk.gaits.GaitFileError`), or a task the environment refuses.
+    """
+    from parawalk.gaits.reference_gait import GaitFileError, ReferenceGait
+
+    task = run.task
+    if task.gait is not None and task.gait != "standing":
+        try:
+            gait = ReferenceGait.load(task.gait)
+        except FileNotFoundError as exc:
+            raise FileNotFoundError(f"task.gait: {exc}") from exc
+        except GaitFileError as exc:
+            raise GaitFileError(f"task.gait: {exc}") from exc
+        if gait.robot and gait.robot != task.robot:
+            raise GaitFileError(
+                f"task.gait: {task.gait} is a gait of the {gait.robot!r} robot, the task's "
+                f"robot (task.robot) is {task.robot!r}"
+            )
+        if gait.variant and gait.variant != task.actuation:
+            raise GaitFileError(
+                f"task.gait: {task.gait} is a {gait.variant} gait and task.actuation is "
+                f"{task.actuation}: give a {task.actuation} gait or --task.actuation "
+                f"{gait.variant}"
+            )
+    make_env(run).close()
+
+
 def train(
     run: RunCfg | None = None,
     run_dir: str | Path = "runs/default",
@@ -207,47 +243,69 @@ def train(
 ) -> Path:
     """Train (or, with ``resume``, continue) the run in ``run_dir``; returns ``run_dir``.
 
-    ``steps`` overrides the total environment steps (to extend a finished run on resume).
+    ``steps`` overrides the total environment steps (to extend a finished run on resume). A run
+    trains whole PPO iterations: ``steps`` is rounded up to a multiple of the batch
+    (``TrainCfg.trained_steps``), and a line says so when it is not one already.
+
+    Everything is checked before anything is written: the directory (a new run needs one
+    without a run; resuming needs a checkpoint, or no training history at all), the whole
+    configuration (:func:`check_run`) and, on resume, the files read back (checkpoint,
+    normalisation, warm start). Errors name the file or the option.
 
     Raises:
-        FileExistsError: a new run is asked for in a directory that holds one.
-        FileNotFoundError: ``resume`` without a run in ``run_dir``.
+        ValueError: a new run is asked for in a directory that holds one, a run without
+            checkpoint but with a history is resumed, or a file or an option is bad.
+        FileNotFoundError: ``resume`` without a run in ``run_dir``, or a missing gait file.
     """
     import torch
     from tqdm import tqdm
 
+    from parawalk.policies.networks import load_tensors
+
     run_dir = Path(run_dir)
     if resume:
         run = ck.load_run_config(run_dir)
+        ck.check_resumable(run_dir)
     elif run is None:
         raise ValueError("a new run needs a RunCfg")
     else:
-        run = _reference(run, run_dir)
-        ck.init_run_dir(run_dir, run)
+        ck.check_new_run_dir(run_dir)
     if steps is not None:
         run = dataclasses.replace(run, train=dataclasses.replace(run.train, steps=steps))
-        ck.save_run_config(run_dir, run)
+    check_run(run)
     cfg = run.train
+    state = None
+    if resume and (run_dir / ck.CHECKPOINT).exists():
+        state = ck.load_checkpoint(run_dir, cfg.device)
+    warm = cfg.init == "warm"
+    prepared = (run_dir / PREPARE).is_file() and (not warm or (run_dir / WARM_START).is_file())
+    prepared = resume and (prepared or state is not None)  # a checkpoint needs its preparation
+    weights = None
+    if prepared:
+        prep = read_json(run_dir / PREPARE, "preparation record")
+        norms = load_normalizers(run_dir / NORMALIZER)
+        if state is None and warm:
+            weights = load_tensors(run_dir / WARM_START, "warm start", cfg.device)
+
+    if not resume:
+        run = _reference(run, run_dir)
+        ck.init_run_dir(run_dir, run)
+    elif steps is not None:
+        ck.save_run_config(run_dir, run)
     torch.set_num_threads(cfg.torch_threads)
     torch.manual_seed(cfg.seed)
-
-    prepare_path = run_dir / "prepare.json"
-    if not (run_dir / NORMALIZER).exists() or (
-        cfg.init == "warm" and not (run_dir / WARM_START).exists()
-    ):
+    if not prepared:
         prep = _prepare(run, run_dir)
-    else:
-        prep = json.loads(prepare_path.read_text())
-    norms = load_normalizers(run_dir / NORMALIZER)
+        norms = load_normalizers(run_dir / NORMALIZER)
+        if warm:
+            weights = load_tensors(run_dir / WARM_START, "warm start", cfg.device)
     learner = make_learner(run, run_dir, norms)
 
     wall = prep["prepare_time_s"]
-    if (run_dir / ck.CHECKPOINT).exists():
-        state = ck.load_checkpoint(run_dir, cfg.device)
+    if state is not None:
         learner.load_state(state)
         wall = float(state["wall_time_s"])
-    elif cfg.init == "warm":
-        weights = torch.load(run_dir / WARM_START, map_location=cfg.device, weights_only=True)
+    elif weights is not None:
         learner.warm_start(weights["actor"], weights["critic"])
     clock = time.perf_counter()
     action_space = learner.action_space
@@ -280,9 +338,17 @@ def train(
             policy_net(run, learner.actor_layers(), norms[0], action_space),
             {**meta, "env_steps": 0},
         )
+    if cfg.trained_steps != cfg.steps:
+        n = cfg.iterations
+        print(
+            f"train.steps {cfg.steps} is not a whole number of PPO iterations of "
+            f"{cfg.batch_size} steps (train.num_envs {cfg.num_envs} x train.ppo.n_steps "
+            f"{cfg.ppo.n_steps}): training {n} PPO iteration{'s' if n > 1 else ''}, "
+            f"{cfg.trained_steps} steps"
+        )
     bar = tqdm(
-        total=cfg.steps,
-        initial=min(learner.env_steps, cfg.steps),
+        total=cfg.trained_steps,
+        initial=min(learner.env_steps, cfg.trained_steps),
         unit="step",
         disable=not progress,
         desc=f"{cfg.algo} {run.task.actuation} {cfg.init}",

@@ -151,7 +151,7 @@ class Sb3Runner:
                     if runner.iterations % runner.cfg.checkpoint_every == 0:
                         on_checkpoint()
                 self.first = False
-                progress.n = min(runner.env_steps, runner.cfg.steps)
+                progress.n = min(runner.env_steps, runner.cfg.trained_steps)
                 progress.refresh()
 
         remaining = self.cfg.steps - self.env_steps
@@ -164,7 +164,7 @@ class Sb3Runner:
             )
             self.iterations += 1
         on_checkpoint()
-        progress.n = min(self.env_steps, self.cfg.steps)
+        progress.n = min(self.env_steps, self.cfg.trained_steps)
         progress.refresh()
 
     def close(self) -> None:
