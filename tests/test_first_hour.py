@@ -144,6 +144,20 @@ def test_bad_options_fail_before_anything_is_written(
         assert not run.exists(), flags
 
 
+def test_resume_refuses_a_bad_config(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    """Item 6: a half-made run's config.json with a bad rate is refused on --resume, by name."""
+    toy = _toy()
+    run = tmp_path / "run"
+    toy.ck.init_run_dir(run, toy.tiny("sb3", steps=64))
+    options = json.loads((run / "config.json").read_text())
+    options["train"]["ppo"]["lr"] = -1.0
+    (run / "config.json").write_text(json.dumps(options))
+    before = _snapshot(run)
+    assert main(["train", "--run-dir", str(run), "--resume"]) == 2
+    _one_line_error(capsys, str(run / "config.json"), "ppo.lr", "positive")
+    assert _snapshot(run) == before
+
+
 def test_new_run_in_a_folder_that_holds_none_or_one(
     tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:
