@@ -23,6 +23,7 @@ from parawalk.envs.config import (
 )
 from parawalk.envs.reference import standing
 from parawalk.envs.walk_env import WalkEnv
+from parawalk.gaits.feasibility import InfeasibleGaitError
 from parawalk.gaits.reference_gait import default_gait_path
 from parawalk.robots import DEFAULT_ROBOT, ROBOTS, VARIANTS, robot_cfg
 from parawalk.utils.config import from_dict, to_dict
@@ -520,3 +521,29 @@ def test_reward_table_uses_the_config() -> None:
     assert terms["action_rate"] == pytest.approx(-cfg.action_rate.weight)
     with pytest.raises(ValueError, match="scale"):
         rewards.reward_table(dataclasses.replace(cfg, com=RewardTermCfg(0.1)))
+
+
+def test_a_gait_marked_infeasible_is_refused_unless_allowed(tmp_path) -> None:
+    """A marked file, an unmarked one whose solver did not converge (written before the mark)
+    and an in-memory gait are refused naming the source and why; the task may allow them."""
+    robot = WalkEnv(actuation="simplified", gait="standing").robot
+    marked = _standing_gait(robot)
+    marked.metadata["feasibility"] = {"feasible": False, "reasons": ["peak torque 168 %"]}
+    old = _standing_gait(robot)
+    old.metadata["solver"] = {"converged": False, "stop": 0.7, "iterations": 200}
+    for gait, words in (
+        (marked.save(tmp_path / "marked.npz"), ("marked.npz", "peak torque 168 %")),
+        (old.save(tmp_path / "old.npz"), ("old.npz", "did not converge")),
+        (marked, ("the gait", "peak torque 168 %")),
+    ):
+        with pytest.raises(InfeasibleGaitError) as err:
+            WalkEnv(actuation="simplified", gait=gait)
+        message = str(err.value)
+        assert "\n" not in message and "allow_infeasible_reference" in message
+        assert all(w in message for w in words), message
+        env = WalkEnv(
+            config=TaskCfg(actuation="simplified", allow_infeasible_reference=True), gait=gait
+        )
+        assert env.reference.duration == pytest.approx(20 * 0.015)
+    with pytest.raises(InfeasibleGaitError, match="marked.npz"):
+        gym.make(ENV_ID, actuation="simplified", gait=str(tmp_path / "marked.npz"))

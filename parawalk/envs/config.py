@@ -150,6 +150,10 @@ class TaskCfg:
     #: reference gait file (``.npz``); ``None``: the robot's shipped walk of the actuation if
     #: there is one, else standing; ``"standing"``: a standing reference at the nominal pose
     gait: str | None = None
+    #: imitate a reference gait marked infeasible (not converged, over a torque limit, out of
+    #: the friction cone or the sole, loops open: :mod:`parawalk.gaits.feasibility`); refused
+    #: by default, since such a motion is not one the robot can make
+    allow_infeasible_reference: bool = False
     #: target = reference + action_scale * action (rad), per actuated joint
     action_scale: float = 0.25
     #: add the reference's feed-forward torque to the PD (within the torque limits)

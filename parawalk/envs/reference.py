@@ -24,6 +24,7 @@ import numpy as np
 import pinocchio as pin
 
 from parawalk.gaits.extend import cycle_starts, extend_gait
+from parawalk.gaits.feasibility import Feasibility, InfeasibleGaitError, gait_feasibility
 from parawalk.gaits.reference_gait import ReferenceGait, default_gait_path
 from parawalk.robots import Robot
 from parawalk.robots.closed_loop_kinematics import closure_jacobian
@@ -188,11 +189,31 @@ def standing(robot: Robot, duration: float = 10.0, dt: float = 0.015) -> Referen
     )
 
 
-_FILE_REFERENCES: dict[tuple, ReferenceMotion] = {}
+#: references read from files, with the verdict on their gait
+_FILE_REFERENCES: dict[tuple, tuple[Feasibility, ReferenceMotion]] = {}
+
+
+def check_feasible(verdict: Feasibility, source: str = "the gait") -> None:
+    """Refuse a gait (read from ``source``) whose verdict is infeasible: its mark, or, for a file
+    written before the mark, its solver status and checks
+    (:func:`parawalk.gaits.feasibility.gait_feasibility`).
+
+    Raises:
+        InfeasibleGaitError: naming ``source``, the reasons and how to use it anyway.
+    """
+    if not verdict.feasible:
+        raise InfeasibleGaitError(
+            f"{source} is marked infeasible: {'; '.join(verdict.reasons)}; to imitate it anyway "
+            "set TaskCfg.allow_infeasible_reference (--task.allow-infeasible-reference)"
+        )
 
 
 def load_reference(
-    source: Any, robot: Robot, duration: float = 10.0, extend: bool = True
+    source: Any,
+    robot: Robot,
+    duration: float = 10.0,
+    extend: bool = True,
+    allow_infeasible: bool = False,
 ) -> ReferenceMotion:
     """A :class:`ReferenceMotion` from ``source``: ``None`` (the shipped walking gait of the
     variant if present, else :func:`standing`), ``"standing"``, a gait file path, a gait object,
@@ -203,9 +224,16 @@ def load_reference(
     writes it) gets steady gait cycles inserted until it is that long
     (:func:`parawalk.gaits.extend.extend_gait`); any other gait is used as it is.
 
+    A gait marked infeasible (:func:`check_feasible`) is refused unless ``allow_infeasible``.
+
     A reference read from a file is kept for the life of the process (keyed by the file, its
     modification time, the model and the arguments): putting a long complete-model walk on the
-    closure manifold takes about a second, and vector environments in one process share it."""
+    closure manifold takes about a second, and vector environments in one process share it.
+
+    Raises:
+        FileNotFoundError: no gait file at ``source``.
+        InfeasibleGaitError: the gait is marked infeasible and ``allow_infeasible`` is false.
+    """
     if isinstance(source, ReferenceMotion):
         return source
     if source is None:
@@ -218,10 +246,19 @@ def load_reference(
         if not path.is_file():
             raise FileNotFoundError(f"gait file not found: {source}")
         key = (str(path), path.stat().st_mtime_ns, robot.name, robot.variant, duration, extend)
-        if key not in _FILE_REFERENCES:
+        if key in _FILE_REFERENCES:
+            verdict, motion = _FILE_REFERENCES[key]
+        else:
             gait = ReferenceGait.load(path)
-            _FILE_REFERENCES[key] = load_reference(gait, robot, duration, extend)
-        return _FILE_REFERENCES[key]
+            verdict, motion = gait_feasibility(gait.metadata), None
+        if not allow_infeasible:  # before the conversion of a new file
+            check_feasible(verdict, f"gait file {source}")
+        if motion is None:
+            motion = load_reference(gait, robot, duration, extend, allow_infeasible=True)
+            _FILE_REFERENCES[key] = verdict, motion
+        return motion
+    if not allow_infeasible:
+        check_feasible(gait_feasibility(source.metadata))
     if extend and (source.variant or robot.variant) == robot.variant and cycle_starts(source):
         source = extend_gait(source, robot, duration)  # unchanged when already long enough
     return from_gait(source, robot)
