@@ -239,3 +239,93 @@ def test_gait_with_a_damaged_array_is_named(tmp_path: Path) -> None:
     _corrupt_member(default_gait_path("simplified"), bad)
     with pytest.raises(GaitFileError, match="flipped.npz"):
         ReferenceGait.load(bad)
+
+
+# ----- gaits, environment, play ------------------------------------------------------------------
+
+
+def test_an_infeasible_gait_is_marked_then_refused_by_replay_play_and_the_env(
+    tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    """Item 4: the issue's 1.5 m/s walk is written marked, and refused until allowed."""
+    import gymnasium as gym
+
+    from parawalk.gaits import ReferenceGait
+    from parawalk.gaits.feasibility import InfeasibleGaitError
+
+    gait = tmp_path / "g.npz"
+    argv = ["--variant", "simplified", "--gait.speed", "1.5", "--gait.n-steps", "2"]
+    assert main(["gait", *argv, "-o", str(gait), "--quiet"]) == 1
+    assert "marked infeasible: FDDP did not converge" in capsys.readouterr().out
+    mark = ReferenceGait.load(gait).metadata["feasibility"]
+    assert mark["feasible"] is False and any("torque" in r for r in mark["reasons"])
+    assert main(["replay", str(gait)]) == 2
+    _one_line_error(capsys, str(gait), "infeasible", "--task.allow-infeasible-reference")
+    video = tmp_path / "play.mp4"
+    assert main(["play", "--gait", str(gait), "-o", str(video)]) == 2
+    _one_line_error(capsys, str(gait), "infeasible")
+    assert not video.exists()
+    with pytest.raises(InfeasibleGaitError, match="g.npz"):
+        gym.make("parawalk/Walk-v0", actuation="simplified", gait=str(gait))
+    assert main(["replay", str(gait), "--task.allow-infeasible-reference"]) == 0
+    assert "simplified: fell at" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "name, words",
+    [
+        ("walk.avi", ("walk.avi", ".mp4")),
+        ("a_file/walk.mp4", ("a_file/walk.mp4", "cannot write")),
+        ("folder.mp4", ("folder.mp4", "is a folder")),
+    ],
+)
+def test_play_checks_its_video_can_be_written_before_rendering(
+    name: str,
+    words: tuple[str, ...],
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Item 6: an output that cannot be written is refused before a frame is rendered."""
+    import parawalk.envs.replay
+
+    (tmp_path / "a_file").write_text("not a folder")
+    (tmp_path / "folder.mp4").mkdir()
+
+    def render(*args: object, **kwargs: object) -> None:
+        raise AssertionError("rendered before checking the output")
+
+    monkeypatch.setattr(parawalk.envs.replay, "replay_gait", render)
+    assert main(["play", "-o", str(tmp_path / name)]) == 2
+    _one_line_error(capsys, *words)
+    replay = ["replay", str(default_gait_path("simplified")), "--video", str(tmp_path / name)]
+    assert main(replay) == 2
+    _one_line_error(capsys, *words)
+
+
+def _untrained_policy(folder: Path, actuation: str) -> Path:
+    """A policy of the walking task on ``actuation``, untrained, as a run writes it."""
+    pytest.importorskip("torch")
+    from parawalk.envs.walk_env import WalkEnv
+    from parawalk.policies.networks import PolicyNet, save_policy
+
+    env = WalkEnv(actuation=actuation)
+    net = PolicyNet(env.observation_space.shape[0], env.action_space.shape[0], (8,))
+    save_policy(folder, net, {"robot": "battobot", "actuation": actuation, "reference": None})
+    return folder
+
+
+def test_play_refuses_a_policy_on_a_model_it_was_not_trained_for(
+    tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    """Item 7: as eval, a complete policy does not play on the simplified robot, and a simplified
+    one plays on the complete robot through closed-loop inverse kinematics."""
+    complete = _untrained_policy(tmp_path / "complete", "complete")
+    video = tmp_path / "play.mp4"
+    args = ["-o", str(video), "--width", "64", "--height", "48"]
+    assert main(["play", "--policy", str(complete), "--actuation", "simplified", *args]) == 2
+    _one_line_error(capsys, "--policy", "complete policy cannot play on the simplified robot")
+    assert not video.exists()
+    simplified = _untrained_policy(tmp_path / "simplified", "simplified")
+    assert main(["play", "--policy", str(simplified), "--actuation", "complete", *args]) == 0
+    assert capsys.readouterr().out.startswith("complete: ") and video.is_file()

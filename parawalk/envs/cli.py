@@ -16,12 +16,15 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import tyro
 
 from parawalk.envs.config import TaskCfg
 from parawalk.robots import Variant
+
+if TYPE_CHECKING:
+    from parawalk.gaits.reference_gait import ReferenceGait
 
 
 def _actuation(task: TaskCfg, given: str | None, gait: Path | None) -> TaskCfg:
@@ -51,9 +54,11 @@ class Replay:
 
     def run(self) -> int:
         """Replay from the gait's start until it ends or the robot falls."""
-        from parawalk.envs.rendering import write_mp4
+        from parawalk.envs.rendering import check_video_path, write_mp4
         from parawalk.envs.replay import replay_gait
 
+        if self.video:
+            check_video_path(self.video)
         task = _actuation(self.cfg, self.actuation, self.gait)
         report = replay_gait(task.gait, task.actuation, config=task, render=self.video is not None)
         print(report.summary())
@@ -84,40 +89,76 @@ class Play:
     """the task (feed-forward, PD targets, simulation settings)"""
 
     def run(self) -> int:
-        """Roll out from the start of the reference and render it."""
-        policy = None
+        """Roll out from the start of the reference and render it.
+
+        Raises:
+            ValueError: an output that cannot be written (checked before anything is rendered),
+                or a policy on a model it was not trained for: as ``parawalk eval``, a policy
+                plays on its own model, and a simplified one also on the complete robot (through
+                closed-loop inverse kinematics, on the complete version of its reference).
+        """
+        from parawalk.envs.rendering import check_video_path, view, write_mp4
+        from parawalk.envs.replay import replay_gait
+        from parawalk.envs.walk_env import WalkEnv
+
+        if not self.human:
+            check_video_path(self.output)
+        policy, wrap, gait = None, None, None
         actuation = self.actuation
         if self.policy is not None:
             from parawalk.policies import load_policy
 
             policy = load_policy(self.policy)
-            actuation = actuation or policy.metadata.get("actuation")
-        task = _actuation(self.cfg, actuation, self.gait)
-        if self.human:
-            from parawalk.envs.rendering import view
-            from parawalk.envs.walk_env import WalkEnv
+            trained = policy.metadata.get("actuation")
+            actuation = actuation or trained
+            if trained is not None and actuation != trained:
+                if (trained, actuation) != ("simplified", "complete"):
+                    raise ValueError(
+                        f"--policy {self.policy}: a {trained} policy cannot play on the "
+                        f"{actuation} robot (a simplified policy plays on the complete one, "
+                        "through closed-loop inverse kinematics)"
+                    )
+                gait = _complete_reference(self.gait, self.cfg, policy.metadata)
+                from parawalk.training.transfer import SerialPolicyOnComplete
 
-            env = WalkEnv(config=task, render_mode="human")
+                wrap = SerialPolicyOnComplete
+        task = _actuation(self.cfg, actuation, self.gait if gait is None else None)
+        if self.human:
+            env = WalkEnv(config=task, gait=gait, render_mode="human")
             try:
-                view(env, policy)
+                view(env if wrap is None else wrap(env), policy)
             finally:
                 env.close()
             return 0
-        from parawalk.envs.rendering import write_mp4
-        from parawalk.envs.replay import replay_gait
-
         report = replay_gait(
-            task.gait,
+            task.gait if gait is None else gait,
             task.actuation,
             policy=policy,
             config=task,
             render=True,
             width=self.width,
             height=self.height,
+            wrap=wrap,
         )
         print(report.summary())
         print(f"wrote {write_mp4(report.frames, self.output, fps=report.fps)}")
         return 0
+
+
+def _complete_reference(gait: Path | None, task: TaskCfg, policy: dict) -> ReferenceGait:
+    """The complete robot's version of a simplified policy's reference (the given gait, else
+    the task's, else the policy's own, else the robot's shipped simplified walk): the serial
+    motion by closed-loop inverse kinematics, as ``parawalk eval`` runs it."""
+    from parawalk.gaits.reference_gait import ReferenceGait, default_gait_path
+    from parawalk.robots import load
+    from parawalk.training.transfer import complete_gait_from_serial
+
+    source = gait or task.gait or policy.get("reference")
+    path = Path(source) if source else default_gait_path("simplified", task.robot)
+    serial = ReferenceGait.load(path)
+    if serial.variant == "complete":
+        return serial
+    return complete_gait_from_serial(serial, load(task.robot, "complete"))
 
 
 COMMANDS = {"replay": Replay, "play": Play}

@@ -8,6 +8,7 @@ machine without a display MuJoCo needs ``MUJOCO_GL=egl`` or ``MUJOCO_GL=osmesa``
 
 from __future__ import annotations
 
+import tempfile
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -16,7 +17,29 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from parawalk.envs.walk_env import WalkEnv
+    import gymnasium as gym
+
+
+def check_video_path(path: str | Path) -> Path:
+    """``path`` if an MP4 can be written there, checked before any frame is rendered: it ends
+    in ``.mp4``, is not a folder, and its folder exists or can be made and takes a file (a
+    probe file is created there and removed).
+
+    Raises:
+        ValueError: naming ``path`` and what is wrong.
+    """
+    path = Path(path)
+    if path.suffix.lower() != ".mp4":
+        raise ValueError(f"{path}: the video is an MP4, its name must end in .mp4")
+    if path.is_dir():
+        raise ValueError(f"{path} is a folder, not a video file")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.stem}.", suffix=".probe"):
+            pass
+    except OSError as exc:
+        raise ValueError(f"cannot write the video {path}: {exc.strerror or exc}") from None
+    return path
 
 
 def write_mp4(frames: Sequence[np.ndarray], path: str | Path, fps: float) -> Path:
@@ -40,9 +63,11 @@ def write_mp4(frames: Sequence[np.ndarray], path: str | Path, fps: float) -> Pat
     return path
 
 
-def view(env: WalkEnv, policy: Callable[[np.ndarray], np.ndarray] | None = None) -> None:
-    """Run ``env`` (``render_mode="human"``) in real time from the start of its reference until
-    the episode ends, with ``policy`` or a zero action."""
+def view(env: gym.Env, policy: Callable[[np.ndarray], np.ndarray] | None = None) -> None:
+    """Run ``env`` (a :class:`~parawalk.envs.walk_env.WalkEnv` with ``render_mode="human"``, or
+    a wrapper of one) in real time from the start of its reference until the episode ends, with
+    ``policy`` or a zero action."""
+    dt = env.unwrapped.dt
     obs, _ = env.reset(seed=0, options={"time": 0.0})
     done = False
     while not done:
@@ -50,4 +75,4 @@ def view(env: WalkEnv, policy: Callable[[np.ndarray], np.ndarray] | None = None)
         action = np.zeros(env.action_space.shape) if policy is None else policy(obs)
         obs, _, terminated, truncated, _ = env.step(action)
         done = terminated or truncated
-        time.sleep(max(0.0, env.dt - (time.perf_counter() - start)))
+        time.sleep(max(0.0, dt - (time.perf_counter() - start)))

@@ -12,6 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
 from parawalk.envs.config import TaskCfg
@@ -65,10 +66,13 @@ def replay_gait(
     render: bool = False,
     width: int = 640,
     height: int = 480,
+    wrap: Callable[[WalkEnv], gym.Env] | None = None,
 ) -> ReplayReport:
     """Play ``gait`` (path, ``ReferenceGait`` or ``None`` for the default) from its start until
     it ends or the robot falls; ``policy`` maps observations to actions (zero action if ``None``).
-    With ``render`` the frames are kept in the report."""
+    ``wrap`` puts the environment behind the interface the policy acts through (a simplified
+    policy on the complete robot: ``parawalk.training.transfer.SerialPolicyOnComplete``); the
+    measures are the simulated robot's. With ``render`` the frames are kept in the report."""
     cfg = config or TaskCfg()
     cfg = dataclasses.replace(
         cfg, termination=dataclasses.replace(cfg.termination, max_episode_s=np.inf)
@@ -81,8 +85,9 @@ def replay_gait(
         width=width,
         height=height,
     )
+    acting = env if wrap is None else wrap(env)
     try:
-        obs, _ = env.reset(seed=0, options={"time": 0.0})
+        obs, _ = acting.reset(seed=0, options={"time": 0.0})
         m, d = env.model, env.data
         names = [m.actuator(i).name for i in range(m.nu)]
         joint_err, feet_err, base_err, com_err = [], [], [], []
@@ -91,8 +96,10 @@ def replay_gait(
         frames = [env.render()] if render else []
         fell = False
         while True:
-            action = np.zeros(m.nu) if policy is None else np.asarray(policy(obs))
-            obs, _, terminated, truncated, info = env.step(action)
+            action = (
+                np.zeros(acting.action_space.shape) if policy is None else np.asarray(policy(obs))
+            )
+            obs, _, terminated, truncated, info = acting.step(action)
             err = env.tracking_errors()
             joint_err.append(err["joints"])
             feet_err.append(err["feet"])
