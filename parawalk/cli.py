@@ -22,8 +22,12 @@ other options then override, and ``--preset NAME`` starts from one of a command'
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import importlib
+import io
+import os
+import re
 import sys
 from typing import Any
 
@@ -130,6 +134,30 @@ def parse(name: str, argv: list[str]) -> Any:
     return tyro.cli(table[name], prog=f"parawalk {name}", args=rest, default=default)
 
 
+def _parse_reporting_values(name: str, argv: list[str]) -> Any:
+    """:func:`parse`, with a value that a configuration refuses (its ``__post_init__``'s
+    ``ValueError``, which tyro reports in a box) turned into a ``ValueError`` of one line; tyro's
+    other reports (unknown or malformed options, with its suggestions) are passed on as they are."""
+    buffer = io.StringIO()
+    columns = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "1000"  # one line per message in tyro's report
+    try:
+        with contextlib.redirect_stderr(buffer):
+            return parse(name, argv)
+    except SystemExit:
+        report = buffer.getvalue()
+        refused = re.search(r"Error parsing \S+: (.+?)[\s│]*$", report, re.MULTILINE)
+        if refused:
+            raise ValueError(refused.group(1)) from None
+        sys.stderr.write(report)
+        raise
+    finally:
+        if columns is None:
+            os.environ.pop("COLUMNS", None)
+        else:
+            os.environ["COLUMNS"] = columns
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run ``parawalk COMMAND ...``; returns the exit status (2 on a usage or input error)."""
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -144,7 +172,7 @@ def main(argv: list[str] | None = None) -> int:
     name = argv[0]
     try:
         try:
-            command = parse(name, argv[1:])
+            command = _parse_reporting_values(name, argv[1:])
         except SystemExit as exc:  # --help, or a bad option that tyro has already explained
             return exc.code if isinstance(exc.code, int) else 2
         return int(command.run() or 0)

@@ -108,3 +108,13 @@ def test_rendering_from_python_needs_no_mujoco_gl() -> None:
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "(48, 64, 3)"
+
+
+def test_a_refused_value_is_one_line_naming_it(capsys: pytest.CaptureFixture) -> None:
+    assert main(["train", "--train.ppo.lr", "-1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "parawalk train: error: ppo.lr must be positive, not -1.0"
+    assert main(["gait", "--gait.speed", "9", "-o", "never.npz"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("parawalk gait: error: commanded speed 9.0") and "\n" not in err
+    assert not Path("never.npz").exists()
