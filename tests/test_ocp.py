@@ -305,3 +305,50 @@ def test_a_lifted_motion_out_of_the_linkages_range_is_marked(robots, tiny_gait: 
     verdict = gait_feasibility(lifted.gait.metadata)
     assert not lifted.feasible and verdict.reasons == lifted.reasons
     assert "out of the linkages' range (first: node 8)" in verdict.reasons[0]
+
+
+def _examples(text: str) -> list[str]:
+    """The code of the ``Example...::`` literal blocks of a docstring, dedented."""
+    import textwrap
+
+    blocks, lines = [], text.splitlines()
+    for i, line in enumerate(lines):
+        if line.strip().startswith("Example") and line.rstrip().endswith("::"):
+            block = []
+            for follow in lines[i + 1 :]:
+                if follow.strip() and not follow.startswith((" ", "\t")):
+                    break
+                block.append(follow)
+            blocks.append(textwrap.dedent("\n".join(block)))
+    return blocks
+
+
+@pytest.mark.parametrize("module", ["parawalk.ocp.actuation", "parawalk.ocp.action_model"])
+def test_the_module_examples_run(module: str) -> None:
+    """The examples of the modules' docstrings are code that runs, on the names that exist."""
+    import importlib
+
+    (example,) = _examples(importlib.import_module(module).__doc__)
+    namespace: dict = {}
+    exec(compile(example, f"{module} example", "exec"), namespace)
+    assert namespace["actuation"].nu == 12
+
+
+def test_the_dynamics_page_states_the_default_back_ends() -> None:
+    """docs/dynamics.md's API table gives each function's default back-end, the code's."""
+    import inspect
+    import re
+
+    from parawalk.dynamics import constrained_dynamics_derivatives
+    from parawalk.ocp import DifferentialActionModelClosedLoopFwdDynamics
+
+    page = (Path(__file__).resolve().parents[1] / "docs" / "dynamics.md").read_text()
+    for name, function in (
+        ("parawalk.dynamics.constrained_dynamics_derivatives", constrained_dynamics_derivatives),
+        (
+            "parawalk.ocp.DifferentialActionModelClosedLoopFwdDynamics",
+            DifferentialActionModelClosedLoopFwdDynamics,
+        ),
+    ):
+        (documented,) = re.findall(rf"`{re.escape(name)}\([^`]*backend=\"(\w+)\"", page)
+        assert documented == inspect.signature(function).parameters["backend"].default, name

@@ -21,12 +21,15 @@ The forces of all constraints, closures included, are in ``data.lambda_c``
 Example (a biped holding a pose in double support)::
 
     import crocoddyl
+    import numpy as np
     from parawalk.dynamics import KinematicConstraint
     from parawalk.ocp import (ActuationModelJointSelection,
                               DifferentialActionModelClosedLoopFwdDynamics)
+    from parawalk.robots import load
 
+    robot = load("battobot", "complete")
     state = crocoddyl.StateMultibody(robot.model)
-    actuation = ActuationModelJointSelection.from_joints(state, robot.motor_joint_ids)
+    actuation = ActuationModelJointSelection(state, robot.motor_v)
     feet = [KinematicConstraint.contact(robot.model, f, q=robot.q0, kd=100.0)
             for f in robot.feet_frames]
     costs = crocoddyl.CostModelSum(state, actuation.nu)

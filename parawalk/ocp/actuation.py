@@ -7,8 +7,18 @@ the generalised torques ``tau = S^T u``, where ``S`` selects the given velocity 
 
 Example::
 
-    state = crocoddyl.StateMultibody(model)
-    actuation = ActuationModelJointSelection.from_joints(state, robot.motor_joint_ids)
+    import crocoddyl
+    from parawalk.ocp import ActuationModelJointSelection
+    from parawalk.robots import load
+
+    robot = load("battobot", "complete")
+    state = crocoddyl.StateMultibody(robot.model)
+    motors = [robot.joint_id(name) for name in robot.motor_joints]
+    actuation = ActuationModelJointSelection.from_joints(state, motors)
+    # the same from the motors' velocity indices:
+    assert list(ActuationModelJointSelection(state, robot.motor_v).v_indices) == list(
+        actuation.v_indices
+    )
 """
 
 from __future__ import annotations
