@@ -304,13 +304,17 @@ def test_play_checks_its_video_can_be_written_before_rendering(
 
 
 def _untrained_policy(folder: Path, actuation: str) -> Path:
-    """A policy of the walking task on ``actuation``, untrained, as a run writes it."""
-    pytest.importorskip("torch")
+    """A policy of the walking task on ``actuation`` whose action is zero (the reference), as a
+    run writes it."""
+    torch = pytest.importorskip("torch")
     from parawalk.envs.walk_env import WalkEnv
     from parawalk.policies.networks import PolicyNet, save_policy
 
     env = WalkEnv(actuation=actuation)
     net = PolicyNet(env.observation_space.shape[0], env.action_space.shape[0], (8,))
+    with torch.no_grad():
+        net.mlp[-1].weight.zero_()
+        net.mlp[-1].bias.zero_()
     save_policy(folder, net, {"robot": "battobot", "actuation": actuation, "reference": None})
     return folder
 
