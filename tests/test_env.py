@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import gymnasium as gym
+import imageio.v3 as imageio
 import mujoco
 import numpy as np
 import pinocchio as pin
@@ -407,6 +408,8 @@ def test_replay_command(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["replay", str(path)]) == 0
     out = capsys.readouterr().out
     assert "closures: max violation" in out and "peak |tau|" in out
+    # the reference alone falls, and the report says why that is expected
+    assert "fell at" in out and "expected: without a policy" in out
 
 
 def test_play_command_writes_an_mp4(tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -420,9 +423,14 @@ def test_play_command_writes_an_mp4(tmp_path, capsys: pytest.CaptureFixture[str]
     gait = _standing_gait(robot).save(tmp_path / "stand.npz")
     out = tmp_path / "stand.mp4"
     args = ["play", "--gait", str(gait), "-o", str(out), "--width", "64", "--height", "48"]
-    assert main(args) == 0
+    assert main([*args, "--frames", str(tmp_path / "stand.png")]) == 0
     assert out.stat().st_size > 0
-    assert "stayed up" in capsys.readouterr().out
+    text = capsys.readouterr().out
+    assert "stayed up" in text and "policy:" not in text  # a gait alone plays the reference
+    strip = imageio.imread(tmp_path / "stand.png")
+    assert strip.shape == (48, 6 * 64, 3)
+    assert main([*args, "--frames", str(tmp_path / "stand.jpg")]) == 2
+    assert main([*args, "--reference-only", "--policy", str(tmp_path)]) == 2
 
 
 def test_straying_from_the_reference_path_ends_the_episode() -> None:

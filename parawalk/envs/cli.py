@@ -69,12 +69,17 @@ class Replay:
 
 @dataclass
 class Play:
-    """Render a reference gait or a policy rollout to MP4 (or MuJoCo's viewer)."""
+    """Render the shipped policy walking, another policy, or a reference gait, to MP4 or MuJoCo's
+    viewer."""
 
     gait: Path | None = None
-    """gait file (default: the task's, else the shipped walk)"""
+    """gait file (default: the task's, else the shipped walk); with a gait and no --policy,
+    the reference itself is played"""
     policy: Path | None = None
-    """policy: a run directory, policy.pt or .onnx (parawalk.policies.load_policy)"""
+    """policy: a run directory, policy.pt or .onnx (parawalk.policies.load_policy); default:
+    the policy shipped for the task's robot, walking its shipped gait"""
+    reference_only: bool = False
+    """play the reference gait itself (zero residual action), not a policy"""
     actuation: Variant | None = None
     """model to simulate (default: the policy's, else the gait's variant)"""
     output: Annotated[Path, tyro.conf.arg(aliases=("-o",))] = Path("play.mp4")
@@ -85,8 +90,24 @@ class Play:
     """image height (pixels)"""
     human: bool = False
     """MuJoCo's viewer instead of a file"""
+    frames: Path | None = None
+    """also write six frames of the rollout, evenly spaced, side by side (PNG)"""
     cfg: Annotated[TaskCfg, tyro.conf.arg(name="task")] = field(default_factory=TaskCfg)
     """the task (feed-forward, PD targets, simulation settings)"""
+
+    def policy_path(self) -> Path | None:
+        """The policy to play: the given one; with no gait either, the shipped one of the task's
+        robot if it has one; ``None`` with ``--reference-only``."""
+        if self.reference_only:
+            if self.policy is not None:
+                raise ValueError("--reference-only plays no policy: leave out --policy")
+            return None
+        if self.policy is not None or self.gait is not None:
+            return self.policy
+        from parawalk.policies import default_policy_path
+
+        shipped = default_policy_path(self.cfg.robot)
+        return shipped if (shipped / "policy.pt").is_file() else None
 
     def run(self) -> int:
         """Roll out from the start of the reference and render it.
@@ -97,24 +118,28 @@ class Play:
                 plays on its own model, and a simplified one also on the complete robot (through
                 closed-loop inverse kinematics, on the complete version of its reference).
         """
-        from parawalk.envs.rendering import check_video_path, view, write_mp4
+        from parawalk.envs.rendering import check_video_path, view, write_frame_strip, write_mp4
         from parawalk.envs.replay import replay_gait
         from parawalk.envs.walk_env import WalkEnv
 
         if not self.human:
             check_video_path(self.output)
+        if self.frames is not None and self.frames.suffix != ".png":
+            raise ValueError(f"--frames {self.frames}: the strip of frames is a .png file")
         policy, wrap, gait = None, None, None
         actuation = self.actuation
-        if self.policy is not None:
+        policy_path = self.policy_path()
+        if policy_path is not None:
             from parawalk.policies import load_policy
 
-            policy = load_policy(self.policy)
+            print(f"policy: {policy_path}")
+            policy = load_policy(policy_path)
             trained = policy.metadata.get("actuation")
             actuation = actuation or trained
             if trained is not None and actuation != trained:
                 if (trained, actuation) != ("simplified", "complete"):
                     raise ValueError(
-                        f"--policy {self.policy}: a {trained} policy cannot play on the "
+                        f"--policy {policy_path}: a {trained} policy cannot play on the "
                         f"{actuation} robot (a simplified policy plays on the complete one, "
                         "through closed-loop inverse kinematics)"
                     )
@@ -142,6 +167,8 @@ class Play:
         )
         print(report.summary())
         print(f"wrote {write_mp4(report.frames, self.output, fps=report.fps)}")
+        if self.frames is not None:
+            print(f"wrote {write_frame_strip(report.frames, self.frames)}")
         return 0
 
 

@@ -63,6 +63,22 @@ def write_mp4(frames: Sequence[np.ndarray], path: str | Path, fps: float) -> Pat
     return path
 
 
+def write_frame_strip(frames: Sequence[np.ndarray], path: str | Path, count: int = 6) -> Path:
+    """``count`` frames evenly spaced from the first to the last, side by side, as a PNG (the
+    README's picture of a walk), written atomically."""
+    import imageio.v3 as iio
+
+    from parawalk.utils.io import atomic_write_bytes
+
+    if not frames:
+        raise ValueError("no frames to write")
+    picks = np.linspace(0, len(frames) - 1, min(count, len(frames))).round().astype(int)
+    strip = np.concatenate([np.asarray(frames[i], dtype=np.uint8) for i in picks], axis=1)
+    path = Path(path)
+    atomic_write_bytes(path, iio.imwrite("<bytes>", strip, extension=".png"))
+    return path
+
+
 def view(env: gym.Env, policy: Callable[[np.ndarray], np.ndarray] | None = None) -> None:
     """Run ``env`` (a :class:`~parawalk.envs.walk_env.WalkEnv` with ``render_mode="human"``, or
     a wrapper of one) in real time from the start of its reference until the episode ends, with

@@ -18,6 +18,14 @@ import numpy as np
 from parawalk.envs.config import TaskCfg
 from parawalk.envs.walk_env import WalkEnv
 
+#: why the reference alone falls, said after a replay without a policy that fell
+OPEN_LOOP_FALL = (
+    "  expected: without a policy the reference is tracked open loop (PD on the OCP's motion and "
+    "its feed-forward torques, nothing that reacts to a loss of balance), so the small errors "
+    "between the OCP's model and the simulation grow until the robot falls; a trained policy "
+    "adds that feedback (`parawalk play` renders the shipped one walking)"
+)
+
 
 @dataclass
 class ReplayReport:
@@ -27,6 +35,10 @@ class ReplayReport:
     duration: float
     time_up: float
     fell: bool
+    #: why the episode ended early (``WalkEnv``'s ``info["termination"]``), ``""`` if it did not
+    end: str
+    #: whether a policy acted; without one the reference is tracked open loop (zero residual)
+    with_policy: bool
     joint_rms: float
     joint_max: float
     base_max: float
@@ -42,7 +54,7 @@ class ReplayReport:
 
     def summary(self) -> str:
         """The report as readable lines: time up, tracking errors, closures, peak torques."""
-        status = f"fell at t = {self.time_up:.2f} s" if self.fell else "stayed up"
+        status = f"fell at t = {self.time_up:.2f} s ({self.end})" if self.fell else "stayed up"
         lines = [
             f"{self.actuation}: {status} over a {self.duration:.2f} s reference "
             f"({self.time_up:.2f} s simulated)",
@@ -55,6 +67,8 @@ class ReplayReport:
         ]
         for name, tau in self.peak_torque.items():
             lines.append(f"  {name:<22}{tau:>16.1f}{self.torque_limit[name]:>8.1f}")
+        if self.fell and not self.with_policy:
+            lines.append(OPEN_LOOP_FALL)
         return "\n".join(lines)
 
 
@@ -119,6 +133,8 @@ def replay_gait(
             duration=env.reference.duration,
             time_up=float(info["time"]),
             fell=fell,
+            end=info.get("termination", "") if fell else "",
+            with_policy=policy is not None,
             joint_rms=float(np.sqrt(np.mean(joints**2))),
             joint_max=float(np.max(np.abs(joints))),
             base_max=float(np.max(base_err)),

@@ -22,7 +22,26 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Policy", "export_onnx", "load_policy", "read_json", "torch_policy"]
+__all__ = [
+    "ASSETS",
+    "Policy",
+    "default_policy_path",
+    "export_onnx",
+    "load_policy",
+    "read_json",
+    "torch_policy",
+]
+
+#: the policies shipped with the package, one folder each
+ASSETS = Path(__file__).resolve().parent.parent / "assets" / "policies"
+
+
+def default_policy_path(robot: str) -> Path:
+    """Folder of the walking policy shipped for ``robot``, trained on its complete model with a
+    warm start from its shipped walk: ``policy.pt`` and ``policy.json`` (:func:`load_policy`
+    reads the folder), ``policy.onnx``, the run's ``config.json`` and ``robot.json``, and its
+    scores in ``evaluation.json``."""
+    return ASSETS / f"{robot}_complete_walk"
 
 
 class Policy:
