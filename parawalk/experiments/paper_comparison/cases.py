@@ -22,9 +22,6 @@ QUICK_SPEEDS = (0.3, 0.7)
 QUICK_STAIR_HEIGHTS = (0.05,)
 SPEED_STUDY_WEIGHT = 500.0
 REFERENCE_WEIGHT = 1000.0
-#: largest loop-closure residual (log6 norm) of a complete-model solution that counts as closed;
-#: the reference walk reaches 1.2e-3
-CLOSURE_TOL = 1e-2
 #: the motors whose lifted peak torques the paper reports (finding 6: ~85 Nm on the hip pitch,
 #: up to 68 Nm on the ankle motors), leg-local names of the paper's robot, matched against the
 #: robot's motors

@@ -15,7 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from parawalk.experiments.paper_comparison.cases import CLOSURE_TOL, PAPER_PEAK_MOTORS
+from parawalk.experiments.paper_comparison.cases import PAPER_PEAK_MOTORS
+from parawalk.gaits.feasibility import CLOSURE_TOL
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS, Linkage, RobotCfg, robot_cfg
 from parawalk.utils.io import atomic_open
 
