@@ -332,4 +332,5 @@ def test_play_refuses_a_policy_on_a_model_it_was_not_trained_for(
     assert not video.exists()
     simplified = _untrained_policy(tmp_path / "simplified", "simplified")
     assert main(["play", "--policy", str(simplified), "--actuation", "complete", *args]) == 0
-    assert capsys.readouterr().out.startswith("complete: ") and video.is_file()
+    out = capsys.readouterr().out
+    assert out.startswith(f"policy: {simplified}\ncomplete: ") and video.is_file()
