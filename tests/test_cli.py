@@ -118,3 +118,24 @@ def test_a_refused_value_is_one_line_naming_it(capsys: pytest.CaptureFixture) ->
     err = capsys.readouterr().err.strip()
     assert err.startswith("parawalk gait: error: commanded speed 9.0") and "\n" not in err
     assert not Path("never.npz").exists()
+
+
+def test_the_demo_steps_are_valid_commands(tmp_path: Path) -> None:
+    """Every step of ``parawalk demo`` parses (a renamed option would fail here, not minutes
+    into the demo); the demo ends on the shipped policy walking."""
+    from parawalk.demo import Demo
+
+    steps = Demo(out=tmp_path).steps()
+    for argv in steps:
+        parse(argv[0], argv[1:])
+    assert [argv[0] for argv in steps] == ["model", "compare", "play"]
+
+
+def test_the_license_is_the_one_the_package_declares() -> None:
+    import tomllib
+
+    root = Path(__file__).resolve().parents[1]
+    declared = tomllib.loads((root / "pyproject.toml").read_text())["project"]["license"]["text"]
+    assert declared == "BSD-3-Clause"
+    assert (root / "LICENSE").read_text().startswith("BSD 3-Clause License")
+    assert "## [" in (root / "CHANGELOG.md").read_text()
