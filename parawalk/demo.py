@@ -7,7 +7,7 @@
 3. the shipped policy walking the complete robot in MuJoCo (``parawalk play``), as a video.
 
 Everything is written under ``--out`` (default ``results/demo``); the paths are printed, then
-the commands of the full comparison and of a training. About four minutes on two cores.
+the commands of the full comparison and of a training. About 90 s on two cores.
 """
 
 from __future__ import annotations
