@@ -15,15 +15,62 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from parawalk.robots import RobotCfg
 
 if TYPE_CHECKING:
-    from parawalk.envs.reference import ReferenceState
-    from parawalk.envs.walk_env import WalkEnv
+    import mujoco
+
+    from parawalk.envs.reference import ReferenceMotion, ReferenceState
+
+
+class ObservedEnv(Protocol):
+    """What the observation terms read of an environment (``WalkEnv`` provides it): the terms
+    depend on this, not on the environment class that lists them."""
+
+    data: mujoco.MjData
+    reference: ReferenceMotion
+
+    @property
+    def nominal_qpos(self) -> np.ndarray:
+        """The nominal pose (MuJoCo ``qpos``)."""
+        ...
+
+    @property
+    def previous_action(self) -> np.ndarray:
+        """The action of the step that led here."""
+        ...
+
+    @property
+    def actuated_qpos_index(self) -> np.ndarray:
+        """``qpos`` addresses of the actuated joints."""
+        ...
+
+    @property
+    def actuated_qvel_index(self) -> np.ndarray:
+        """``qvel`` addresses of the actuated joints."""
+        ...
+
+    @property
+    def serial_qpos_index(self) -> np.ndarray:
+        """``qpos`` addresses of the serial joints."""
+        ...
+
+    @property
+    def serial_qvel_index(self) -> np.ndarray:
+        """``qvel`` addresses of the serial joints."""
+        ...
+
+    def base_rotation(self) -> np.ndarray:
+        """Rotation matrix of the base (base frame to world)."""
+        ...
+
+    def feet_forces(self) -> np.ndarray:
+        """Contact force of the floor on each foot, world frame (feet x 3)."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -43,7 +90,7 @@ class ObsTerm:
     name: str
     width: int
     per: str
-    function: Callable[[WalkEnv, ReferenceState], np.ndarray]
+    function: Callable[[ObservedEnv, ReferenceState], np.ndarray]
     description: str
     noise: str | None = None
 
@@ -62,53 +109,53 @@ def counts(cfg: RobotCfg, variant: str) -> dict[str, int]:
 
 
 # ----- term functions --------------------------------------------------------------------------
-def projected_gravity(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def projected_gravity(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Gravity direction in the base frame, ``R^T (0, 0, -1)``."""
     return -env.base_rotation()[2]
 
 
-def base_ang_vel(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def base_ang_vel(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Base angular velocity in the base frame (MuJoCo's free-joint velocity)."""
     return env.data.qvel[3:6]
 
 
-def _from_nominal(env: WalkEnv, qpos_index: np.ndarray) -> np.ndarray:
+def _from_nominal(env: ObservedEnv, qpos_index: np.ndarray) -> np.ndarray:
     """Joint positions at ``qpos_index`` minus the nominal pose."""
     return env.data.qpos[qpos_index] - env.nominal_qpos[qpos_index]
 
 
-def joint_pos(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def joint_pos(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Actuated joint positions minus the nominal pose."""
     return _from_nominal(env, env.actuated_qpos_index)
 
 
-def joint_vel(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def joint_vel(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Actuated joint velocities."""
     return env.data.qvel[env.actuated_qvel_index]
 
 
-def last_action(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def last_action(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """The action of the step that led here (clipped; zero after a reset)."""
     return env.previous_action
 
 
-def gait_phase(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def gait_phase(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Gait phase of the reference as ``sin(2 pi phase), cos(2 pi phase)``."""
     phase = 2.0 * np.pi * ref.phase
     return np.array([np.sin(phase), np.cos(phase)])
 
 
-def command_speed(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def command_speed(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """The reference's commanded forward speed."""
     return np.array([env.reference.speed])
 
 
-def base_lin_vel(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def base_lin_vel(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Base linear velocity in the base frame."""
     return env.base_rotation().T @ env.data.qvel[0:3]
 
 
-def path_offset(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def path_offset(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Base horizontal position minus the reference's, in the reference's heading frame: where
     the robot is along and across the reference path."""
     w, x, y, z = ref.qpos[3:7]
@@ -118,22 +165,22 @@ def path_offset(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
     return np.array([c * dx + s * dy, -s * dx + c * dy])
 
 
-def base_height(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def base_height(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Base height above the floor."""
     return env.data.qpos[2:3]
 
 
-def serial_joint_pos(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def serial_joint_pos(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Serial joint positions minus the nominal pose (both models have the serial joints)."""
     return _from_nominal(env, env.serial_qpos_index)
 
 
-def serial_joint_vel(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def serial_joint_vel(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Serial joint velocities."""
     return env.data.qvel[env.serial_qvel_index]
 
 
-def feet_contact_forces(env: WalkEnv, ref: ReferenceState) -> np.ndarray:
+def feet_contact_forces(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
     """Contact force of the floor on each foot, world frame, feet in the order of the legs."""
     return env.feet_forces().ravel()
 
