@@ -138,6 +138,8 @@ def _parse_reporting_values(name: str, argv: list[str]) -> Any:
     """:func:`parse`, with a value that a configuration refuses (its ``__post_init__``'s
     ``ValueError``, which tyro reports in a box) turned into a ``ValueError`` of one line; tyro's
     other reports (unknown or malformed options, with its suggestions) are passed on as they are."""
+    if "-h" in argv or "--help" in argv:  # the help, at the terminal's width
+        return parse(name, argv)
     buffer = io.StringIO()
     columns = os.environ.get("COLUMNS")
     os.environ["COLUMNS"] = "1000"  # one line per message in tyro's report

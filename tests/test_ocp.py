@@ -122,6 +122,22 @@ def test_warm_start_from_solution(robots, tiny_gait: Gait) -> None:
         solve(wp.problem, (first.xs[:-2], first.us))
 
 
+def test_complete_walk_from_the_lifted_simplified_solution(robots, tiny_gait: Gait) -> None:
+    """The lifted simplified solution is a warm start of the complete OCP: it converges in fewer
+    iterations than from the quasi-static guess, to a cost within a few per cent."""
+    complete = robots("complete")
+    base = OcpCfg(variant="complete", gait=tiny_gait)
+    _, cold, _ = solve_gait(base, complete)
+    lifted_cfg = dataclasses.replace(base, initial_guess="lifted")
+    warm_gait, warm, _ = solve_gait(lifted_cfg, complete)
+    assert cold.converged and warm.converged
+    assert warm.iterations < cold.iterations
+    assert warm.cost == pytest.approx(cold.cost, rel=0.05)
+    assert OcpCfg.from_gait(warm_gait) == lifted_cfg
+    with pytest.raises(ValueError, match="needs variant 'complete'"):
+        OcpCfg(variant="simplified", initial_guess="lifted")
+
+
 def test_a_failed_backward_pass_is_not_converged(robots, tiny_gait: Gait) -> None:
     """FDDP leaves its stopping criterion at 0 when the backward pass fails from the start (seen
     on the complete stairs walks from the quasi-static guess): not a converged solution."""

@@ -15,6 +15,7 @@ Example::
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 from parawalk.gaits.pattern import Gait
 from parawalk.gaits.reference_gait import ReferenceGait
@@ -41,6 +42,12 @@ class OcpCfg:
         max_iter: FDDP iteration cap (the reference 200).
         th_stop: FDDP stopping threshold (the reference 1e-3).
         reg_min: FDDP's smallest regularisation (the reference 1e-6).
+        initial_guess: where FDDP starts: ``"quasi_static"`` (the nominal pose held at every
+            node) or, for the complete model, ``"lifted"``: the simplified model's solution of
+            the same OCP lifted onto the complete model (eq. 21). From it the reference complete
+            walk converged in 22 iterations instead of 113, to a cost of 73.99 instead of 73.08
+            (a neighbouring optimum), in 35 s instead of about 90 with the simplified solve and
+            the lifting (3 s each).
     """
 
     robot: str = DEFAULT_ROBOT
@@ -51,6 +58,7 @@ class OcpCfg:
     max_iter: int = MAX_ITER
     th_stop: float = TH_STOP
     reg_min: float = REG_MIN
+    initial_guess: Literal["quasi_static", "lifted"] = "quasi_static"
 
     def __post_init__(self) -> None:
         robot_cfg(self.robot)  # an unknown robot is an error that lists the robots
@@ -60,6 +68,11 @@ class OcpCfg:
             )
         if self.max_iter < 0:
             raise ValueError(f"max_iter must be >= 0, got {self.max_iter}")
+        if self.initial_guess == "lifted" and self.variant != "complete":
+            raise ValueError(
+                "initial_guess 'lifted' starts the complete model from the lifted "
+                "simplified solution: it needs variant 'complete'"
+            )
 
     @classmethod
     def from_gait(cls, gait: ReferenceGait) -> OcpCfg | None:

@@ -10,6 +10,7 @@ physical checks of :func:`gait_metrics` (what ``parawalk gait`` runs).
 
 from __future__ import annotations
 
+import dataclasses
 import datetime
 import sys
 import time
@@ -304,6 +305,28 @@ def format_summary(robot: Robot, result: SolveResult, metrics: dict, verdict: Fe
     )
 
 
+def lifted_guess(cfg: OcpCfg, robot: Robot) -> tuple[Sequence[np.ndarray], Sequence[np.ndarray]]:
+    """The complete model's warm start of ``cfg``: the simplified model's solution of the same
+    OCP (gait, weights, solver settings) lifted onto ``robot`` (eq. 21).
+
+    Raises:
+        ValueError: the simplified solution leaves the linkages' range, so that only part of it
+            lifts (the message says where); the quasi-static guess is then the one to use.
+    """
+    from parawalk.ocp.lifting import lift
+
+    simplified = dataclasses.replace(cfg, variant="simplified", initial_guess="quasi_static")
+    serial, _, _ = solve_gait(simplified)
+    lifted = lift(robot, serial)
+    if lifted.lifted_nodes < lifted.n_intervals:
+        raise ValueError(
+            f"initial_guess 'lifted': the simplified solution lifts only {lifted.lifted_nodes} of "
+            f"{lifted.n_intervals} intervals ({'; '.join(lifted.reasons)}); use initial_guess "
+            "'quasi_static'"
+        )
+    return list(lifted.xs), list(lifted.us)
+
+
 def solve_gait(
     cfg: OcpCfg,
     robot: Robot | None = None,
@@ -321,6 +344,8 @@ def solve_gait(
     :mod:`parawalk.gaits.feasibility`): the environment refuses a gait marked infeasible."""
     wp = WalkingProblem.from_cfg(cfg, robot)
     robot = wp.robot
+    if init is None and cfg.initial_guess == "lifted":
+        init = lifted_guess(cfg, robot)
     result = solve(
         wp.problem,
         init or wp.initial_guess(),
