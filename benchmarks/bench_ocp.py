@@ -4,9 +4,12 @@ both robot variants, beside the floor of the complete model: N x (Pinocchio cons
 
 Usage::
 
-    python benchmarks/bench_ocp.py [--iterations 5] [--full] [--steps 8]
+    python benchmarks/bench_ocp.py [--iterations 5] [--full [--lifted]] [--steps 8]
 
-``--full`` also solves both walks to convergence (minutes for the complete model).
+``--full`` also solves both walks to convergence (minutes for the complete model); ``--lifted``
+then solves the complete walk again from the lifted simplified solution
+(``OcpCfg.initial_guess = "lifted"``), timing the guess (simplified solve and lifting) and the
+solve beside the quasi-static start of the same run.
 """
 
 from __future__ import annotations
@@ -19,8 +22,8 @@ import pinocchio as pin
 
 from parawalk.dynamics import KinematicConstraint
 from parawalk.gaits import Gait
-from parawalk.ocp import WalkingProblem
-from parawalk.ocp.solve import limit_blas_threads, make_solver, solve
+from parawalk.ocp import OcpCfg, WalkingProblem
+from parawalk.ocp.solve import lifted_guess, limit_blas_threads, make_solver, solve
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS, load
 
 
@@ -72,6 +75,9 @@ def main() -> None:
     parser.add_argument("--iterations", type=int, default=5)
     parser.add_argument("--steps", type=int, default=8)
     parser.add_argument("--full", action="store_true", help="also solve to convergence")
+    parser.add_argument(
+        "--lifted", action="store_true", help="with --full: the complete walk from the lifted guess"
+    )
     args = parser.parse_args()
     limit_blas_threads(1)
     gait = Gait(speed=0.5, n_steps=args.steps)
@@ -95,12 +101,27 @@ def main() -> None:
             f"({1e6 * per_iter / n:.0f} us per node)"
         )
         if args.full:
-            result = solve(wp.problem, wp.initial_guess())
-            line += (
-                f"; solve {result.solve_time:.1f} s, {result.iterations} iterations, "
-                f"stop {result.stop:.1e} ({'converged' if result.converged else 'not conv.'})"
-            )
+            line += "; " + _solved(solve(wp.problem, wp.initial_guess()))
         print(line, flush=True)
+    if args.full and args.lifted:
+        start = time.perf_counter()
+        init = lifted_guess(OcpCfg(variant="complete", gait=gait), complete)
+        guess = time.perf_counter() - start
+        result = solve(wp.problem, init)  # wp: the complete walk, built last above
+        print(
+            f"  complete, lifted guess: guess {guess:.1f} s (simplified solve + lifting); "
+            + _solved(result),
+            flush=True,
+        )
+
+
+def _solved(result) -> str:
+    """Time, iterations, stop and cost of a solve."""
+    status = "converged" if result.converged else "not conv."
+    return (
+        f"solve {result.solve_time:.1f} s, {result.iterations} iterations, stop "
+        f"{result.stop:.1e} ({status}), cost {result.cost:.3f}"
+    )
 
 
 if __name__ == "__main__":

@@ -101,11 +101,9 @@ def _defaults(name: str, cls: type, argv: list[str]) -> tuple[Any, list[str]]:
     if known.config is not None:
         from parawalk.utils.config import load
 
-        field = {f.name: f for f in dataclasses.fields(cls)}.get("cfg")
-        if field is None:
+        if "cfg" not in {f.name for f in dataclasses.fields(cls)}:
             raise ValueError(f"{name} takes no --config")
-        cfg_type = _field_type(cls, "cfg")
-        default = dataclasses.replace(default, cfg=load(cfg_type, known.config))
+        default = dataclasses.replace(default, cfg=load(_field_type(cls, "cfg"), known.config))
     return default, rest
 
 

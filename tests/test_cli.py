@@ -139,3 +139,18 @@ def test_the_license_is_the_one_the_package_declares() -> None:
     assert declared == "BSD-3-Clause"
     assert (root / "LICENSE").read_text().startswith("BSD 3-Clause License")
     assert "## [" in (root / "CHANGELOG.md").read_text()
+
+
+def test_the_command_line_needs_no_torch() -> None:
+    """Torch and the learners come with the ``train`` extra: without them every command is still
+    listed (the training ones import torch only when they run)."""
+    script = (
+        "import sys\n"
+        "sys.modules['torch'] = None  # as if the train extra were not installed\n"
+        "from parawalk.cli import main\n"
+        "sys.exit(main(['--help']))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    for name in ("gait", "play", "train", "bench", "compare"):
+        assert f"  {name} " in proc.stdout

@@ -364,6 +364,15 @@ def test_gait_of_another_variant_is_refused() -> None:
         WalkEnv(actuation="complete", gait=path)
 
 
+def test_gait_of_another_robot_is_refused() -> None:
+    from parawalk.gaits import ReferenceGait
+
+    gait = ReferenceGait.load(default_gait_path("simplified"))
+    other = dataclasses.replace(gait, metadata={**gait.metadata, "robot": "kangaroo"})
+    with pytest.raises(ValueError, match="'kangaroo' robot"):
+        WalkEnv(actuation="simplified", gait=other)
+
+
 @pytest.mark.parametrize("actuation", ACTUATIONS)
 def test_zero_residual_tracks_the_reference_for_a_gait_cycle(actuation: str) -> None:
     path = default_gait_path(actuation)

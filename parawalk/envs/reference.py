@@ -98,8 +98,13 @@ def from_gait(gait: ReferenceGait, robot: Robot) -> ReferenceMotion:
     """Convert a gait computed for ``robot``'s variant into a :class:`ReferenceMotion`.
 
     Raises:
-        ValueError: the gait was computed for another variant, or its arrays do not fit the model.
+        ValueError: the gait was computed for another robot or variant, or its arrays do not fit
+            the model.
     """
+    if gait.robot and gait.robot != robot.name:
+        raise ValueError(
+            f"the gait is of the {gait.robot!r} robot, the environment simulates {robot.name!r}"
+        )
     variant = gait.variant or robot.variant
     if variant != robot.variant:
         raise ValueError(

@@ -46,8 +46,8 @@ class OcpCfg:
             node) or, for the complete model, ``"lifted"``: the simplified model's solution of
             the same OCP lifted onto the complete model (eq. 21). From it the reference complete
             walk converged in 22 iterations instead of 113, to a cost of 73.99 instead of 73.08
-            (a neighbouring optimum), in 35 s instead of about 90 with the simplified solve and
-            the lifting (3 s each).
+            (a neighbouring optimum), in 24.5 s instead of 94.6 with the simplified solve and
+            the lifting (``benchmarks/bench_ocp.py --full --lifted``).
     """
 
     robot: str = DEFAULT_ROBOT

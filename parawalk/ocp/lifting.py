@@ -38,7 +38,7 @@ import pinocchio as pin
 
 from parawalk.gaits import ReferenceGait
 from parawalk.gaits.feasibility import Feasibility
-from parawalk.robots import ClosureError, Linkage, Robot
+from parawalk.robots import ClosureError, Robot
 
 FORCE_WEIGHT = 1e-3
 VELOCITY_WEIGHT = 1e10
@@ -286,19 +286,13 @@ def complete_state(
     return np.concatenate([q, v])
 
 
-def singular_linkages(robot: Robot) -> list[Linkage]:
-    """The robot's linkages with dead centres (BattoBot: the knee four-bar), whose reduction
-    ratio the lifting watches."""
-    return [link for link in robot.cfg.linkages if link.dead_centres]
-
-
 def linkage_ratios(robot: Robot, q: np.ndarray) -> np.ndarray:
     """Reduction ratios dq_motor/dq_joint at a closed configuration: for each linkage with dead
     centres, its first motor over its first joint, leg by leg (BattoBot: left and right knee)."""
     T = robot.transmission_jacobian(q)
     cfg = robot.cfg
     out = []
-    for link in singular_linkages(robot):
+    for link in robot.cfg.singular_linkages:
         joints = cfg.per_leg(link.joints[:1])
         motors = cfg.per_leg(link.motors[:1])
         for joint, motor in zip(joints, motors, strict=True):
@@ -447,7 +441,7 @@ def lift(
 
     # Reachability and reduction ratio of every simplified configuration.
     unreachable: list[tuple[int, str]] = []
-    n_ratios = len(robot.cfg.legs) * len(singular_linkages(robot))
+    n_ratios = len(robot.cfg.legs) * len(robot.cfg.singular_linkages)
     ratio = np.full((n + 1, n_ratios), np.nan)
     violations: list[RangeViolation] = []
     q_guess, last_reachable = robot.q0.copy(), robot.q0[robot.q_index(robot.serial_joints)]
@@ -548,7 +542,7 @@ def lift(
         tolerance=tolerance,
         range_violations=violations,
         gait=gait,
-        linkage_names=tuple(link.name for link in singular_linkages(robot)),
+        linkage_names=tuple(link.name for link in robot.cfg.singular_linkages),
     )
     if gait is not None:  # the lifted gait carries the verdict (see parawalk.gaits.feasibility)
         gait.metadata["feasibility"] = Feasibility(result.reasons).to_metadata()

@@ -242,11 +242,10 @@ def gait_metrics(
     peak = np.abs(gait.tau).max(axis=0)
     com = gait.com
     ranges = {}
-    for link in robot.cfg.linkages:
-        if link.dead_centres:
-            joint = gait.serial_q[:, robot.cfg.serial_columns(link.joints[0])]
-            ranges[f"{link.name}_min"] = float(joint.min())
-            ranges[f"{link.name}_max"] = float(joint.max())
+    for link in robot.cfg.singular_linkages:
+        joint = gait.serial_q[:, robot.cfg.serial_columns(link.joints[0])]
+        ranges[f"{link.name}_min"] = float(joint.min())
+        ranges[f"{link.name}_max"] = float(joint.max())
     return {
         "com_height_mean": float(com[:, 2].mean()),
         "com_height_max": float(com[:, 2].max()),
@@ -273,8 +272,7 @@ def format_summary(robot: Robot, result: SolveResult, metrics: dict, verdict: Fe
     ranges = "".join(
         f"; serial {link.name} in [{metrics[f'{link.name}_min']:.2f}, "
         f"{metrics[f'{link.name}_max']:.2f}] rad"
-        for link in robot.cfg.linkages
-        if link.dead_centres
+        for link in robot.cfg.singular_linkages
     )
     return "\n".join(
         [
@@ -310,14 +308,28 @@ def lifted_guess(cfg: OcpCfg, robot: Robot) -> tuple[Sequence[np.ndarray], Seque
     OCP (gait, weights, solver settings) lifted onto ``robot`` (eq. 21).
 
     Raises:
-        ValueError: the simplified solution leaves the linkages' range, so that only part of it
-            lifts (the message says where); the quasi-static guess is then the one to use.
+        ValueError: the simplified OCP did not converge, or its solution leaves the linkages'
+            range so that only part of it lifts (the message says where); the quasi-static
+            guess is then the one to use.
     """
     from parawalk.ocp.lifting import lift
 
     simplified = dataclasses.replace(cfg, variant="simplified", initial_guess="quasi_static")
-    serial, _, _ = solve_gait(simplified)
-    lifted = lift(robot, serial)
+    wp = WalkingProblem.from_cfg(simplified)
+    serial = solve(
+        wp.problem,
+        wp.initial_guess(),
+        max_iter=cfg.max_iter,
+        th_stop=cfg.th_stop,
+        reg_min=cfg.reg_min,
+        label="simplified",
+    )
+    if not serial.converged:
+        raise ValueError(
+            f"initial_guess 'lifted': the simplified OCP did not converge in {serial.iterations} "
+            "iterations; use initial_guess 'quasi_static'"
+        )
+    lifted = lift(robot, solution_gait(wp, serial.xs, serial.us))
     if lifted.lifted_nodes < lifted.n_intervals:
         raise ValueError(
             f"initial_guess 'lifted': the simplified solution lifts only {lifted.lifted_nodes} of "

@@ -15,12 +15,13 @@ unpickled.
 
 from __future__ import annotations
 
-import json
 import warnings
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from parawalk.utils.io import read_json
 
 __all__ = [
     "ASSETS",
@@ -28,7 +29,6 @@ __all__ = [
     "default_policy_path",
     "export_onnx",
     "load_policy",
-    "read_json",
     "torch_policy",
 ]
 
@@ -57,18 +57,6 @@ class Policy:
         batch = obs if obs.ndim == 2 else obs[None]
         action = self._forward(batch)
         return action if obs.ndim == 2 else action[0]
-
-
-def read_json(path: Path, what: str) -> dict[str, Any]:
-    """A JSON object written next to a saved policy (its description); a damaged one is a
-    ``ValueError`` naming the file."""
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{path}: truncated or damaged {what} ({exc})") from exc
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: not a {what} (a JSON object)")
-    return data
 
 
 def load_policy(path: str | Path) -> Policy:

@@ -18,8 +18,7 @@ from typing import Any
 import torch
 from torch import nn
 
-from parawalk.policies import read_json
-from parawalk.utils.io import atomic_open, write_json
+from parawalk.utils.io import atomic_open, read_json, write_json
 
 ACTIVATIONS: dict[str, type[nn.Module]] = {"elu": nn.ELU, "tanh": nn.Tanh}
 OBS_CLIP = 10.0

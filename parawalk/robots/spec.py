@@ -111,6 +111,12 @@ class RobotCfg:
         """The sole frames, leg by leg."""
         return self.per_leg([self.foot_frame])
 
+    @property
+    def singular_linkages(self) -> list[Linkage]:
+        """The linkages with dead centres (BattoBot: the knee four-bar), whose distance to them
+        the OCP's metrics, the lifting, the comparison and the evaluation watch."""
+        return [link for link in self.linkages if link.dead_centres]
+
     def linkage(self, name: str) -> Linkage:
         """The linkage called ``name`` (``KeyError`` listing the robot's linkages if none)."""
         for link in self.linkages:

@@ -41,7 +41,6 @@ from parawalk.envs.config import TaskCfg
 from parawalk.robots import VARIANTS, Variant, robot_cfg
 from parawalk.training import checkpoints as ck
 from parawalk.training.config import Algo, Init, RunCfg, TrainCfg, preset
-from parawalk.training.evaluate import LINKAGE_MIN, LINKAGE_PEAKS, evaluate, singular_linkages
 from parawalk.utils.config import to_dict
 from parawalk.utils.io import atomic_open, versions, write_json
 
@@ -106,6 +105,7 @@ def first_reaching(curve: list[dict[str, float]], threshold: float) -> tuple[flo
 
 def run_cell(cfg: BenchCfg, actuation: str, init: Init, seed: int, out: Path) -> dict[str, Any]:
     """Train (or resume) and evaluate one cell; its table row."""
+    from parawalk.training.evaluate import LINKAGE_MIN, LINKAGE_PEAKS, evaluate
     from parawalk.training.run import train
 
     run_dir = out / "runs" / f"{actuation}-{init}-s{seed}"
@@ -141,8 +141,10 @@ def run_cell(cfg: BenchCfg, actuation: str, init: Init, seed: int, out: Path) ->
 
 def format_table(result: dict[str, Any]) -> str:
     """The bench table in Markdown (a pair of columns per linkage with dead centres)."""
+    from parawalk.training.evaluate import LINKAGE_MIN, LINKAGE_PEAKS
+
     torque, speed = LINKAGE_PEAKS
-    names = [link.name for link in singular_linkages(robot_cfg(result["bench"]["task"]["robot"]))]
+    names = [link.name for link in robot_cfg(result["bench"]["task"]["robot"]).singular_linkages]
     head = (
         "| model | init | seed | steps to threshold | wall s to threshold | final return "
         "| wall s | evaluated policy | success (complete) | walked s (complete) | ends "

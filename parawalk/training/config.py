@@ -21,7 +21,7 @@ from typing import Literal
 
 from parawalk.envs import ENV_ID
 from parawalk.envs.config import TaskCfg
-from parawalk.robots import VARIANTS
+from parawalk.robots import VARIANTS, Variant
 
 Algo = Literal["sb3", "rsl-rl"]
 Init = Literal["scratch", "warm"]
@@ -192,7 +192,7 @@ class TrainCfg:
     #: ``parawalk eval`` runs it), or ``"simplified"`` for a simplified run scored on its own
     #: model. (A simplified warm policy walked about 2 s on its own model at every selection and
     #: 9.75 s on the complete robot at the end.)
-    select_robot: str = "complete"
+    select_robot: Variant = "complete"
     #: reference rollouts used to fix the observation normalisation (scratch runs; warm runs
     #: reuse their cloning data)
     norm_episodes: int = 32

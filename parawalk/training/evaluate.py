@@ -44,7 +44,7 @@ import numpy as np
 
 from parawalk.envs.rendering import write_mp4
 from parawalk.policies import Policy, load_policy
-from parawalk.robots import Linkage, RobotCfg
+from parawalk.robots import Linkage
 from parawalk.training import checkpoints as ck
 from parawalk.training.config import RunCfg
 from parawalk.training.envs import make_env
@@ -55,11 +55,6 @@ from parawalk.utils.io import write_json
 #: driven joint (summarised by the minimum), its motors' peak torque and speed (by the maximum)
 LINKAGE_MIN = "_flexion_min_rad"
 LINKAGE_PEAKS = ("_motor_torque_peak_nm", "_motor_speed_peak_radps")
-
-
-def singular_linkages(cfg: RobotCfg) -> list[Linkage]:
-    """The robot's linkages with dead centres, whose distance to them evaluation reports."""
-    return [link for link in cfg.linkages if link.dead_centres]
 
 
 def serial_gait_path(run: RunCfg) -> Path:
@@ -141,7 +136,7 @@ def run_episode(
     x0, x0_ref = walk.data.qpos[:2].copy(), walk.reference_state().qpos[:2].copy()
     limits = walk.model.actuator_forcerange[:, 1]
     sq_err, peak, sq_tau, closure_pos, closure_rot = [], np.zeros(walk.model.nu), 0.0, 0.0, 0.0
-    linkages = [_LinkageWatch(walk, link) for link in singular_linkages(walk.robot.cfg)]
+    linkages = [_LinkageWatch(walk, link) for link in walk.robot.cfg.singular_linkages]
     steps, terminated = 0, False
     horizon = min(walk.cfg.termination.max_episode_s, walk.reference.duration)
     while True:

@@ -114,7 +114,6 @@ class TwoRatePPO(PPO):
         self, *args: Any, critic_learning_rate: float | None = None, **kwargs: Any
     ) -> None:
         super().__init__(*args, **kwargs)
-        self.critic_learning_rate = critic_learning_rate
         if critic_learning_rate is None:
             return
         if kwargs.get("optimizer", "adam") != "adam":

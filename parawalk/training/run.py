@@ -33,12 +33,11 @@ from typing import Any, Protocol
 import numpy as np
 
 from parawalk.envs import ENV_ID
-from parawalk.policies import read_json
 from parawalk.policies.networks import PolicyNet, copy_linear_weights, linear_layers, save_policy
 from parawalk.training import checkpoints as ck
 from parawalk.training.config import RunCfg
 from parawalk.training.envs import ObsNormalizer, load_normalizers, make_env, save_normalizers
-from parawalk.utils.io import atomic_open, write_json
+from parawalk.utils.io import atomic_open, read_json, write_json
 
 NORMALIZER = "normalizer.npz"
 WARM_START = "warm_start.pt"

@@ -75,9 +75,6 @@ def _value(hint: Any, value: Any, where: str) -> Any:
         return tuple(
             _value(a, v, f"{where}[{i}]") for i, (a, v) in enumerate(zip(args, value, strict=True))
         )
-    if origin is dict:
-        _, val_hint = typing.get_args(hint)
-        return {k: _value(val_hint, v, f"{where}.{k}") for k, v in value.items()}
     if origin is typing.Literal:
         if value not in typing.get_args(hint):
             raise ValueError(f"{where}: {value!r} is not one of {typing.get_args(hint)}")

@@ -61,6 +61,19 @@ def write_json(path: str | Path, obj: Any, default: Callable[[Any], Any] = str) 
         f.write("\n")
 
 
+def read_json(path: str | Path, what: str) -> dict[str, Any]:
+    """The JSON object at ``path`` (a ``what``: a policy description, a preparation record...);
+    a missing, damaged or non-object file is a ``ValueError`` naming the file."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{path}: truncated or damaged {what} ({exc})") from exc
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: not a {what} (a JSON object)")
+    return data
+
+
 def versions() -> dict[str, str]:
     """Versions of Python and of the packages that shape the results."""
     out = {"python": platform.python_version(), "platform": platform.platform()}

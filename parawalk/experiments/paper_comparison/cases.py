@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 from parawalk.gaits import Gait
 from parawalk.ocp import CostWeights, OcpCfg
+from parawalk.ocp.config import MAX_ITER
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS
 
 #: the studies of the comparison (the reference walks are always solved: the others start from
@@ -42,7 +43,8 @@ class Case:
         com_weight: weight of the CoM-height cost.
         stair_height: height of each stair (m); 0 is flat ground.
         n_steps: number of steps.
-        max_iter: FDDP iteration cap.
+        max_iter: FDDP iteration cap (the reference 200: at 40 most 4-step walks of the
+            BattoBot stopped unconverged).
         robot: the robot, a name of :data:`parawalk.robots.ROBOTS`.
     """
 
@@ -52,7 +54,7 @@ class Case:
     com_weight: float = REFERENCE_WEIGHT
     stair_height: float = 0.0
     n_steps: int = 8
-    max_iter: int = 200
+    max_iter: int = MAX_ITER
     robot: str = DEFAULT_ROBOT
 
     @property
@@ -105,14 +107,13 @@ def cases(
     if n_steps is not None and n_steps < 1:
         raise ValueError(f"a walk of the comparison needs at least one step, not {n_steps}")
     n_steps = n_steps or (4 if quick else 8)
-    max_iter = 200  # the reference cap; at 40 most 4-step walks of the BattoBot stopped unconverged
     weights = QUICK_COM_WEIGHTS if quick else COM_WEIGHTS
     speeds = QUICK_SPEEDS if quick else SPEEDS
     stairs = QUICK_STAIR_HEIGHTS if quick else STAIR_HEIGHTS
-    out = [Case("reference", variant, n_steps=n_steps, max_iter=max_iter) for variant in VARIANTS]
+    out = [Case("reference", variant, n_steps=n_steps) for variant in VARIANTS]
     for variant in VARIANTS:
         out += [
-            Case("com_weight", variant, com_weight=w, n_steps=n_steps, max_iter=max_iter)
+            Case("com_weight", variant, com_weight=w, n_steps=n_steps)
             for w in weights
             if w != REFERENCE_WEIGHT
         ]
@@ -123,12 +124,8 @@ def cases(
                 speed=s,
                 com_weight=SPEED_STUDY_WEIGHT,
                 n_steps=n_steps,
-                max_iter=max_iter,
             )
             for s in speeds
         ]
-        out += [
-            Case("stairs", variant, stair_height=h, n_steps=min(n_steps, 6), max_iter=max_iter)
-            for h in stairs
-        ]
+        out += [Case("stairs", variant, stair_height=h, n_steps=min(n_steps, 6)) for h in stairs]
     return [dataclasses.replace(c, robot=robot) for c in out if c.study in {"reference", *studies}]

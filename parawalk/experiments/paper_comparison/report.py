@@ -54,7 +54,7 @@ def write_report(results: dict[str, Any], folder: str | Path, plot: bool = True)
 
 def _watched(cfg: RobotCfg) -> Linkage:
     """The linkage whose ratio, torque and dead centres the comparison follows."""
-    return next(link for link in cfg.linkages if link.dead_centres)
+    return cfg.singular_linkages[0]
 
 
 def _ok(records: list[dict]) -> list[dict]:

@@ -36,7 +36,7 @@ from parawalk.experiments.paper_comparison.cases import (
 from parawalk.experiments.paper_comparison.report import write_report
 from parawalk.gaits import ReferenceGait
 from parawalk.ocp import WalkingProblem, lift, solution_gait
-from parawalk.ocp.lifting import linkage_ratios, singular_linkages
+from parawalk.ocp.lifting import linkage_ratios
 from parawalk.ocp.solve import gait_metrics, solve_gait
 from parawalk.robots import DEFAULT_ROBOT, load
 from parawalk.utils.io import write_json
@@ -71,7 +71,7 @@ def run_case(case: Case, folder: str, warm: str | None = None) -> dict[str, Any]
     complete = robot if case.variant == "complete" else load(case.robot, "complete")
     watched = [
         complete.actuated_joints.index(m)
-        for link in singular_linkages(complete)
+        for link in complete.cfg.singular_linkages
         for m in complete.cfg.per_leg(link.motors[:1])
     ]
     if case.variant == "complete":
@@ -90,7 +90,7 @@ def run_case(case: Case, folder: str, warm: str | None = None) -> dict[str, Any]
             else [float("nan")] * len(complete.actuated_joints)
         )
         if lifted.lifted_nodes == gait_file.n_intervals:
-            wp = WalkingProblem(complete, cfg.gait, cfg.weights)
+            wp = WalkingProblem.from_cfg(dataclasses.replace(cfg, variant="complete"), complete)
             on_complete = solution_gait(wp, lifted.xs, lifted.us)
             record["lifted_costs"] = on_complete.metadata["cost_terms"]
             record["lifted_metrics"] = gait_metrics(complete, on_complete)
