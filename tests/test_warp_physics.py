@@ -1,0 +1,200 @@
+"""WarpPhysics (MuJoCo Warp) against C MuJoCo on the complete BattoBot scene.
+
+Skipped without the ``warp`` extra. The first run compiles MuJoCo Warp's kernels for this model,
+about 80 s on 2 CPU cores (cached in ~/.cache/warp afterwards, a few seconds to load); the
+module-scoped fixture compiles them once, and the checks themselves take a few seconds.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco_warp")
+
+from parawalk.envs.config import SimCfg  # noqa: E402
+from parawalk.envs.scene import FLOOR, build_model  # noqa: E402
+from parawalk.envs.warp_physics import WarpPhysics  # noqa: E402
+from parawalk.robots import load  # noqa: E402
+
+NWORLD = 4
+NSTEP = 20
+NCALL = 2
+
+#: one sensor of each kind the walking environment reads, named apart from the scene's own
+SENSORS = f"""
+  <sensor>
+    <framepos name="test:feet_gap" objtype="site" objname="left_sole" reftype="site"
+              refname="right_sole" />
+    <framequat name="test:feet_turn" objtype="site" objname="left_sole" reftype="site"
+               refname="right_sole" />
+    <subtreecom name="test:com" body="pelvis" />
+    <actuatorfrc name="test:hip_pitch_torque" actuator="left_hip_pitch" />
+    <contact name="test:left_contact" body1="left_foot" geom2="{FLOOR}" data="force"
+             reduce="netforce" />
+    <contact name="test:right_contact" body1="right_foot" geom2="{FLOOR}" data="force"
+             reduce="netforce" />
+  </sensor>
+</mujoco>"""
+
+#: the sensor types of the position stage (all of them position-dependent only)
+POSITION = (
+    mujoco.mjtSensor.mjSENS_FRAMEPOS,
+    mujoco.mjtSensor.mjSENS_FRAMEQUAT,
+    mujoco.mjtSensor.mjSENS_SUBTREECOM,
+)
+
+
+@pytest.fixture(scope="module")
+def model(tmp_path_factory: pytest.TempPathFactory) -> mujoco.MjModel:
+    """The complete scene with its own sensors and one more of each kind the environment uses.
+
+    The extra sensors go into a copy of the robot file: the contact sensors name the floor,
+    which only the scene adds, so they cannot be added to a spec of the robot file alone.
+    """
+    robot = load("battobot", "complete")
+    text = robot.mjcf_path.read_text()
+    path = tmp_path_factory.mktemp("scene") / robot.mjcf_path.name
+    path.write_text(text[: text.rindex("</mujoco>")] + SENSORS)
+    return build_model(dataclasses.replace(robot, mjcf_path=path), SimCfg())
+
+
+@pytest.fixture(scope="module")
+def physics(model: mujoco.MjModel) -> WarpPhysics:
+    """The worlds, built once: this compiles the kernels."""
+    return WarpPhysics(model, NWORLD)
+
+
+def _home(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
+    """The home keyframe's configuration and the position targets that hold it (the actuated
+    joints' positions there: the keyframe's own ctrl is zero)."""
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    mujoco.mj_forward(model, data)
+    return data.qpos.copy(), data.actuator_length.copy()
+
+
+def _start(model: mujoco.MjModel, rng: np.random.Generator):
+    """The home keyframe, one per world, each base shifted by up to 1 cm and dropped from up to
+    2 mm, at rest, holding its targets. The leg loops stay closed: a random joint offset would
+    open them, and the stiff welds would snap them shut, a transient that magnifies the float32
+    rounding."""
+    home, target = _home(model)
+    qpos = np.tile(home, (NWORLD, 1))
+    qpos[:, :2] += rng.uniform(-0.01, 0.01, (NWORLD, 2))
+    qpos[:, 2] += rng.uniform(0.0, 0.002, NWORLD)
+    return qpos, np.zeros((NWORLD, model.nv)), np.tile(target, (NWORLD, 1))
+
+
+def _controls(model: mujoco.MjModel, rng: np.random.Generator) -> np.ndarray:
+    """(NWORLD, NSTEP, nu) position targets within 0.05 rad of those holding the home pose."""
+    return _home(model)[1] + rng.uniform(-0.05, 0.05, (NWORLD, NSTEP, model.nu))
+
+
+def _columns(model: mujoco.MjModel, *types: mujoco.mjtSensor) -> np.ndarray:
+    """The sensordata columns of the sensors of these types."""
+    return np.concatenate(
+        [
+            np.arange(model.sensor_adr[i], model.sensor_adr[i] + model.sensor_dim[i])
+            for i in np.flatnonzero(np.isin(model.sensor_type, [int(t) for t in types]))
+        ]
+    )
+
+
+def test_matches_c_mujoco(model: mujoco.MjModel, physics: WarpPhysics) -> None:
+    """Two calls of 20 substeps from perturbed home states, against mj_step in float64.
+
+    Tolerances: Warp runs in float32 (relative rounding 6e-8) and its Newton solver stops at a
+    tolerance of 1e-6 instead of C MuJoCo's 1e-8, so the constraint forces differ at that level,
+    and the stiff welds (time constant 2 ms) and the feet's contacts amplify it in the
+    accelerations. Over these 40 steps of 1 ms (measured deviation in brackets) positions agree
+    to 1e-4 [8e-6], velocities to 2e-2 [3e-3, of up to 2.4], position sensors to 1e-4 m
+    [3e-6], actuator forces to 0.1 N m [8e-3, of up to 20] and the feet's contact forces to 2 N
+    [0.2, of up to 270]: about ten times the measured deviation, well below what an
+    observation or a reward would notice.
+    """
+    rng = np.random.default_rng(0)
+    qpos, qvel, ctrl = _start(model, rng)
+    physics.set_state(np.arange(NWORLD), qpos, qvel, ctrl)
+
+    data = [mujoco.MjData(model) for _ in range(NWORLD)]
+    for i, d in enumerate(data):
+        d.qpos, d.qvel, d.ctrl = qpos[i], qvel[i], ctrl[i]
+        mujoco.mj_forward(model, d)
+    position = _columns(model, *POSITION)
+    torque = _columns(model, mujoco.mjtSensor.mjSENS_ACTUATORFRC)
+    contact = _columns(model, mujoco.mjtSensor.mjSENS_CONTACT)
+    np.testing.assert_allclose(
+        physics.sensordata[:, position],
+        np.stack([d.sensordata[position] for d in data]),
+        atol=1e-5,
+    )
+
+    for _ in range(NCALL):
+        u = _controls(model, rng)
+        substeps, unstable = physics.step(u)
+        expected = np.empty_like(substeps)
+        for i, d in enumerate(data):
+            for k in range(NSTEP):
+                d.ctrl = u[i, k]
+                mujoco.mj_step(model, d)
+                expected[i, k] = d.sensordata
+        assert not unstable.any()
+        np.testing.assert_allclose(substeps[..., position], expected[..., position], atol=1e-4)
+        np.testing.assert_allclose(substeps[..., torque], expected[..., torque], atol=0.1)
+        np.testing.assert_allclose(substeps[..., contact], expected[..., contact], atol=2.0)
+        assert np.abs(expected[..., contact]).max() > 10.0  # the feet are on the floor
+        # as in mujoco.batch.Batch, acceleration sensors keep the last substep's values
+        acceleration = np.concatenate([torque, contact])
+        np.testing.assert_array_equal(
+            physics.sensordata[:, acceleration], substeps[:, -1, acceleration]
+        )
+        np.testing.assert_allclose(physics.qpos, np.stack([d.qpos for d in data]), atol=1e-4)
+        np.testing.assert_allclose(physics.qvel, np.stack([d.qvel for d in data]), atol=2e-2)
+        for d in data:
+            mujoco.mj_fwdPosition(model, d)
+            mujoco.mj_sensorPos(model, d)
+        np.testing.assert_allclose(
+            physics.sensordata[:, position],
+            np.stack([d.sensordata[position] for d in data]),
+            atol=1e-4,
+        )
+
+
+def test_set_state_of_some_worlds(model: mujoco.MjModel, physics: WarpPhysics) -> None:
+    """Resetting worlds 1 and 3 leaves worlds 0 and 2 as they were, sensors included."""
+    rng = np.random.default_rng(1)
+    qpos, qvel, ctrl = _start(model, rng)
+    physics.set_state(np.arange(NWORLD), qpos, qvel, ctrl)
+    physics.step(_controls(model, rng))
+    before = physics.qpos, physics.qvel, physics.sensordata
+
+    ids = np.array([1, 3])
+    physics.set_state(ids, qpos[ids], np.zeros((2, model.nv)), ctrl[ids])
+
+    kept = np.array([0, 2])
+    for now, then in zip((physics.qpos, physics.qvel, physics.sensordata), before, strict=True):
+        np.testing.assert_array_equal(now[kept], then[kept])
+    np.testing.assert_allclose(physics.qpos[ids], qpos[ids], atol=1e-7)
+    np.testing.assert_array_equal(physics.qvel[ids], 0.0)
+    acceleration = _columns(
+        model, mujoco.mjtSensor.mjSENS_ACTUATORFRC, mujoco.mjtSensor.mjSENS_CONTACT
+    )
+    np.testing.assert_array_equal(physics.sensordata[ids][:, acceleration], 0.0)
+
+
+def test_unstable_worlds_are_flagged(model: mujoco.MjModel, physics: WarpPhysics) -> None:
+    """A huge velocity and a NaN position diverge; the two other worlds do not."""
+    rng = np.random.default_rng(2)
+    qpos, qvel, ctrl = _start(model, rng)
+    qvel[1, 6:] = 1.0e12
+    qpos[2, 9] = np.nan
+    physics.set_state(np.arange(NWORLD), qpos, qvel, ctrl)
+    _, unstable = physics.step(_controls(model, rng))
+    np.testing.assert_array_equal(unstable, [False, True, True, False])
+    assert np.isfinite(physics.qpos).all() and np.isfinite(physics.qvel).all()
+    _, unstable = physics.step(_controls(model, rng))
+    assert not unstable.any()  # the flag is per call, and a diverged world was reset
