@@ -1,7 +1,7 @@
 """WarpPhysics (MuJoCo Warp) against C MuJoCo on the complete BattoBot scene.
 
 Skipped without the ``warp`` extra. The first run compiles MuJoCo Warp's kernels for this model,
-about 80 s on 2 CPU cores (cached in ~/.cache/warp afterwards, a few seconds to load); the
+about 95 s on 2 CPU cores (cached in ~/.cache/warp afterwards, a few seconds to load); the
 module-scoped fixture compiles them once, and the checks themselves take a few seconds.
 """
 
@@ -165,7 +165,8 @@ def test_matches_c_mujoco(model: mujoco.MjModel, physics: WarpPhysics) -> None:
 
 
 def test_set_state_of_some_worlds(model: mujoco.MjModel, physics: WarpPhysics) -> None:
-    """Resetting worlds 1 and 3 leaves worlds 0 and 2 as they were, sensors included."""
+    """Resetting worlds 1 and 3 leaves worlds 0 and 2 as they were, sensors included, and
+    computes the reset worlds' forces (tolerances as in test_matches_c_mujoco)."""
     rng = np.random.default_rng(1)
     qpos, qvel, ctrl = _start(model, rng)
     physics.set_state(np.arange(NWORLD), qpos, qvel, ctrl)
@@ -180,10 +181,19 @@ def test_set_state_of_some_worlds(model: mujoco.MjModel, physics: WarpPhysics) -
         np.testing.assert_array_equal(now[kept], then[kept])
     np.testing.assert_allclose(physics.qpos[ids], qpos[ids], atol=1e-7)
     np.testing.assert_array_equal(physics.qvel[ids], 0.0)
-    acceleration = _columns(
-        model, mujoco.mjtSensor.mjSENS_ACTUATORFRC, mujoco.mjtSensor.mjSENS_CONTACT
-    )
-    np.testing.assert_array_equal(physics.sensordata[ids][:, acceleration], 0.0)
+    # the reset worlds' forces are those of mj_forward at their new states
+    for world in ids:
+        data = mujoco.MjData(model)
+        data.qpos, data.ctrl = qpos[world], ctrl[world]
+        mujoco.mj_forward(model, data)
+        for sensor, atol in (
+            (mujoco.mjtSensor.mjSENS_ACTUATORFRC, 0.1),
+            (mujoco.mjtSensor.mjSENS_CONTACT, 2.0),
+        ):
+            columns = _columns(model, sensor)
+            np.testing.assert_allclose(
+                physics.sensordata[world, columns], data.sensordata[columns], atol=atol
+            )
 
 
 def test_unstable_worlds_are_flagged(model: mujoco.MjModel, physics: WarpPhysics) -> None:

@@ -64,7 +64,6 @@ def _write_states(
     ctrl_out: wp.array2d[float],
     act_out: wp.array2d[float],
     qacc_warmstart_out: wp.array2d[float],
-    sensordata_out: wp.array2d[float],
 ):
     """Row ``i`` of the given states becomes world ``ids[i]``'s, at time 0, no warm start."""
     i = wp.tid()
@@ -79,8 +78,6 @@ def _write_states(
         ctrl_out[world, j] = ctrl[i, j]
     for j in range(act_out.shape[1]):
         act_out[world, j] = 0.0
-    for j in range(sensordata_out.shape[1]):
-        sensordata_out[world, j] = 0.0
 
 
 @wp.kernel
@@ -123,10 +120,13 @@ def _zero_columns(columns: wp.array[int], sensordata_out: wp.array2d[float]):
 
 
 @wp.kernel
-def _copy_columns(columns: wp.array[int], src: wp.array2d[float], dst: wp.array2d[float]):
-    """Copy the given sensordata columns of every world."""
+def _copy_columns(
+    columns: wp.array[int], keep: wp.array[int], src: wp.array2d[float], dst: wp.array2d[float]
+):
+    """Copy the given sensordata columns of the worlds whose ``keep`` is set."""
     world, j = wp.tid()
-    dst[world, columns[j]] = src[world, columns[j]]
+    if keep[world]:
+        dst[world, columns[j]] = src[world, columns[j]]
 
 
 def _contact_capacity(model: mujoco.MjModel) -> int:
@@ -172,13 +172,13 @@ class WarpPhysics:
     """``nworld`` copies of a MuJoCo model stepped together on MuJoCo Warp.
 
     The interface of :class:`~parawalk.envs.physics.BatchPhysics`: host float64 arrays in and
-    out, ``sensordata`` with the position and velocity stages computed at the current state
-    (acceleration-stage sensors keep their value from the last substep, zero after
-    :meth:`set_state`, as ``mujoco.batch.Batch`` does). The worlds start at the model's
-    defaults (``qpos0``, at rest).
+    out; after :meth:`step` ``sensordata`` has the position and velocity sensors of the new
+    state and the acceleration sensors (actuator and contact forces) of the last substep, as a
+    persistent ``mujoco.batch.Batch`` has them; after :meth:`set_state` all of them describe
+    the new state. The worlds start at the model's defaults (``qpos0``, at rest).
 
     The first instance in a process compiles MuJoCo Warp's kernels for the model's features
-    (about 80 s on a CPU; Warp caches them in ``~/.cache/warp`` for later processes).
+    (about 95 s on 2 CPU cores; Warp caches them in ``~/.cache/warp`` for later processes).
     """
 
     def __init__(self, model: mujoco.MjModel, nworld: int, device: str | None = None) -> None:
@@ -214,8 +214,9 @@ class WarpPhysics:
             self._qpos0 = wp.array(model.qpos0, dtype=float)
             self._acc_columns = wp.array(acc_columns.astype(np.int32), dtype=int)
             self._sensordata_before = wp.zeros_like(self._d.sensordata)
+            self._every_world = wp.ones(nworld, dtype=int)
             self._unstable = wp.zeros(nworld, dtype=int)
-            self._refresh()
+            mjw.forward(self._m, self._d)
 
     @property
     def qpos(self) -> np.ndarray:
@@ -237,8 +238,9 @@ class WarpPhysics:
     ) -> None:
         """Worlds ``ids`` get these states (n x nq, n x nv, n x nu), time 0, no warm start.
 
-        Then the position and velocity stages are computed, so that ``sensordata`` is current;
-        the other worlds keep their state and sensor data.
+        Then their forward dynamics is computed (``mj_forward``, as ``BatchPhysics`` does), so
+        that all their sensors describe the new state; the other worlds keep their state and
+        sensor data.
         """
         ids = np.asarray(ids, dtype=np.int32)
         if ids.size == 0:
@@ -254,10 +256,13 @@ class WarpPhysics:
                     wp.array(np.asarray(qvel, dtype=np.float32)),
                     wp.array(np.asarray(ctrl, dtype=np.float32)),
                 ],
-                outputs=[d.time, d.qpos, d.qvel, d.ctrl, d.act, d.qacc_warmstart, d.sensordata],
+                outputs=[d.time, d.qpos, d.qvel, d.ctrl, d.act, d.qacc_warmstart],
             )
+            keep = np.ones(self.nworld, dtype=np.int32)
+            keep[ids] = 0
             wp.copy(self._sensordata_before, d.sensordata)
-            self._refresh()
+            mjw.forward(self._m, d)
+            self._restore_acceleration_sensors(wp.array(keep, dtype=int))
 
     def step(self, ctrl: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Run ``nstep`` mj_step's; before substep ``k`` every world's ctrl is ``ctrl[:, k]``.
@@ -300,24 +305,21 @@ class WarpPhysics:
                 if k < nstep - 1:
                     mjw.step1(self._m, d)
             wp.copy(self._sensordata_before, d.sensordata)
-            self._refresh()
+            mjw.step1(self._m, d)
+            self._restore_acceleration_sensors(self._every_world)
             return (
                 substep_sensordata.numpy().astype(np.float64),
                 self._unstable.numpy().astype(bool),
             )
 
-    def _refresh(self) -> None:
-        """Position and velocity stages and sensors at the state; acceleration sensors kept.
-
-        MuJoCo Warp's ``step1`` clears the sensor data before it computes the position and
-        velocity sensors; the acceleration sensors' columns come back from
-        ``_sensordata_before``.
-        """
-        mjw.step1(self._m, self._d)
+    def _restore_acceleration_sensors(self, keep: wp.array) -> None:
+        """The acceleration sensors of the worlds ``keep`` marks get back the values of
+        ``_sensordata_before``: MuJoCo Warp's ``step1`` and ``forward`` clear all of the
+        sensor data, and these worlds' acceleration sensors must keep their last substep's."""
         if self._acc_columns.size:
             wp.launch(
                 _copy_columns,
                 dim=(self.nworld, self._acc_columns.size),
-                inputs=[self._acc_columns, self._sensordata_before],
+                inputs=[self._acc_columns, keep, self._sensordata_before],
                 outputs=[self._d.sensordata],
             )
