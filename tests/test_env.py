@@ -14,7 +14,6 @@ import pinocchio as pin
 import pytest
 
 from parawalk.envs import ENV_ID, TASKS, env_id, observations, rewards
-from parawalk.envs.closures import closure_violation
 from parawalk.envs.config import (
     RandomizationCfg,
     RewardsCfg,
@@ -31,6 +30,35 @@ from parawalk.utils.config import from_dict, to_dict
 
 ACTUATIONS = VARIANTS
 DOCS = Path(__file__).resolve().parents[1] / "docs"
+
+
+def _quat_to_mat(quat: np.ndarray) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) of unit quaternions (n, 4), MuJoCo order (w, x, y, z)."""
+    w, x, y, z = quat.T
+    return np.stack(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    ).transpose(2, 0, 1)
+
+
+def weld_openings(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, float]:
+    """Largest position (m) and rotation (rad) error of the welds, from the bodies' poses and the
+    welds' data (the independent check of the scene's closure sensors)."""
+    welds = np.flatnonzero(model.eq_type == mujoco.mjtEq.mjEQ_WELD)
+    b1, b2 = model.eq_obj1id[welds], model.eq_obj2id[welds]
+    R1, R2 = data.xmat[b1].reshape(-1, 3, 3), data.xmat[b2].reshape(-1, 3, 3)
+    eq = model.eq_data[welds]
+    p1 = data.xpos[b1] + np.einsum("nij,nj->ni", R1, eq[:, 3:6])
+    p2 = data.xpos[b2] + np.einsum("nij,nj->ni", R2, eq[:, 0:3])
+    err = np.einsum("nji,njk->nik", R1 @ _quat_to_mat(eq[:, 6:10]), R2)
+    cos = (np.trace(err, axis1=1, axis2=2) - 1.0) / 2.0
+    return (
+        float(np.max(np.linalg.norm(p1 - p2, axis=1))),
+        float(np.max(np.arccos(np.clip(cos, -1.0, 1.0)))),
+    )
 
 
 def _zero(env: WalkEnv) -> np.ndarray:
@@ -76,10 +104,10 @@ def test_observation_terms_have_their_declared_sizes(actuation: str) -> None:
     sizes = observations.counts(env.robot.cfg, actuation)
     assert sizes["actuator"] == env.model.nu
     assert sizes["foot"] == len(env.robot.feet_frames)
-    ref = env.reference_state()
+    state, ref = env.task.world_state(), env.task.reference_states()
     for term in observations.GROUPS["critic"]:
-        value = term.function(env, ref)
-        assert value.shape == (term.size(sizes),), term.name
+        value = term.function(state, ref)
+        assert value.shape == (1, term.size(sizes)), term.name
         index = env.observation_index(term.name, "critic")
         assert index.stop - index.start == term.size(sizes)
     with pytest.raises(KeyError, match="base_height"):
@@ -218,13 +246,27 @@ def test_closure_violation_stays_below_a_millimetre_under_random_actions() -> No
     assert worst_rot < 0.02
 
 
+def test_closure_sensors_measure_the_welds() -> None:
+    """The scene's closure sensors give the weld openings computed from the bodies' poses."""
+    env = WalkEnv(actuation="complete")
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        env.step(rng.uniform(-1.0, 1.0, env.action_space.shape))
+        d = env.data
+        mujoco.mj_kinematics(env.model, d)
+        gap, rot = env.task.sensors.closure(d.sensordata)
+        assert (gap, rot) == pytest.approx(weld_openings(env.model, d), rel=1e-6, abs=1e-9)
+        assert gap > 0.0
+
+
 def test_reset_is_on_the_closure_manifold() -> None:
     env = WalkEnv(actuation="complete", config=TaskCfg(reset_noise_scale=0.05))
     for seed in range(3):
         env.reset(seed=seed)
         q = env.robot.qpos_to_q(env.data.qpos)
         assert np.max(np.abs(env.robot.closure_residual(q))) < 1e-9
-        assert closure_violation(env.model, env.data)[0] < 1e-9
+        assert weld_openings(env.model, env.data)[0] < 1e-9
 
 
 def test_reference_state_initialisation() -> None:
@@ -235,7 +277,7 @@ def test_reference_state_initialisation() -> None:
     assert all(0.0 <= t <= latest for t in times)
     _, info = env.reset(seed=0, options={"time": 0.5})
     assert info["time"] == 0.5
-    ref = env.reference.state(0.5, env._quat_adr)
+    ref = env.reference.state(0.5, env.quat_adr)
     # The interpolated reference is put back on the closure manifold: close to it, and closed.
     assert np.allclose(env.data.qpos, ref.qpos, atol=2e-3)
     q = env.robot.qpos_to_q(env.data.qpos)
@@ -296,7 +338,7 @@ def test_domain_randomisation_changes_the_model() -> None:
     lo, hi = cfg.randomization.friction_range
     assert lo <= env.model.geom_friction[env.model.geom("floor").id, 0] <= hi
     assert nominal.model.geom_friction[nominal.model.geom("floor").id, 0] == 1.0
-    assert 0 <= env._latency <= 4
+    assert 0 <= env.latency_steps <= 4
     obs, *_ = env.step(_zero(env))
     assert np.all(np.isfinite(obs))
 

@@ -67,7 +67,7 @@ def test_env_walks_an_extended_complete_reference() -> None:
     assert env.reference.duration >= env.cfg.termination.max_episode_s
     _, info = env.reset(seed=0, options={"time": 8.0})  # in an inserted cycle
     assert info["closure_pos"] < 1e-6
-    reference_base = env.reference.state(8.0, env._quat_adr).qpos[2]
+    reference_base = env.reference.state(8.0, env.quat_adr).qpos[2]
     assert abs(info["base_height"] - reference_base) < 0.02
     short = WalkEnv(actuation="complete", config=TaskCfg(extend_reference=False))
     assert short.reference.duration == pytest.approx(3.63)

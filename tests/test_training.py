@@ -104,6 +104,7 @@ if TOY_ID not in gym.registry:
 def tiny(algo: str, init: str = "scratch", steps: int = 256, env_id: str = TOY_ID, **kw) -> RunCfg:
     """A run of the toy task: the ``init`` preset at a tiny budget (``kw``: TrainCfg fields)."""
     base = preset(init)
+    kw.setdefault("vector_env", "sync")  # the toy task has no batched vector entry point
     train_cfg = dataclasses.replace(
         base,
         algo=algo,

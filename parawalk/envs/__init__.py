@@ -9,13 +9,15 @@ Importing ``parawalk`` registers one id per task, ``parawalk/<Task>-v0`` (the de
 
     env = gym.make("parawalk/Walk-v0", actuation="complete")
     env = gym.make("parawalk/Walk-BattoBot-v0")  # the same task, the robot named in the id
+    envs = gym.make_vec("parawalk/Walk-v0", num_envs=16, vectorization_mode="vector_entry_point")
 
 or, with no import at all, ``gym.make("parawalk:parawalk/Walk-v0", ...)`` (Gymnasium imports the
 module named before the colon; Gymnasium 1.x no longer loads plugins from entry points). Every id
 has ``max_episode_steps`` = the default configuration's horizon in policy steps (500); the
 environment truncates itself at its own configuration's horizon too. See
 :class:`parawalk.envs.walk_env.WalkEnv` for the spaces, rewards and arguments,
-:mod:`parawalk.envs.vector` for vector environments.
+:mod:`parawalk.envs.batched` for many worlds in one object (the vector entry point) and
+:mod:`parawalk.envs.vector` for Gymnasium's vector envs of single environments.
 """
 
 from __future__ import annotations
@@ -30,16 +32,21 @@ from parawalk.robots import ROBOTS, robot_cfg
 
 @dataclass(frozen=True)
 class Task:
-    """A registered task: the environment class that runs it and its configuration type."""
+    """A registered task: the environment classes that run it and its configuration type."""
 
     #: Gymnasium entry point (``module:Class``) of the environment
     entry_point: str
+    #: Gymnasium vector entry point: many worlds of the task in one object (``gym.make_vec``
+    #: with ``vectorization_mode="vector_entry_point"``)
+    vector_entry_point: str
     #: the task's configuration dataclass; its defaults give ``max_episode_steps``
     config: type[TaskCfg]
 
 
 #: the tasks, by the name their Gymnasium ids start with
-TASKS: dict[str, Task] = {"Walk": Task("parawalk.envs.walk_env:WalkEnv", TaskCfg)}
+TASKS: dict[str, Task] = {
+    "Walk": Task("parawalk.envs.walk_env:WalkEnv", "parawalk.envs.batched:BatchedWalkEnv", TaskCfg)
+}
 
 
 def env_id(task: str, robot: str | None = None) -> str:
@@ -62,7 +69,11 @@ def register_envs() -> None:
         for id_, kwargs in ids.items():
             if id_ not in gym.registry:
                 gym.register(
-                    id=id_, entry_point=task.entry_point, max_episode_steps=steps, kwargs=kwargs
+                    id=id_,
+                    entry_point=task.entry_point,
+                    vector_entry_point=task.vector_entry_point,
+                    max_episode_steps=steps,
+                    kwargs=kwargs,
                 )
 
 

@@ -15,62 +15,43 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from parawalk.robots import RobotCfg
 
 if TYPE_CHECKING:
-    import mujoco
-
-    from parawalk.envs.reference import ReferenceMotion, ReferenceState
+    from parawalk.envs.reference import ReferenceState
 
 
-class ObservedEnv(Protocol):
-    """What the observation terms read of an environment (``WalkEnv`` provides it): the terms
-    depend on this, not on the environment class that lists them."""
+@dataclass(frozen=True)
+class WorldState:
+    """What the observation terms read, one row per world (leading axis ``n``): the simulated
+    state after a step, and the addresses and constants of the task.
 
-    data: mujoco.MjData
-    reference: ReferenceMotion
+    Attributes:
+        qpos, qvel: MuJoCo state (n, nq), (n, nv).
+        base_rot: base rotation matrices, base frame to world (n, 3, 3).
+        feet_force: contact force of the floor on each foot, world frame (n, feet, 3).
+        previous_action: the action of the step that led here (n, nu); zero after a reset.
+        speed: commanded forward speed of each world's reference (n,).
+        nominal_qpos: the nominal pose (nq,), the origin of the joint terms.
+        actuated_q, actuated_v: ``qpos``/``qvel`` addresses of the actuated joints.
+        serial_q, serial_v: ``qpos``/``qvel`` addresses of the serial joints.
+    """
 
-    @property
-    def nominal_qpos(self) -> np.ndarray:
-        """The nominal pose (MuJoCo ``qpos``)."""
-        ...
-
-    @property
-    def previous_action(self) -> np.ndarray:
-        """The action of the step that led here."""
-        ...
-
-    @property
-    def actuated_qpos_index(self) -> np.ndarray:
-        """``qpos`` addresses of the actuated joints."""
-        ...
-
-    @property
-    def actuated_qvel_index(self) -> np.ndarray:
-        """``qvel`` addresses of the actuated joints."""
-        ...
-
-    @property
-    def serial_qpos_index(self) -> np.ndarray:
-        """``qpos`` addresses of the serial joints."""
-        ...
-
-    @property
-    def serial_qvel_index(self) -> np.ndarray:
-        """``qvel`` addresses of the serial joints."""
-        ...
-
-    def base_rotation(self) -> np.ndarray:
-        """Rotation matrix of the base (base frame to world)."""
-        ...
-
-    def feet_forces(self) -> np.ndarray:
-        """Contact force of the floor on each foot, world frame (feet x 3)."""
-        ...
+    qpos: np.ndarray
+    qvel: np.ndarray
+    base_rot: np.ndarray
+    feet_force: np.ndarray
+    previous_action: np.ndarray
+    speed: np.ndarray
+    nominal_qpos: np.ndarray
+    actuated_q: np.ndarray
+    actuated_v: np.ndarray
+    serial_q: np.ndarray
+    serial_v: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -81,7 +62,7 @@ class ObsTerm:
         name: the term's name (``WalkEnv.observation_index(name)``).
         width: entries per counted item (see ``per``).
         per: what is counted: ``""`` (once), ``"actuator"``, ``"serial_joint"`` or ``"foot"``.
-        function: ``(env, reference state) -> array`` of the term's size.
+        function: ``(world state, reference state) -> (n, size)`` array, one row per world.
         description: what the term is, for the observation table.
         noise: the :class:`~parawalk.envs.config.RandomizationCfg` field holding the half-width
             of its uniform noise, ``None`` for a term observed without noise.
@@ -90,7 +71,7 @@ class ObsTerm:
     name: str
     width: int
     per: str
-    function: Callable[[ObservedEnv, ReferenceState], np.ndarray]
+    function: Callable[[WorldState, ReferenceState], np.ndarray]
     description: str
     noise: str | None = None
 
@@ -108,81 +89,76 @@ def counts(cfg: RobotCfg, variant: str) -> dict[str, int]:
     }
 
 
-# ----- term functions --------------------------------------------------------------------------
-def projected_gravity(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+# ----- term functions: one row per world ------------------------------------------------------
+def projected_gravity(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Gravity direction in the base frame, ``R^T (0, 0, -1)``."""
-    return -env.base_rotation()[2]
+    return -s.base_rot[:, 2, :]
 
 
-def base_ang_vel(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def base_ang_vel(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Base angular velocity in the base frame (MuJoCo's free-joint velocity)."""
-    return env.data.qvel[3:6]
+    return s.qvel[:, 3:6]
 
 
-def _from_nominal(env: ObservedEnv, qpos_index: np.ndarray) -> np.ndarray:
-    """Joint positions at ``qpos_index`` minus the nominal pose."""
-    return env.data.qpos[qpos_index] - env.nominal_qpos[qpos_index]
-
-
-def joint_pos(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def joint_pos(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Actuated joint positions minus the nominal pose."""
-    return _from_nominal(env, env.actuated_qpos_index)
+    return s.qpos[:, s.actuated_q] - s.nominal_qpos[s.actuated_q]
 
 
-def joint_vel(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def joint_vel(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Actuated joint velocities."""
-    return env.data.qvel[env.actuated_qvel_index]
+    return s.qvel[:, s.actuated_v]
 
 
-def last_action(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def last_action(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """The action of the step that led here (clipped; zero after a reset)."""
-    return env.previous_action
+    return s.previous_action
 
 
-def gait_phase(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def gait_phase(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Gait phase of the reference as ``sin(2 pi phase), cos(2 pi phase)``."""
-    phase = 2.0 * np.pi * ref.phase
-    return np.array([np.sin(phase), np.cos(phase)])
+    phase = 2.0 * np.pi * np.asarray(ref.phase)
+    return np.stack([np.sin(phase), np.cos(phase)], axis=-1)
 
 
-def command_speed(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def command_speed(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """The reference's commanded forward speed."""
-    return np.array([env.reference.speed])
+    return s.speed[:, None]
 
 
-def base_lin_vel(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def base_lin_vel(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Base linear velocity in the base frame."""
-    return env.base_rotation().T @ env.data.qvel[0:3]
+    return np.einsum("nji,nj->ni", s.base_rot, s.qvel[:, 0:3])
 
 
-def path_offset(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def path_offset(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Base horizontal position minus the reference's, in the reference's heading frame: where
     the robot is along and across the reference path."""
-    w, x, y, z = ref.qpos[3:7]
+    w, x, y, z = ref.qpos[:, 3:7].T
     yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    dx, dy = env.data.qpos[:2] - ref.qpos[:2]
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([c * dx + s * dy, -s * dx + c * dy])
+    dx, dy = (s.qpos[:, :2] - ref.qpos[:, :2]).T
+    c, sn = np.cos(yaw), np.sin(yaw)
+    return np.stack([c * dx + sn * dy, -sn * dx + c * dy], axis=-1)
 
 
-def base_height(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def base_height(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Base height above the floor."""
-    return env.data.qpos[2:3]
+    return s.qpos[:, 2:3]
 
 
-def serial_joint_pos(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def serial_joint_pos(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Serial joint positions minus the nominal pose (both models have the serial joints)."""
-    return _from_nominal(env, env.serial_qpos_index)
+    return s.qpos[:, s.serial_q] - s.nominal_qpos[s.serial_q]
 
 
-def serial_joint_vel(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def serial_joint_vel(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Serial joint velocities."""
-    return env.data.qvel[env.serial_qvel_index]
+    return s.qvel[:, s.serial_v]
 
 
-def feet_contact_forces(env: ObservedEnv, ref: ReferenceState) -> np.ndarray:
+def feet_contact_forces(s: WorldState, ref: ReferenceState) -> np.ndarray:
     """Contact force of the floor on each foot, world frame, feet in the order of the legs."""
-    return env.feet_forces().ravel()
+    return s.feet_force.reshape(len(s.feet_force), -1)
 
 
 # ----- the tables ------------------------------------------------------------------------------

@@ -14,6 +14,7 @@ its base and serial-joint motion), so resetting the simulation onto it closes th
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,21 +26,22 @@ import pinocchio as pin
 
 from parawalk.gaits.extend import cycle_starts, extend_gait
 from parawalk.gaits.feasibility import Feasibility, InfeasibleGaitError, gait_feasibility
-from parawalk.gaits.reference_gait import ReferenceGait, default_gait_path
+from parawalk.gaits.reference_gait import ReferenceGait, cycle_phase, default_gait_path
 from parawalk.robots import Robot
 from parawalk.robots.closed_loop_kinematics import closure_jacobian
 
 
 @dataclass
 class ReferenceState:
-    """The reference at one instant (MuJoCo conventions, actuator order for ``tau``)."""
+    """The reference at one instant, or at one instant per world (a leading axis on every
+    field); MuJoCo conventions, actuator order for ``tau``."""
 
     qpos: np.ndarray
     qvel: np.ndarray
     tau: np.ndarray
     feet: np.ndarray
     com: np.ndarray
-    phase: float
+    phase: float | np.ndarray
 
 
 @dataclass
@@ -54,8 +56,8 @@ class ReferenceMotion:
         com: centre of mass (N+1, 3).
         contacts: feet in contact (N+1, feet).
         speed: commanded forward speed (m/s), 0 for a standing reference.
-        phase_of: gait-cycle phase in [0, 1) as a function of time (0 at the first lift-off,
-            see :meth:`ReferenceGait.phase`); constant 0 for a standing reference.
+        phase_of: gait-cycle phase in [0, 1) as a function of an array of times (0 at the first
+            lift-off, see :meth:`ReferenceGait.phase`); zero for a standing reference.
         variant: model variant the reference was computed for.
     """
 
@@ -67,8 +69,10 @@ class ReferenceMotion:
     com: np.ndarray
     contacts: np.ndarray
     speed: float
-    phase_of: Callable[[float], float]
+    phase_of: Callable[[np.ndarray], np.ndarray]
     variant: str
+    #: the interpolated fields side by side, one row per node (built on first use)
+    _table: np.ndarray | None = dataclasses.field(default=None, init=False, repr=False)
 
     @property
     def duration(self) -> float:
@@ -76,21 +80,37 @@ class ReferenceMotion:
         return float(self.t[-1])
 
     def state(self, time: float, quat_adr: np.ndarray) -> ReferenceState:
-        """Linear interpolation at ``time`` (clamped to the reference), quaternions renormalised
-        (``quat_adr``: qpos addresses of the quaternions). Torques are piecewise constant."""
-        time = float(np.clip(time, self.t[0], self.t[-1]))
-        k = int(np.clip(np.searchsorted(self.t, time, side="right") - 1, 0, len(self.t) - 2))
-        a = (time - self.t[k]) / (self.t[k + 1] - self.t[k])
-        qpos = (1.0 - a) * self.qpos[k] + a * self.qpos[k + 1]
-        for i in quat_adr:
-            qpos[i : i + 4] /= np.linalg.norm(qpos[i : i + 4])
+        """The reference at ``time``: :meth:`states` of one time."""
+        s = self.states(np.array([time], dtype=float), quat_adr)
+        return ReferenceState(
+            s.qpos[0], s.qvel[0], s.tau[0], s.feet[0], s.com[0], float(s.phase[0])
+        )
+
+    def states(self, times: np.ndarray, quat_adr: np.ndarray) -> ReferenceState:
+        """Linear interpolation at each of ``times`` (clamped to the reference), quaternions
+        renormalised (``quat_adr``: qpos addresses of the quaternions); every field gets a
+        leading axis of ``len(times)``. Torques are piecewise constant."""
+        if self._table is None:
+            n = len(self.t)
+            self._table = np.hstack([self.qpos, self.qvel, self.feet.reshape(n, -1), self.com])
+        times = np.clip(np.asarray(times, dtype=float), self.t[0], self.t[-1])
+        k = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, len(self.t) - 2)
+        a = ((times - self.t[k]) / (self.t[k + 1] - self.t[k]))[:, None]
+        rows = (1.0 - a) * self._table[k] + a * self._table[k + 1]
+        nq, nv = self.qpos.shape[1], self.qvel.shape[1]
+        qpos = rows[:, :nq]
+        quats = np.asarray(quat_adr)[:, None] + np.arange(4)
+        qpos[:, quats] /= np.linalg.norm(qpos[:, quats], axis=2, keepdims=True)
+        feet = rows[:, nq + nv : nq + nv + self.feet[0].size].reshape(
+            len(times), *self.feet.shape[1:]
+        )
         return ReferenceState(
             qpos=qpos,
-            qvel=(1.0 - a) * self.qvel[k] + a * self.qvel[k + 1],
-            tau=self.tau[min(k, len(self.tau) - 1)],
-            feet=(1.0 - a) * self.feet[k] + a * self.feet[k + 1],
-            com=(1.0 - a) * self.com[k] + a * self.com[k + 1],
-            phase=float(self.phase_of(time)),
+            qvel=rows[:, nq : nq + nv],
+            tau=self.tau[np.minimum(k, len(self.tau) - 1)],
+            feet=feet,
+            com=rows[:, -3:],
+            phase=np.broadcast_to(np.asarray(self.phase_of(times), dtype=float), times.shape),
         )
 
 
@@ -131,9 +151,17 @@ def from_gait(gait: ReferenceGait, robot: Robot) -> ReferenceMotion:
         com=np.asarray(gait.com, float),
         contacts=np.asarray(gait.contacts, bool),
         speed=float(gait.metadata.get("speed", 0.0)),
-        phase_of=lambda time: gait.phase(time + t0),
+        phase_of=functools.partial(_shifted_phase, shift=t0, timing=gait.phase_timing()),
         variant=robot.variant,
     )
+
+
+def _shifted_phase(
+    times: np.ndarray, shift: float, timing: tuple[float, float, float]
+) -> np.ndarray:
+    """The gait phase (:func:`cycle_phase` of ``timing``) at ``times + shift``: the reference
+    starts at 0, the gait at ``shift``."""
+    return cycle_phase(times + shift, *timing)
 
 
 def close_trajectory(robot: Robot, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -189,7 +217,7 @@ def standing(robot: Robot, duration: float = 10.0, dt: float = 0.015) -> Referen
         com=np.tile(com, (n + 1, 1)),
         contacts=np.ones((n + 1, len(feet)), bool),
         speed=0.0,
-        phase_of=lambda time: 0.0,
+        phase_of=np.zeros_like,
         variant=robot.variant,
     )
 

@@ -13,7 +13,6 @@ Imitation terms use the serial joints for both models, so the two are scored ali
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -25,6 +24,7 @@ from parawalk.envs.config import RewardsCfg
 @dataclass(frozen=True)
 class TrackedState:
     """What the imitation terms compare, of the simulation or of the reference (world frame).
+    Every field may carry leading axes (one row per world); the terms reduce the last ones.
 
     Attributes:
         serial_q, serial_v: serial joint positions (rad) and velocities (rad/s).
@@ -46,7 +46,8 @@ class TrackedState:
 
 @dataclass(frozen=True)
 class RewardContext:
-    """Everything the reward terms read at the end of a step.
+    """Everything the reward terms read at the end of a step (leading axes as in
+    :class:`TrackedState`).
 
     Attributes:
         sim, ref: the simulated and the reference state at the same time.
@@ -64,79 +65,79 @@ class RewardContext:
 
 
 # ----- kernels ---------------------------------------------------------------------------------
-def imitation(err: float, weight: float, scale: float | None) -> float:
+def imitation(err: np.ndarray, weight: float, scale: float | None) -> np.ndarray:
     """``weight * exp(-err / scale²)``: ``weight`` at no error, towards 0 as it grows."""
-    return weight * math.exp(-err / scale**2)
+    return weight * np.exp(-err / scale**2)
 
 
-def penalty(err: float, weight: float, scale: float | None) -> float:
+def penalty(err: np.ndarray, weight: float, scale: float | None) -> np.ndarray:
     """``-weight * err`` (``scale`` unused): 0 at no penalty, ``-weight`` at a penalty of 1."""
     return -weight * err
 
 
-# ----- terms: raw errors and penalties ---------------------------------------------------------
-def joint_pos(c: RewardContext) -> float:
+# ----- terms: raw errors and penalties, reducing the last axes ---------------------------------
+def joint_pos(c: RewardContext) -> np.ndarray:
     """Serial-joint positions: mean squared error (rad²)."""
-    return float(((c.sim.serial_q - c.ref.serial_q) ** 2).mean())
+    return ((c.sim.serial_q - c.ref.serial_q) ** 2).mean(axis=-1)
 
 
-def joint_vel(c: RewardContext) -> float:
+def joint_vel(c: RewardContext) -> np.ndarray:
     """Serial-joint velocities: mean squared error ((rad/s)²)."""
-    return float(((c.sim.serial_v - c.ref.serial_v) ** 2).mean())
+    return ((c.sim.serial_v - c.ref.serial_v) ** 2).mean(axis=-1)
 
 
-def feet_pos(c: RewardContext) -> float:
+def feet_pos(c: RewardContext) -> np.ndarray:
     """Sole positions relative to the base: mean squared distance over the feet (m²).
 
     Relative, so that the term keeps rewarding foot placement when the base is off the
     reference path (``base_position`` scores that); in the world frame it vanished beyond 0.1 m.
     """
-    feet = c.sim.feet - c.sim.base_pos
-    feet_ref = c.ref.feet - c.ref.base_pos
-    return float(((feet - feet_ref) ** 2).sum(axis=1).mean())
+    feet = c.sim.feet - c.sim.base_pos[..., None, :]
+    feet_ref = c.ref.feet - c.ref.base_pos[..., None, :]
+    return ((feet - feet_ref) ** 2).sum(axis=-1).mean(axis=-1)
 
 
-def com(c: RewardContext) -> float:
+def com(c: RewardContext) -> np.ndarray:
     """Centre of mass: squared distance (m²)."""
-    return float(((c.sim.com - c.ref.com) ** 2).sum())
+    return ((c.sim.com - c.ref.com) ** 2).sum(axis=-1)
 
 
-def base_orientation(c: RewardContext) -> float:
+def base_orientation(c: RewardContext) -> np.ndarray:
     """Base orientation: squared rotation angle between the base and the reference's (rad²)."""
-    angle = 2.0 * math.acos(min(1.0, abs(float(c.sim.base_quat @ c.ref.base_quat))))
-    return angle**2
+    dot = np.abs((c.sim.base_quat * c.ref.base_quat).sum(axis=-1))
+    return (2.0 * np.arccos(np.minimum(1.0, dot))) ** 2
 
 
-def base_height(c: RewardContext) -> float:
+def base_height(c: RewardContext) -> np.ndarray:
     """Base height: squared error (m²)."""
-    return (float(c.sim.base_pos[2]) - float(c.ref.base_pos[2])) ** 2
+    return (c.sim.base_pos[..., 2] - c.ref.base_pos[..., 2]) ** 2
 
 
-def base_position(c: RewardContext) -> float:
+def base_position(c: RewardContext) -> np.ndarray:
     """Base horizontal position: squared distance (m²)."""
-    return float(((c.sim.base_pos[:2] - c.ref.base_pos[:2]) ** 2).sum())
+    return ((c.sim.base_pos[..., :2] - c.ref.base_pos[..., :2]) ** 2).sum(axis=-1)
 
 
-def base_velocity(c: RewardContext) -> float:
+def base_velocity(c: RewardContext) -> np.ndarray:
     """Base horizontal velocity in the world frame: squared error ((m/s)²)."""
-    return float(((c.sim.base_vel[:2] - c.ref.base_vel[:2]) ** 2).sum())
+    return ((c.sim.base_vel[..., :2] - c.ref.base_vel[..., :2]) ** 2).sum(axis=-1)
 
 
-def torque(c: RewardContext) -> float:
+def torque(c: RewardContext) -> np.ndarray:
     """Actuator effort: mean of (force / limit)², in [0, 1] below the limits."""
-    return float(((c.actuator_force / c.torque_limits) ** 2).mean())
+    return ((c.actuator_force / c.torque_limits) ** 2).mean(axis=-1)
 
 
-def action_rate(c: RewardContext) -> float:
+def action_rate(c: RewardContext) -> np.ndarray:
     """Action smoothness: mean squared change of the action (at most 4 in [-1, 1])."""
-    return float(((c.action - c.previous_action) ** 2).mean())
+    return ((c.action - c.previous_action) ** 2).mean(axis=-1)
 
 
 #: a kernel: (error, weight, scale) -> weighted term
-Kernel = Callable[[float, float, float | None], float]
+Kernel = Callable[[np.ndarray, float, float | None], np.ndarray]
 
 #: the reward terms, in order: name (also the :class:`RewardsCfg` field), error function, kernel
-TERMS: tuple[tuple[str, Callable[[RewardContext], float], Kernel], ...] = (
+TERMS: tuple[tuple[str, Callable[[RewardContext], np.ndarray], Kernel], ...] = (
     ("joint_pos", joint_pos, imitation),
     ("joint_vel", joint_vel, imitation),
     ("feet_pos", feet_pos, imitation),
@@ -155,13 +156,13 @@ class RewardEntry:
     """One row of the reward table: a term, its kernel and its weight and scale."""
 
     name: str
-    function: Callable[[RewardContext], float]
+    function: Callable[[RewardContext], np.ndarray]
     kernel: Kernel
     weight: float
     scale: float | None
 
-    def __call__(self, c: RewardContext) -> float:
-        """The weighted term."""
+    def __call__(self, c: RewardContext) -> np.ndarray:
+        """The weighted term (one value per world)."""
         return self.kernel(self.function(c), self.weight, self.scale)
 
 
@@ -180,6 +181,6 @@ def reward_table(cfg: RewardsCfg) -> list[RewardEntry]:
     return table
 
 
-def evaluate(table: list[RewardEntry], c: RewardContext) -> dict[str, float]:
+def evaluate(table: list[RewardEntry], c: RewardContext) -> dict[str, np.ndarray]:
     """Every weighted term of ``table`` on ``c``, by name (the reward is their sum)."""
     return {entry.name: entry(c) for entry in table}

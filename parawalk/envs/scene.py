@@ -1,13 +1,27 @@
-"""The MuJoCo scene of a walking task: the robot's MJCF plus a floor and a light.
+"""The MuJoCo scene of a walking task: the robot's MJCF plus a floor, a light and sensors.
 
 The robot file stays the one description shared with Pinocchio; :func:`build_model` adds what
-the simulation needs around it and applies the physics settings of a
-:class:`~parawalk.envs.config.SimCfg`.
+the simulation needs around it, applies the physics settings of a
+:class:`~parawalk.envs.config.SimCfg`, and adds the sensors the environment reads
+(:class:`Sensors`). Everything the environment observes or rewards beyond ``qpos`` and ``qvel``
+is a MuJoCo sensor, so it is computed inside the engine at every substep, for one world or many,
+on the CPU or on MuJoCo Warp:
+
+- ``closure_gap:<weld>`` (``framepos``) and ``closure_rot:<weld>`` (``framequat``): the second
+  weld point in the frame of the first, two sites placed where the weld holds them together; the
+  norm is the loop's opening, the quaternion its rotation error;
+- ``foot_pos:<site>`` (``framepos``): each sole, world frame;
+- ``foot_force:<body>`` (``contact``, net force): the floor's force on each foot, world frame;
+- ``com`` (``subtreecom``): the robot's centre of mass;
+- ``actuator_force:<actuator>`` (``actuatorfrc``).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import mujoco
+import numpy as np
 
 from parawalk.envs.config import SimCfg
 from parawalk.robots import Robot
@@ -15,9 +29,77 @@ from parawalk.robots import Robot
 #: name of the floor geom (domain randomisation and contact forces look it up)
 FLOOR = "floor"
 
+#: MuJoCo ``contact`` sensor parameters (``intprm``): the data field "force", the net force
+#: over the matched contacts (world frame), one output
+_CONTACT_FORCE, _CONTACT_NETFORCE = 2, 3
+
+
+@dataclass(frozen=True)
+class Sensors:
+    """Where each quantity sits in ``sensordata`` (indices into the last axis).
+
+    Attributes:
+        closure_gap: ``(nweld, 3)``: the second weld point in the first's frame (m).
+        closure_quat: ``(nweld, 4)``: the second weld frame in the first's (w, x, y, z).
+        foot_pos: ``(feet, 3)``: sole positions, world frame, in the order of the legs.
+        foot_force: ``(feet, 3)``: floor's force on each foot, world frame.
+        com: ``(3,)``: centre of mass.
+        actuator_force: ``(nu,)``: actuator forces, actuator order.
+    """
+
+    closure_gap: np.ndarray
+    closure_quat: np.ndarray
+    foot_pos: np.ndarray
+    foot_force: np.ndarray
+    com: np.ndarray
+    actuator_force: np.ndarray
+
+    @classmethod
+    def of(cls, model: mujoco.MjModel, robot: Robot) -> Sensors:
+        """The indices of the sensors :func:`build_model` added to ``model``."""
+
+        def at(names: list[str], dim: int) -> np.ndarray:
+            rows = [model.sensor_adr[model.sensor(n).id] + np.arange(dim) for n in names]
+            return np.array(rows, dtype=int).reshape(len(names), dim)
+
+        welds = _weld_names(model)
+        feet_bodies = [
+            model.body(model.site_bodyid[model.site(s).id]).name for s in robot.feet_frames
+        ]
+        actuators = [model.actuator(i).name for i in range(model.nu)]
+        return cls(
+            closure_gap=at([f"closure_gap:{w}" for w in welds], 3),
+            closure_quat=at([f"closure_rot:{w}" for w in welds], 4),
+            foot_pos=at([f"foot_pos:{s}" for s in robot.feet_frames], 3),
+            foot_force=at([f"foot_force:{b}" for b in feet_bodies], 3),
+            com=at(["com"], 3)[0],
+            actuator_force=at([f"actuator_force:{a}" for a in actuators], 1)[:, 0],
+        )
+
+    def closure(self, sensordata: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Largest opening (m) and rotation error (rad) of the closures: ``sensordata``
+        ``(..., nsensordata)`` gives two ``(...)`` arrays (zeros without closures)."""
+        shape = sensordata.shape[:-1]
+        if len(self.closure_gap) == 0:
+            return np.zeros(shape), np.zeros(shape)
+        gap = sensordata[..., self.closure_gap]
+        gap2 = np.einsum("...i,...i->...", gap, gap).max(axis=-1)
+        w = np.abs(sensordata[..., self.closure_quat[:, 0]]).min(axis=-1)
+        return np.sqrt(gap2), 2.0 * np.arccos(np.minimum(w, 1.0))
+
+
+def _weld_names(model: mujoco.MjModel) -> list[str]:
+    """Names of the weld equalities (the loop closures), in model order."""
+    return [
+        model.equality(i).name or f"weld{i}"
+        for i in range(model.neq)
+        if model.eq_type[i] == mujoco.mjtEq.mjEQ_WELD
+    ]
+
 
 def build_model(robot: Robot, sim: SimCfg) -> mujoco.MjModel:
-    """The robot's MJCF plus a floor and a light, with the physics settings of ``sim``.
+    """The robot's MJCF plus a floor, a light and the :class:`Sensors`, with the physics
+    settings of ``sim``.
 
     The loop-closure welds get the stiffness of ``sim`` (their weld points come from the robot
     file, the same closures as Pinocchio's). Actuator control ranges are lifted (the joint ranges
@@ -49,4 +131,62 @@ def build_model(robot: Robot, sim: SimCfg) -> mujoco.MjModel:
             continue
         eq.solref = list(sim.closure_solref)
         eq.solimp = [*sim.closure_solimp, 0.5, 2.0]
+    _add_sensors(spec, spec.compile(), robot)
     return spec.compile()
+
+
+def _add_sensors(spec: mujoco.MjSpec, model: mujoco.MjModel, robot: Robot) -> None:
+    """Add the :class:`Sensors` to ``spec``; ``model`` (its compilation) gives the weld points
+    as MuJoCo resolved them."""
+    site, body, geom = mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_GEOM
+    welds = [i for i in range(model.neq) if model.eq_type[i] == mujoco.mjtEq.mjEQ_WELD]
+    for i, name in zip(welds, _weld_names(model), strict=True):
+        # eq_data: the anchor on body2, then body2's pose relative to body1 (MuJoCo's weld)
+        data = model.eq_data[i]
+        first = spec.body(model.body(model.eq_obj1id[i]).name)
+        second = spec.body(model.body(model.eq_obj2id[i]).name)
+        first.add_site(name=f"closure_a:{name}", pos=data[3:6], quat=data[6:10], group=5)
+        second.add_site(name=f"closure_b:{name}", pos=data[0:3], group=5)
+        for kind, sensor in (
+            ("gap", mujoco.mjtSensor.mjSENS_FRAMEPOS),
+            ("rot", mujoco.mjtSensor.mjSENS_FRAMEQUAT),
+        ):
+            spec.add_sensor(
+                name=f"closure_{kind}:{name}",
+                type=sensor,
+                objtype=site,
+                objname=f"closure_b:{name}",
+                reftype=site,
+                refname=f"closure_a:{name}",
+            )
+    for frame in robot.feet_frames:
+        spec.add_sensor(
+            name=f"foot_pos:{frame}",
+            type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
+            objtype=site,
+            objname=frame,
+        )
+        foot = model.body(model.site_bodyid[model.site(frame).id]).name
+        sensor = spec.add_sensor(
+            name=f"foot_force:{foot}",
+            type=mujoco.mjtSensor.mjSENS_CONTACT,
+            objtype=geom,
+            objname=FLOOR,
+            reftype=body,
+            refname=foot,
+        )
+        sensor.intprm[0], sensor.intprm[1], sensor.intprm[2] = _CONTACT_FORCE, _CONTACT_NETFORCE, 1
+    spec.add_sensor(
+        name="com",
+        type=mujoco.mjtSensor.mjSENS_SUBTREECOM,
+        objtype=body,
+        objname=robot.cfg.base_body,
+    )
+    for i in range(model.nu):
+        name = model.actuator(i).name
+        spec.add_sensor(
+            name=f"actuator_force:{name}",
+            type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
+            objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
+            objname=name,
+        )

@@ -81,6 +81,21 @@ def default_gait_path(variant: str, robot: str = DEFAULT_ROBOT) -> Path:
     return ASSETS / f"{robot}_{variant}_walk.npz"
 
 
+def cycle_phase(
+    t: float | np.ndarray, start: float, period: float, walking: float
+) -> float | np.ndarray:
+    """Gait-cycle phase in [0, 1) at time ``t`` (a float, or an array of times for an array of
+    phases): 0 at the first lift-off (``start``), one cycle (``period``) is two steps (both feet
+    once). Before the first lift-off and after the last touchdown (``walking`` after ``start``)
+    the phase is that of the nearest walking instant; 0 without steps (``period`` 0)."""
+    t = np.asarray(t, dtype=float)
+    if period <= 0.0:
+        phase = np.zeros_like(t)
+    else:
+        phase = (np.clip(t - start, 0.0, max(walking - 1e-9, 0.0)) / period) % 1.0
+    return float(phase) if phase.ndim == 0 else phase
+
+
 @dataclass(frozen=True)
 class GaitLayout:
     """The names behind a gait's columns, and its conventions.
@@ -231,21 +246,22 @@ class ReferenceGait:
         k = int(np.searchsorted(self.t, t, side="right")) - 1
         return int(np.clip(k, 0, self.t.size - 1))
 
-    def phase(self, t: float) -> float:
-        """Gait-cycle phase in [0, 1) at time ``t``: 0 at the first lift-off, one cycle is two
-        steps (both feet once). Before the first lift-off and after the last touchdown the
-        phase is that of the nearest walking instant."""
+    def phase_timing(self) -> tuple[float, float, float]:
+        """``(start, period, walking)`` of :func:`cycle_phase`: the first lift-off, the cycle
+        and the walking time (s), from the gait timing in the metadata (``period`` 0 for a
+        motion without steps)."""
         timing = self.metadata.get("gait", {})
         dt = float(timing.get("dt", self.dt))
         start = timing.get("initial_nodes", 0) * dt
         period = (
             2 * (timing.get("single_support_nodes", 0) + timing.get("double_support_nodes", 0)) * dt
         )
-        if period <= 0.0:
-            return 0.0
-        walking = timing.get("n_steps", 0) * period / 2
-        tau = float(np.clip(t - start, 0.0, max(walking - 1e-9, 0.0)))
-        return float((tau / period) % 1.0)
+        return float(start), float(period), float(timing.get("n_steps", 0) * period / 2)
+
+    def phase(self, t: float | np.ndarray) -> float | np.ndarray:
+        """Gait-cycle phase in [0, 1) at time ``t`` (a float, or an array of times for an array of
+        phases): :func:`cycle_phase` of the gait's :meth:`phase_timing`."""
+        return cycle_phase(t, *self.phase_timing())
 
     # ----- checks -----------------------------------------------------------------------------
     def validate(self, source: str = "gait") -> None:

@@ -26,7 +26,7 @@ from parawalk.robots import VARIANTS, Variant
 Algo = Literal["sb3", "rsl-rl"]
 Init = Literal["scratch", "warm"]
 Activation = Literal["elu", "tanh"]
-VectorEnvKind = Literal["sync", "async"]
+VectorEnvKind = Literal["batched", "sync", "async"]
 
 
 def _check_choice(name: str, value: object, choices: object) -> None:
@@ -171,9 +171,13 @@ class TrainCfg:
     num_envs: int = 4
     #: torch device of the learner (``"cpu"``, ``"cuda"``, ``"cuda:1"``...)
     device: str = "cpu"
-    #: ``"sync"`` (environments stepped in this process) or ``"async"`` (one process per
-    #: environment: the way to use many CPU cores, the simulation being on the CPU)
-    vector_env: VectorEnvKind = "sync"
+    #: ``"batched"`` (every world in one :class:`~parawalk.envs.batched.BatchedWalkEnv`, the
+    #: registered vector entry point: physics on ``physics_threads`` C threads, observations
+    #: and rewards once for all), ``"sync"`` (Gymnasium's vector env of single environments in
+    #: this process) or ``"async"`` (one process per environment)
+    vector_env: VectorEnvKind = "batched"
+    #: threads stepping the batched worlds' physics (``vector_env="batched"``); 0: one per core
+    physics_threads: int = 0
     #: CPU threads torch may use (1 on a shared machine)
     torch_threads: int = 1
     #: PPO iterations between atomic checkpoints (``--resume`` loses at most this many)

@@ -7,9 +7,11 @@
   learning, and then never change: cloning, critic pretraining and PPO all see the same inputs
   (running statistics that drift during PPO are a known way to wreck a warm start), and the
   deployed policy embeds the same numbers.
-* :func:`make_vector_env`: the normalised environments as a Gymnasium vector environment (in one
-  process, or one process per environment) with same-step resets, which rsl-rl drives through
-  :class:`parawalk.training.rsl_rl_env.RslRlVecEnv`.
+* :func:`make_vector_env`: the normalised environments as a Gymnasium vector environment with
+  same-step resets: the batched env (the registered vector entry point), or Gymnasium's vector env
+  of single environments (in this process, or one process each). rsl-rl drives it through
+  :class:`parawalk.training.rsl_rl_env.RslRlVecEnv`, Stable-Baselines3 through
+  :class:`parawalk.training.sb3_runner.Sb3VecEnv`.
 """
 
 from __future__ import annotations
@@ -49,7 +51,9 @@ def episode_steps(envs: gym.vector.VectorEnv) -> int:
     Raises:
         ValueError: the environment id was registered without one.
     """
-    spec = envs.get_attr("spec")[0]
+    spec = envs.unwrapped.spec
+    if spec is None or spec.max_episode_steps is None:
+        spec = envs.get_attr("spec")[0] if hasattr(envs, "get_attr") else None
     if spec is None or spec.max_episode_steps is None:
         name = "the environment" if spec is None else spec.id
         raise ValueError(f"{name} has no max_episode_steps: register it with one")
@@ -152,12 +156,78 @@ class NormalizeObservation(gym.ObservationWrapper):
         return obs, reward, terminated, truncated, self._critic(info)
 
 
+class NormalizeVectorObservation(gym.vector.VectorWrapper):
+    """Apply frozen :class:`ObsNormalizer` s to a vector env's observations: the returned ones,
+    ``info``'s critic group and, for the worlds that ended, ``final_obs`` and ``final_info``'s."""
+
+    def __init__(
+        self,
+        envs: gym.vector.VectorEnv,
+        actor: ObsNormalizer,
+        critic: ObsNormalizer | None = None,
+    ) -> None:
+        super().__init__(envs)
+        self.actor_norm, self.critic_norm = actor, critic
+        shape = envs.single_observation_space.shape
+        self.single_observation_space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, shape, np.float32)
+        self.observation_space = gym.vector.utils.batch_space(
+            self.single_observation_space, envs.num_envs
+        )
+
+    def _info(self, info: dict[str, Any]) -> dict[str, Any]:
+        value = critic_observation(info)
+        if value is not None and self.critic_norm is not None:
+            info = {
+                **info,
+                "observations": {**info["observations"], CRITIC_GROUP: self.critic_norm(value)},
+            }
+        if "final_obs" in info:
+            final = info["final_obs"].copy()
+            for i in np.flatnonzero(info["_final_obs"]):
+                final[i] = self.actor_norm(final[i])
+            info = {**info, "final_obs": final, "final_info": self._info(info["final_info"])}
+        return info
+
+    def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
+        """Reset; observations normalised."""
+        obs, info = self.env.reset(**kwargs)
+        return self.actor_norm(obs), self._info(info)
+
+    def step(
+        self, actions: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """Step; observations normalised."""
+        obs, rewards, terminated, truncated, info = self.env.step(actions)
+        return self.actor_norm(obs), rewards, terminated, truncated, self._info(info)
+
+
 def make_vector_env(
     run: RunCfg, actor: ObsNormalizer, critic: ObsNormalizer | None = None
 ) -> gym.vector.VectorEnv:
-    """``run.train.num_envs`` normalised environments with same-step resets, in this process
-    or, with ``vector_env == "async"``, one process each (for machines with many cores)."""
-    fns = [lambda: NormalizeObservation(make_env(run), actor, critic)] * run.train.num_envs
-    async_ = run.train.vector_env == "async"
-    cls = gym.vector.AsyncVectorEnv if async_ else gym.vector.SyncVectorEnv
+    """``run.train.num_envs`` normalised environments with same-step resets: with
+    ``vector_env == "batched"`` the registered vector entry point (every world in one object,
+    physics on ``physics_threads`` threads), else Gymnasium's vector env of single environments,
+    in this process (``"sync"``) or one process each (``"async"``).
+
+    Raises:
+        ValueError: ``"batched"`` for an id registered without a vector entry point.
+    """
+    train, task = run.train, run.task
+    if train.vector_env == "batched":
+        if gym.spec(run.env_id).vector_entry_point is None:
+            raise ValueError(
+                f"{run.env_id} has no batched vector entry point: set train.vector_env to "
+                "'sync' or 'async'"
+            )
+        envs = gym.make_vec(
+            run.env_id,
+            num_envs=train.num_envs,
+            vectorization_mode="vector_entry_point",
+            config=task,
+            max_episode_steps=task.max_episode_steps,
+            num_threads=train.physics_threads,
+        )
+        return NormalizeVectorObservation(envs, actor, critic)
+    fns = [lambda: NormalizeObservation(make_env(run), actor, critic)] * train.num_envs
+    cls = gym.vector.AsyncVectorEnv if train.vector_env == "async" else gym.vector.SyncVectorEnv
     return cls(fns, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP)

@@ -1,9 +1,9 @@
 """Stable-Baselines3 PPO on the walking environment.
 
-The environments are stepped in this process (``DummyVecEnv``: on a few cores, subprocesses cost
-more than they save) or, with ``vector_env="async"``, one process each (``SubprocVecEnv``, for
-many cores). Observations go through the run's
-frozen :class:`~parawalk.training.envs.NormalizeObservation`. Checkpoints hold the policy and
+SB3 steps the run's vector env (:func:`parawalk.training.envs.make_vector_env`: the batched
+worlds by default, or Gymnasium's vector env of single environments) through
+:class:`~parawalk.training.sb3_vec_env.Sb3VecEnv`; observations go through the run's frozen
+normalisation. Checkpoints hold the policy and
 optimiser ``state_dict``\\ s and the counters, not SB3's zip (whose data part is unpickled on load).
 """
 
@@ -14,14 +14,13 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 import torch
 from torch import nn
 
 from parawalk.policies.networks import ACTIVATIONS, copy_linear_weights, linear_layers, mlp
 from parawalk.training.config import RunCfg
-from parawalk.training.envs import NormalizeObservation, ObsNormalizer, make_env
+from parawalk.training.envs import ObsNormalizer, make_vector_env
 
 
 class Sb3Runner:
@@ -37,18 +36,12 @@ class Sb3Runner:
         critic_norm: ObsNormalizer | None,
     ) -> None:
         from stable_baselines3 import PPO
-        from stable_baselines3.common.monitor import Monitor
-        from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+        from parawalk.training.sb3_vec_env import Sb3VecEnv
 
         self.cfg = cfg = run.train
         ppo, policy = cfg.ppo, cfg.policy
-        cls = SubprocVecEnv if cfg.vector_env == "async" else DummyVecEnv
-
-        def env_fn() -> gym.Env:  # Monitor records the raw returns
-            env = NormalizeObservation(Monitor(make_env(run)), actor_norm)
-            return gym.wrappers.TransformReward(env, lambda r: ppo.reward_scale * r)
-
-        venv = cls([env_fn] * cfg.num_envs)
+        venv = Sb3VecEnv(make_vector_env(run, actor_norm), ppo.reward_scale)
         venv.seed(cfg.seed)
         self.action_space = venv.action_space
         policy_kwargs = {

@@ -10,7 +10,9 @@
   simulation has them; on hardware they come from the motors by forward kinematics) and outputs
   serial residuals; each step, the serial targets are turned into motor targets by closed-loop
   inverse kinematics (``robot.inverse_kinematics``), which become the complete environment's
-  motor residuals.
+  motor residuals. Serial targets no linkage configuration reaches (an untrained policy asks
+  for them) keep the last reachable motor targets, and the step's info says so
+  (``unreachable_target``).
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import numpy as np
 import pinocchio as pin
 
 from parawalk.gaits.reference_gait import GaitLayout, ReferenceGait
-from parawalk.robots import Robot, load
+from parawalk.robots import ClosureError, Robot, load
 
 #: the simplified model's observation terms that are the actuators' (its serial joints'), and the
 #: complete environment's critic-group terms that hold their values; every other term of the
@@ -136,21 +138,28 @@ class SerialPolicyOnComplete(gym.Wrapper):
         self._q = self.robot.qpos_to_q(self.env.unwrapped.data.qpos)
         return self._observation(obs, info), info
 
-    def motor_action(self, serial_action: np.ndarray) -> np.ndarray:
+    def motor_action(self, serial_action: np.ndarray) -> tuple[np.ndarray, bool]:
         """The complete environment's motor residual realising a serial residual (closed-loop IK
-        at the reference time the step targets)."""
+        at the reference time the step targets), and whether the serial target was out of the
+        linkages' reach (the last reachable configuration's motors are then kept)."""
         walk = self.env.unwrapped
         ref = walk.reference_state(0.5 * walk.dt)
         serial_target = ref.qpos[walk.serial_qpos_index] + self._scale * np.clip(
             serial_action, -1.0, 1.0
         )
-        self._q = self.robot.inverse_kinematics(serial_target, q_guess=self._q)
+        try:
+            self._q = self.robot.inverse_kinematics(serial_target, q_guess=self._q)
+            unreachable = False
+        except ClosureError:
+            unreachable = True
         motor_target = self._q[self._motor_q]
-        return np.clip((motor_target - ref.qpos[walk.actuated_qpos_index]) / self._scale, -1.0, 1.0)
+        residual = (motor_target - ref.qpos[walk.actuated_qpos_index]) / self._scale
+        return np.clip(residual, -1.0, 1.0), unreachable
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Step the complete robot with the motor residual of the serial ``action``."""
-        motor = self.motor_action(np.asarray(action, dtype=float))
+        motor, unreachable = self.motor_action(np.asarray(action, dtype=float))
         obs, reward, terminated, truncated, info = self.env.step(motor.astype(np.float32))
+        info["unreachable_target"] = unreachable
         self._serial_action = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
         return self._observation(obs, info), reward, terminated, truncated, info

@@ -1,0 +1,407 @@
+"""The walking task over many worlds at once: resets, actions, observations, rewards, ends.
+
+:class:`WalkTask` is the whole task of :class:`~parawalk.envs.walk_env.WalkEnv` for ``nworld``
+worlds that share a model and a reference: the single environment is a task of one world, the
+batched one (:class:`~parawalk.envs.batched.BatchedWalkEnv`) a task of many, so both compute
+the same observations, rewards and ends with the same code. Physics is a
+:class:`~parawalk.envs.physics.BatchPhysics` (CPU threads) or, with ``backend="warp"``, a
+:class:`~parawalk.envs.warp_physics.WarpPhysics` (MuJoCo Warp); observations and rewards are
+numpy over the worlds, from ``qpos``, ``qvel`` and the scene's sensors
+(:mod:`parawalk.envs.scene`).
+
+Each world draws from its own random generator, in the order a single environment does, so
+world ``i`` of a task reset with seed ``s + i`` follows the same trajectory as a single
+environment reset with that seed, under the same actions.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from parawalk.envs import observations, rewards
+from parawalk.envs.config import TaskCfg
+from parawalk.envs.physics import BatchPhysics
+from parawalk.envs.randomization import ModelRandomizer, observation_noise
+from parawalk.envs.reference import ReferenceMotion, ReferenceState, load_reference
+from parawalk.envs.scene import Sensors, build_model
+from parawalk.robots import load
+
+#: the physics engines a task can run on
+BACKENDS = ("cpu", "warp")
+
+#: why an episode ended, in the order the checks are made ("" while it goes on)
+TERMINATIONS = ("unstable", "base_height", "tilt", "off_path")
+_REASONS = np.array(("", *TERMINATIONS), dtype=object)
+
+
+@dataclass
+class StepResult:
+    """What one step of every world gives (one row per world).
+
+    Attributes:
+        observations: every observation group at the new state, ``(n, size)`` each.
+        phase: the reference's gait phase at the new time.
+        reward: the sum of the terms, ``(n,)``.
+        reward_terms: each weighted term, ``(n,)`` each.
+        terminated, truncated: the episode ended by a fall (or diverged physics), or at the
+            horizon or the end of the reference.
+        termination: why it was terminated (a name of :data:`TERMINATIONS`, or ``""``; an
+            object array of ``str``).
+        unstable: the physics diverged in this step.
+        closure_pos, closure_rot: largest opening (m) and rotation error (rad) of the loop
+            closures over the substeps of the step.
+    """
+
+    observations: dict[str, np.ndarray]
+    phase: np.ndarray
+    reward: np.ndarray
+    reward_terms: dict[str, np.ndarray]
+    terminated: np.ndarray
+    truncated: np.ndarray
+    termination: np.ndarray
+    unstable: np.ndarray
+    closure_pos: np.ndarray
+    closure_rot: np.ndarray
+
+
+def quat_to_mat(quat: np.ndarray) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) of unit quaternions (n, 4), MuJoCo order (w, x, y, z)."""
+    w, x, y, z = quat.T
+    R = np.empty((len(quat), 3, 3))
+    R[:, 0, 0] = 1 - 2 * (y * y + z * z)
+    R[:, 0, 1] = 2 * (x * y - w * z)
+    R[:, 0, 2] = 2 * (x * z + w * y)
+    R[:, 1, 0] = 2 * (x * y + w * z)
+    R[:, 1, 1] = 1 - 2 * (x * x + z * z)
+    R[:, 1, 2] = 2 * (y * z - w * x)
+    R[:, 2, 0] = 2 * (x * z - w * y)
+    R[:, 2, 1] = 2 * (y * z + w * x)
+    R[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    return R
+
+
+def _rows(ref: ReferenceState, rows: slice) -> ReferenceState:
+    """The worlds ``rows`` of a batched reference state."""
+    return ReferenceState(
+        ref.qpos[rows],
+        ref.qvel[rows],
+        ref.tau[rows],
+        ref.feet[rows],
+        ref.com[rows],
+        ref.phase[rows],
+    )
+
+
+class WalkTask:
+    """The walking task of ``cfg`` in ``nworld`` worlds (see :class:`WalkEnv` for the task).
+
+    Args:
+        cfg: the task.
+        nworld: number of worlds.
+        gait: an in-memory reference (``ReferenceGait`` or :class:`ReferenceMotion`) used
+            instead of ``cfg.gait``, or ``None``.
+        backend: ``"cpu"`` (MuJoCo, ``nthread`` threads) or ``"warp"`` (MuJoCo Warp, the
+            ``warp`` extra; no domain randomisation of the model).
+        nthread: CPU threads stepping the worlds (``backend="cpu"``).
+    """
+
+    def __init__(
+        self,
+        cfg: TaskCfg,
+        nworld: int = 1,
+        gait: Any = None,
+        backend: str = "cpu",
+        nthread: int = 1,
+    ) -> None:
+        if backend not in BACKENDS:
+            raise ValueError(
+                f"unknown physics backend {backend!r}; backends: {', '.join(BACKENDS)}"
+            )
+        if nworld < 1:
+            raise ValueError(f"a task needs at least one world, not {nworld}")
+        if not 0 <= cfg.randomization.max_latency_steps < cfg.sim.frame_skip:
+            raise ValueError(
+                f"max_latency_steps must be in [0, frame_skip={cfg.sim.frame_skip}), not "
+                f"{cfg.randomization.max_latency_steps}"
+            )
+        if backend == "warp" and cfg.randomization.enabled:
+            raise ValueError(
+                "domain randomisation of the model runs on the CPU backend only; "
+                "use backend='cpu' or disable TaskCfg.randomization"
+            )
+        observations.group_terms(cfg.observation)
+        self.cfg = cfg
+        self.nworld = nworld
+        self.robot = load(cfg.robot, cfg.actuation)
+        self.model = build_model(self.robot, cfg.sim)
+        horizon = cfg.termination.max_episode_s
+        self.reference: ReferenceMotion = load_reference(
+            cfg.gait if gait is None else gait,
+            self.robot,
+            duration=horizon if np.isfinite(horizon) else 10.0,
+            extend=cfg.extend_reference,
+            allow_infeasible=cfg.allow_infeasible_reference,
+        )
+        self.frame_skip = cfg.sim.frame_skip
+        self.dt = self.model.opt.timestep * self.frame_skip
+
+        m = self.model
+        joints = m.actuator_trnid[:, 0]
+        self.actuated_q = m.jnt_qposadr[joints]
+        self.actuated_v = m.jnt_dofadr[joints]
+        serial = [m.joint(n).id for n in self.robot.serial_joints]
+        self.serial_q, self.serial_v = m.jnt_qposadr[serial], m.jnt_dofadr[serial]
+        self.quat_adr = np.concatenate(
+            [
+                m.jnt_qposadr[m.jnt_type == t] + (3 if t == mujoco.mjtJoint.mjJNT_FREE else 0)
+                for t in (mujoco.mjtJoint.mjJNT_FREE, mujoco.mjtJoint.mjJNT_BALL)
+            ]
+        ).astype(int)
+        self.nominal_qpos = m.key_qpos[m.key("home").id].copy()
+        self._kp = m.actuator_gainprm[:, 0].copy()
+        self._kv = -m.actuator_biasprm[:, 2].copy()
+        self.torque_limits = m.actuator_forcerange[:, 1].copy()
+        self.base_body = m.body(self.robot.cfg.base_body).id
+        self.sensors = Sensors.of(m, self.robot)
+        self._rewards = rewards.reward_table(cfg.rewards)
+
+        sizes = observations.counts(self.robot.cfg, self.robot.variant)
+        self.layouts = {g: observations.layout(g, sizes) for g in observations.GROUPS}
+        self._terms = observations.GROUPS["critic"]  # every term of every group
+        noisy = [t for t in self._terms if t.noise is not None]
+        self._noisy = [(t.name, t.size(sizes)) for t in noisy]
+        self._noise = observation_noise(
+            cfg.randomization, [(t.noise, t.size(sizes)) for t in noisy]
+        )
+        self.n_obs = max(index.stop for index in self.layouts[cfg.observation].values())
+
+        # one model per world when randomised (each world draws its own), else one for all
+        self.models = [m] + (
+            [copy.copy(m) for _ in range(nworld - 1)] if cfg.randomization.enabled else []
+        )
+        self._randomizer = ModelRandomizer(m, cfg.randomization)
+        if backend == "warp":
+            from parawalk.envs.warp_physics import WarpPhysics
+
+            self.physics = WarpPhysics(m, nworld)
+        else:
+            self.physics = BatchPhysics(m, nworld, nthread)
+            self._set_models()
+
+        self.time = np.zeros(nworld)
+        self.elapsed = np.zeros(nworld, dtype=int)
+        self.latency = np.zeros(nworld, dtype=int)
+        self.action = np.zeros((nworld, m.nu))
+        self.ctrl = np.zeros((nworld, m.nu))
+        self.sensordata = np.zeros((nworld, m.nsensordata))
+
+    # ----- state -------------------------------------------------------------------------------
+    def world_state(
+        self, ids: np.ndarray | slice = slice(None), base_rot: np.ndarray | None = None
+    ) -> observations.WorldState:
+        """The observation terms' view of worlds ``ids`` at their current state (``base_rot``:
+        their base rotations, if already at hand)."""
+        qpos = self.physics.qpos[ids]
+        return observations.WorldState(
+            qpos=qpos,
+            qvel=self.physics.qvel[ids],
+            base_rot=quat_to_mat(qpos[:, 3:7]) if base_rot is None else base_rot,
+            feet_force=self.sensordata[ids][:, self.sensors.foot_force],
+            previous_action=self.action[ids],
+            speed=np.full(len(qpos), self.reference.speed),
+            nominal_qpos=self.nominal_qpos,
+            actuated_q=self.actuated_q,
+            actuated_v=self.actuated_v,
+            serial_q=self.serial_q,
+            serial_v=self.serial_v,
+        )
+
+    def reference_states(
+        self, offset: float = 0.0, ids: np.ndarray | slice = slice(None)
+    ) -> ReferenceState:
+        """The reference ``offset`` seconds after each world's current time."""
+        return self.reference.states(self.time[ids] + offset, self.quat_adr)
+
+    def observe(
+        self,
+        ids: np.ndarray | slice,
+        rngs: list[np.random.Generator],
+        ref: ReferenceState | None = None,
+        base_rot: np.ndarray | None = None,
+    ) -> dict[str, np.ndarray]:
+        """Every observation group of worlds ``ids`` at their current state (``ref``: the
+        reference at their current times, ``base_rot``: their base rotations, if already at
+        hand), the noise of each world drawn from its generator (``rngs``, one per world of
+        ``ids``) once per term."""
+        state = self.world_state(ids, base_rot)
+        ref = self.reference_states(ids=ids) if ref is None else ref
+        values = {t.name: t.function(state, ref) for t in self._terms}
+        if self._noise.any():
+            noise = np.stack([rng.uniform(-self._noise, self._noise) for rng in rngs])
+            start = 0
+            for name, n in self._noisy:
+                values[name] = values[name] + noise[:, start : start + n]
+                start += n
+        return {
+            group: np.concatenate([values[t.name] for t in terms], axis=1).astype(np.float32)
+            for group, terms in observations.GROUPS.items()
+        }
+
+    # ----- episodes ----------------------------------------------------------------------------
+    def reset(
+        self,
+        ids: np.ndarray,
+        rngs: list[np.random.Generator],
+        times: list[float | None] | None = None,
+    ) -> dict[str, np.ndarray]:
+        """Start a new episode in worlds ``ids``, each at a random reference time drawn from its
+        generator (``rngs``, one per world of ``ids``) unless ``times`` gives it; returns their
+        observation groups."""
+        ids = np.asarray(ids, dtype=int)
+        times = [None] * len(ids) if times is None else times
+        term = self.cfg.termination
+        qpos = np.empty((len(ids), self.model.nq))
+        qvel = np.empty((len(ids), self.model.nv))
+        randomised = False
+        for row, (world, rng, time) in enumerate(zip(ids, rngs, times, strict=True)):
+            model = self.models[world] if len(self.models) > 1 else self.models[0]
+            self.latency[world] = self._randomizer.sample(model, rng).latency_steps
+            randomised |= self.cfg.randomization.enabled
+            latest = max(0.0, self.reference.duration - term.min_remaining_s)
+            if rng.uniform() < term.reset_at_start_prob:
+                latest = 0.0
+            t0 = float(time if time is not None else rng.uniform(0.0, latest))
+            ref = self.reference.state(t0, self.quat_adr)
+            qpos[row], qvel[row] = ref.qpos, ref.qvel
+            if self.cfg.reset_noise_scale > 0.0:
+                qpos[row, self.actuated_q] += rng.uniform(
+                    -self.cfg.reset_noise_scale, self.cfg.reset_noise_scale, self.model.nu
+                )
+            if self.robot.closures:  # interpolated or perturbed: close the loops on the motors
+                q = self.robot.project(self.robot.qpos_to_q(qpos[row]), hold="motors")
+                v = self.robot.project_velocity(q, self.robot.qvel_to_v(qpos[row], qvel[row]))
+                qpos[row], qvel[row] = self.robot.q_to_qpos(q), self.robot.v_to_qvel(q, v)
+            self.time[world], self.elapsed[world] = t0, 0
+        if randomised:
+            self._set_models()
+        self.action[ids] = 0.0
+        self.ctrl[ids] = self._targets(self.reference_states(ids=ids), self.action[ids])
+        self.physics.set_state(ids, qpos, qvel, self.ctrl[ids])
+        self.sensordata[ids] = self.physics.sensordata[ids]
+        return self.observe(ids, rngs)
+
+    def step(self, actions: np.ndarray, rngs: list[np.random.Generator]) -> StepResult:
+        """One policy step of every world (``frame_skip`` physics substeps): ``actions``
+        ``(nworld, nu)``, finite; ``rngs`` the worlds' generators (observation noise)."""
+        actions = np.clip(actions, -1.0, 1.0)
+        n = self.nworld
+        # the reference mid-step (the targets) and at the end of the step, in one lookup
+        both = self.reference.states(
+            np.concatenate([self.time + 0.5 * self.dt, self.time + self.dt]), self.quat_adr
+        )
+        ref_mid, ref = _rows(both, slice(0, n)), _rows(both, slice(n, 2 * n))
+        target = self._targets(ref_mid, actions)
+        # the previous targets hold for the first `latency` substeps of each world
+        late = np.arange(self.frame_skip)[None, :, None] >= self.latency[:, None, None]
+        ctrl = np.where(late, target[:, None, :], self.ctrl[:, None, :])
+        self.ctrl = target
+        substeps, unstable = self.physics.step(ctrl)
+        self.sensordata = self.physics.sensordata.copy()
+        # the records describe the states the substeps started from: the step's own states are
+        # records 1.. and the new state
+        gaps, rots = self.sensors.closure(substeps[:, 1:])
+        gap_now, rot_now = self.sensors.closure(self.sensordata)
+        closure_pos = np.maximum(gaps.max(axis=1, initial=0.0), gap_now)
+        closure_rot = np.maximum(rots.max(axis=1, initial=0.0), rot_now)
+        self.time += self.dt
+        self.elapsed += 1
+        terms = rewards.evaluate(self._rewards, self._reward_context(ref, actions))
+        self.action = actions
+        base_rot = quat_to_mat(self.physics.qpos[:, 3:7])
+        termination = self._termination(ref, base_rot, unstable)
+        truncated = (self.elapsed * self.dt >= self.cfg.termination.max_episode_s - 1e-9) | (
+            self.time >= self.reference.duration - 1e-9
+        )
+        return StepResult(
+            observations=self.observe(slice(None), rngs, ref, base_rot),
+            phase=np.asarray(ref.phase),
+            reward=sum(terms.values()),
+            reward_terms=terms,
+            terminated=termination.astype(bool),
+            truncated=truncated,
+            termination=termination,
+            unstable=unstable,
+            closure_pos=closure_pos,
+            closure_rot=closure_rot,
+        )
+
+    # ----- internals ---------------------------------------------------------------------------
+    def _set_models(self) -> None:
+        """Give the CPU physics the task's models (again, after a randomised reset edited them)."""
+        self.physics.set_models(self.models if len(self.models) == self.nworld else self.models[0])
+
+    def _termination(
+        self, ref: ReferenceState, base_rot: np.ndarray, unstable: np.ndarray
+    ) -> np.ndarray:
+        """Why each world's episode ends now (``""`` if it goes on), the first of
+        :data:`TERMINATIONS` that holds."""
+        term, qpos = self.cfg.termination, self.physics.qpos
+        tilt = np.arccos(np.clip(base_rot[:, 2, 2], -1.0, 1.0))
+        offset = qpos[:, :2] - ref.qpos[:, :2]
+        conditions = (
+            unstable,
+            qpos[:, 2] < term.min_base_height,
+            tilt > term.max_tilt,
+            np.einsum("ni,ni->n", offset, offset) > term.max_base_position_error**2,
+        )
+        reason = np.zeros(len(qpos), dtype=int)
+        for code in range(len(conditions), 0, -1):  # the first that holds wins
+            reason[conditions[code - 1]] = code
+        return _REASONS[reason]
+
+    def _targets(self, ref: ReferenceState, action: np.ndarray) -> np.ndarray:
+        """Position-actuator controls: reference + residual, with the velocity target and the
+        feed-forward torque folded in as an offset of kp."""
+        target = ref.qpos[:, self.actuated_q] + self.cfg.action_scale * action
+        offset = np.zeros_like(target)
+        if self.cfg.velocity_targets:
+            offset += self._kv * ref.qvel[:, self.actuated_v]
+        if self.cfg.feedforward:
+            offset += np.clip(ref.tau, -self.torque_limits, self.torque_limits)
+        return target + offset / self._kp
+
+    def _reward_context(self, ref: ReferenceState, action: np.ndarray) -> rewards.RewardContext:
+        """What the reward terms read: the simulated and reference states, actuator forces and
+        the actions of this and the previous step."""
+        qpos, qvel, s = self.physics.qpos, self.physics.qvel, self.sensors
+        sim = rewards.TrackedState(
+            serial_q=qpos[:, self.serial_q],
+            serial_v=qvel[:, self.serial_v],
+            feet=self.sensordata[:, s.foot_pos],
+            com=self.sensordata[:, s.com],
+            base_pos=qpos[:, :3],
+            base_quat=qpos[:, 3:7],
+            base_vel=qvel[:, :3],
+        )
+        target = rewards.TrackedState(
+            serial_q=ref.qpos[:, self.serial_q],
+            serial_v=ref.qvel[:, self.serial_v],
+            feet=ref.feet,
+            com=ref.com,
+            base_pos=ref.qpos[:, :3],
+            base_quat=ref.qpos[:, 3:7],
+            base_vel=ref.qvel[:, :3],
+        )
+        return rewards.RewardContext(
+            sim=sim,
+            ref=target,
+            actuator_force=self.sensordata[:, s.actuator_force],
+            torque_limits=self.torque_limits,
+            action=action,
+            previous_action=self.action,
+        )
