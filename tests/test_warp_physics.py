@@ -1,4 +1,5 @@
-"""WarpPhysics (MuJoCo Warp) against C MuJoCo on the complete BattoBot scene.
+"""WarpPhysics (MuJoCo Warp) against C MuJoCo on the complete BattoBot scene, and the batched
+environment on it against the CPU one.
 
 Skipped without the ``warp`` extra. The first run compiles MuJoCo Warp's kernels for this model,
 about 95 s on 2 CPU cores (cached in ~/.cache/warp afterwards, a few seconds to load); the
@@ -7,8 +8,6 @@ module-scoped fixture compiles them once, and the checks themselves take a few s
 
 from __future__ import annotations
 
-import dataclasses
-
 import mujoco
 import numpy as np
 import pytest
@@ -16,29 +15,13 @@ import pytest
 pytest.importorskip("mujoco_warp")
 
 from parawalk.envs.config import SimCfg  # noqa: E402
-from parawalk.envs.scene import FLOOR, build_model  # noqa: E402
+from parawalk.envs.scene import build_model  # noqa: E402
 from parawalk.envs.warp_physics import WarpPhysics  # noqa: E402
 from parawalk.robots import load  # noqa: E402
 
 NWORLD = 4
 NSTEP = 20
 NCALL = 2
-
-#: one sensor of each kind the walking environment reads, named apart from the scene's own
-SENSORS = f"""
-  <sensor>
-    <framepos name="test:feet_gap" objtype="site" objname="left_sole" reftype="site"
-              refname="right_sole" />
-    <framequat name="test:feet_turn" objtype="site" objname="left_sole" reftype="site"
-               refname="right_sole" />
-    <subtreecom name="test:com" body="pelvis" />
-    <actuatorfrc name="test:hip_pitch_torque" actuator="left_hip_pitch" />
-    <contact name="test:left_contact" body1="left_foot" geom2="{FLOOR}" data="force"
-             reduce="netforce" />
-    <contact name="test:right_contact" body1="right_foot" geom2="{FLOOR}" data="force"
-             reduce="netforce" />
-  </sensor>
-</mujoco>"""
 
 #: the sensor types of the position stage (all of them position-dependent only)
 POSITION = (
@@ -49,17 +32,10 @@ POSITION = (
 
 
 @pytest.fixture(scope="module")
-def model(tmp_path_factory: pytest.TempPathFactory) -> mujoco.MjModel:
-    """The complete scene with its own sensors and one more of each kind the environment uses.
-
-    The extra sensors go into a copy of the robot file: the contact sensors name the floor,
-    which only the scene adds, so they cannot be added to a spec of the robot file alone.
-    """
-    robot = load("battobot", "complete")
-    text = robot.mjcf_path.read_text()
-    path = tmp_path_factory.mktemp("scene") / robot.mjcf_path.name
-    path.write_text(text[: text.rindex("</mujoco>")] + SENSORS)
-    return build_model(dataclasses.replace(robot, mjcf_path=path), SimCfg())
+def model() -> mujoco.MjModel:
+    """The complete scene: it has a sensor of each kind the environment reads (closure frames
+    relative to each other, sole positions, contact net forces, subtree CoM, actuator forces)."""
+    return build_model(load("battobot", "complete"), SimCfg())
 
 
 @pytest.fixture(scope="module")
@@ -208,3 +184,37 @@ def test_unstable_worlds_are_flagged(model: mujoco.MjModel, physics: WarpPhysics
     assert np.isfinite(physics.qpos).all() and np.isfinite(physics.qvel).all()
     _, unstable = physics.step(_controls(model, rng))
     assert not unstable.any()  # the flag is per call, and a diverged world was reset
+
+
+def test_batched_env_on_warp_matches_the_cpu_one() -> None:
+    """The batched environment on MuJoCo Warp gives the CPU one's observations and rewards.
+
+    Same seeds and actions, 3 worlds, 20 policy steps (400 substeps). Measured: positions stay
+    within 4 mm and 4 mrad of the CPU's, without drift, and the rewards (at most 1.4 per step)
+    within 0.006; the motors' velocities differ by up to 1.4 rad/s from step to step, since the
+    stiff welds (2 ms time constant) turn the float32 rounding and Warp's looser solver
+    tolerance into fast velocity fluctuations of the linkages, which average out in the
+    positions. Tolerances: about twice those.
+    """
+    from parawalk.envs.batched import BatchedWalkEnv
+
+    cpu = BatchedWalkEnv(3, actuation="complete")
+    warp = BatchedWalkEnv(3, actuation="complete", backend="warp")
+    layout = cpu.task.layouts["policy"]
+    tolerance = {"joint_vel": 3.0, "base_ang_vel": 0.1, "base_lin_vel": 0.02}
+    obs_cpu, _ = cpu.reset(seed=0)
+    obs_warp, _ = warp.reset(seed=0)
+    np.testing.assert_allclose(obs_warp, obs_cpu, atol=1e-5)
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        actions = 0.2 * rng.uniform(-1.0, 1.0, (3, cpu.single_action_space.shape[0]))
+        c, w = cpu.step(actions), warp.step(actions)
+        for term, index in layout.items():
+            np.testing.assert_allclose(
+                w[0][:, index], c[0][:, index], atol=tolerance.get(term, 0.01), err_msg=term
+            )
+        np.testing.assert_allclose(warp.task.physics.qpos, cpu.task.physics.qpos, atol=0.01)
+        np.testing.assert_allclose(w[1], c[1], atol=0.015)
+        np.testing.assert_array_equal(w[2], c[2])
+        np.testing.assert_array_equal(w[3], c[3])
+        np.testing.assert_allclose(w[4]["closure_pos"], c[4]["closure_pos"], atol=2e-4)
