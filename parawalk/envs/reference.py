@@ -14,8 +14,6 @@ its base and serial-joint motion), so resetting the simulation onto it closes th
 from __future__ import annotations
 
 import dataclasses
-import functools
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -56,8 +54,9 @@ class ReferenceMotion:
         com: centre of mass (N+1, 3).
         contacts: feet in contact (N+1, feet).
         speed: commanded forward speed (m/s), 0 for a standing reference.
-        phase_of: gait-cycle phase in [0, 1) as a function of an array of times (0 at the first
-            lift-off, see :meth:`ReferenceGait.phase`); zero for a standing reference.
+        cycle: ``(start, period, walking)`` of the gait cycle in the reference's time (see
+            :func:`parawalk.gaits.reference_gait.cycle_phase`): the phase is 0 at the first
+            lift-off; a period of 0 (a standing reference) gives phase 0 throughout.
         variant: model variant the reference was computed for.
     """
 
@@ -69,10 +68,14 @@ class ReferenceMotion:
     com: np.ndarray
     contacts: np.ndarray
     speed: float
-    phase_of: Callable[[np.ndarray], np.ndarray]
+    cycle: tuple[float, float, float]
     variant: str
     #: the interpolated fields side by side, one row per node (built on first use)
     _table: np.ndarray | None = dataclasses.field(default=None, init=False, repr=False)
+    #: (nquat, 4) qpos indices of the quaternions, by the addresses given to :meth:`states`
+    _quats: dict[bytes, np.ndarray] = dataclasses.field(
+        default_factory=dict, init=False, repr=False
+    )
 
     @property
     def duration(self) -> float:
@@ -93,14 +96,18 @@ class ReferenceMotion:
         if self._table is None:
             n = len(self.t)
             self._table = np.hstack([self.qpos, self.qvel, self.feet.reshape(n, -1), self.com])
-        times = np.clip(np.asarray(times, dtype=float), self.t[0], self.t[-1])
-        k = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, len(self.t) - 2)
-        a = ((times - self.t[k]) / (self.t[k + 1] - self.t[k]))[:, None]
+        quats = self._quats.get(quat_adr.tobytes())
+        if quats is None:
+            quats = self._quats[quat_adr.tobytes()] = quat_adr[:, None] + np.arange(4)
+        t = self.t
+        times = np.minimum(np.maximum(np.asarray(times, dtype=float), t[0]), t[-1])
+        k = np.minimum(np.maximum(np.searchsorted(t, times, side="right") - 1, 0), len(t) - 2)
+        a = ((times - t[k]) / (t[k + 1] - t[k]))[:, None]
         rows = (1.0 - a) * self._table[k] + a * self._table[k + 1]
         nq, nv = self.qpos.shape[1], self.qvel.shape[1]
         qpos = rows[:, :nq]
-        quats = np.asarray(quat_adr)[:, None] + np.arange(4)
-        qpos[:, quats] /= np.linalg.norm(qpos[:, quats], axis=2, keepdims=True)
+        q = qpos[:, quats]
+        qpos[:, quats] = q / np.sqrt(np.einsum("nqi,nqi->nq", q, q))[..., None]
         feet = rows[:, nq + nv : nq + nv + self.feet[0].size].reshape(
             len(times), *self.feet.shape[1:]
         )
@@ -110,7 +117,7 @@ class ReferenceMotion:
             tau=self.tau[np.minimum(k, len(self.tau) - 1)],
             feet=feet,
             com=rows[:, -3:],
-            phase=np.broadcast_to(np.asarray(self.phase_of(times), dtype=float), times.shape),
+            phase=cycle_phase(times, *self.cycle),
         )
 
 
@@ -151,17 +158,15 @@ def from_gait(gait: ReferenceGait, robot: Robot) -> ReferenceMotion:
         com=np.asarray(gait.com, float),
         contacts=np.asarray(gait.contacts, bool),
         speed=float(gait.metadata.get("speed", 0.0)),
-        phase_of=functools.partial(_shifted_phase, shift=t0, timing=gait.phase_timing()),
+        cycle=_shifted(gait.phase_timing(), t0),
         variant=robot.variant,
     )
 
 
-def _shifted_phase(
-    times: np.ndarray, shift: float, timing: tuple[float, float, float]
-) -> np.ndarray:
-    """The gait phase (:func:`cycle_phase` of ``timing``) at ``times + shift``: the reference
-    starts at 0, the gait at ``shift``."""
-    return cycle_phase(times + shift, *timing)
+def _shifted(timing: tuple[float, float, float], t0: float) -> tuple[float, float, float]:
+    """A gait's cycle timing (its own clock) in the reference's clock, which starts at ``t0``."""
+    start, period, walking = timing
+    return start - t0, period, walking
 
 
 def close_trajectory(robot: Robot, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -217,7 +222,7 @@ def standing(robot: Robot, duration: float = 10.0, dt: float = 0.015) -> Referen
         com=np.tile(com, (n + 1, 1)),
         contacts=np.ones((n + 1, len(feet)), bool),
         speed=0.0,
-        phase_of=np.zeros_like,
+        cycle=(0.0, 0.0, 0.0),
         variant=robot.variant,
     )
 

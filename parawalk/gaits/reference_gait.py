@@ -92,7 +92,7 @@ def cycle_phase(
     if period <= 0.0:
         phase = np.zeros_like(t)
     else:
-        phase = (np.clip(t - start, 0.0, max(walking - 1e-9, 0.0)) / period) % 1.0
+        phase = (np.minimum(np.maximum(t - start, 0.0), max(walking - 1e-9, 0.0)) / period) % 1.0
     return float(phase) if phase.ndim == 0 else phase
 
 
