@@ -11,7 +11,7 @@ Crocoddyl) -> ``gaits`` (reference gait files) -> ``envs`` (Gymnasium/MuJoCo env
 import ctypes.util
 import os
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 
 def _headless_gl() -> None:

@@ -255,7 +255,7 @@ def test_closure_sensors_measure_the_welds() -> None:
         env.step(rng.uniform(-1.0, 1.0, env.action_space.shape))
         d = env.data
         mujoco.mj_kinematics(env.model, d)
-        gap, rot = env.task.sensors.closure(d.sensordata)
+        gap, rot = (float(x[0]) for x in env.task.sensors.closure(d.sensordata[None]))
         assert (gap, rot) == pytest.approx(weld_openings(env.model, d), rel=1e-6, abs=1e-9)
         assert gap > 0.0
 

@@ -144,7 +144,7 @@ def test_step_reports_the_largest_closure_gap_over_its_substeps(actuation: str) 
             d.ctrl[:] = ctrl
             mujoco.mj_step(m, d)
             mujoco.mj_forward(m, d)
-            gaps.append(env.task.sensors.closure(d.sensordata)[0])
+            gaps.append(float(env.task.sensors.closure(d.sensordata[None])[0][0]))
         _, _, _, _, info = env.step(action)
         assert info["closure_pos"] == pytest.approx(max(gaps), rel=1e-9, abs=1e-15)
         assert np.array_equal(env.data.qpos, d.qpos)

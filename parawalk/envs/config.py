@@ -12,6 +12,7 @@ keyword arguments of :class:`parawalk.envs.walk_env.WalkEnv`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 from parawalk.robots import DEFAULT_ROBOT, Variant
 
@@ -64,21 +65,40 @@ class RewardsCfg:
     action_rate: RewardTermCfg = RewardTermCfg(0.05)
 
 
+#: MuJoCo integrators a task can run on, by their MJCF names
+Integrator = Literal["discrete", "implicitfast", "implicit", "euler", "rk4"]
+#: MuJoCo constraint Jacobian layouts
+Jacobian = Literal["sparse", "dense", "auto"]
+
+
 @dataclass
 class SimCfg:
-    """Physics settings; the robot file fixes the integrator (``implicitfast``) and actuators."""
+    """Physics settings (they override the robot file's ``<option>``; the actuators are the
+    robot file's).
 
-    #: physics time step (s); 1 kHz: over random-action rollouts the loops open by up to 4 mm
-    #: at 500 Hz (solref 0.004 1), 0.95 mm at 1 kHz (0.002 1) and 0.49 mm at 1 kHz (0.002 0.5)
-    timestep: float = 0.001
-    #: physics steps per policy step; 20 gives a 50 Hz policy
-    frame_skip: int = 20
-    #: time constant and damping ratio of the loop-closure welds (MuJoCo ``solref``). The
-    #: time constant is two time steps, the smallest MuJoCo accepts; the damping ratio 0.5 makes
-    #: the weld 4x stiffer at the same damping (MuJoCo drops the centripetal term of the
-    #: constraint acceleration, so the steady violation is that term over the stiffness);
-    #: 0.3 diverged (tried at 500 Hz)
-    closure_solref: tuple[float, float] = (0.002, 0.5)
+    Chosen from the largest loop opening at every substep over 10 000 random-action steps of the
+    complete robot, the physics cost and the zero-residual replay of both models (see
+    ``docs/env.md``): MuJoCo's ``discrete`` integrator solves the constraints with the
+    actuators' stiffness and damping in its metric, so the PD's damping no longer works against
+    the welds as under ``implicitfast`` (whose openings reached 1.03 mm at 1 kHz); at 500 Hz with
+    stiff welds the loops open by at most 0.30 mm, for half the physics cost of ``implicitfast``
+    at 1 kHz.
+    """
+
+    #: physics time step (s)
+    timestep: float = 0.002
+    #: physics steps per policy step; 10 at 500 Hz gives a 50 Hz policy
+    frame_skip: int = 10
+    #: MuJoCo integrator (``discrete`` is new in MuJoCo 4.0)
+    integrator: Integrator = "discrete"
+    #: constraint Jacobian layout: ``sparse`` costs 0.87 of the dense one here (nv = 54)
+    jacobian: Jacobian = "sparse"
+    #: time constant and damping ratio of the loop-closure welds (MuJoCo ``solref``): critically
+    #: damped, half a time step. Under ``discrete`` equality rows are evaluated at the end of the
+    #: step and kept as authored (the other integrators clamp the time constant to two steps),
+    #: and a time constant towards 0 tends to the rigid constraint rather than to instability:
+    #: 1 ms gave 0.30 mm, 2 ms 0.43 mm, 0.5 ms 0.27 mm
+    closure_solref: tuple[float, float] = (0.001, 1.0)
     #: impedance of the welds (MuJoCo ``solimp``: dmin, dmax, width)
     closure_solimp: tuple[float, float, float] = (0.99, 0.999, 1e-4)
     #: sliding friction of the floor (the feet boxes have 1.0 and priority, see randomization)

@@ -76,14 +76,24 @@ def penalty(err: np.ndarray, weight: float, scale: float | None) -> np.ndarray:
 
 
 # ----- terms: raw errors and penalties, reducing the last axes ---------------------------------
+def _mean_square(x: np.ndarray) -> np.ndarray:
+    """Mean of ``x²`` over the last axis."""
+    return np.einsum("...i,...i->...", x, x) / x.shape[-1]
+
+
+def _square(x: np.ndarray) -> np.ndarray:
+    """Sum of ``x²`` over the last axis."""
+    return np.einsum("...i,...i->...", x, x)
+
+
 def joint_pos(c: RewardContext) -> np.ndarray:
     """Serial-joint positions: mean squared error (rad²)."""
-    return ((c.sim.serial_q - c.ref.serial_q) ** 2).mean(axis=-1)
+    return _mean_square(c.sim.serial_q - c.ref.serial_q)
 
 
 def joint_vel(c: RewardContext) -> np.ndarray:
     """Serial-joint velocities: mean squared error ((rad/s)²)."""
-    return ((c.sim.serial_v - c.ref.serial_v) ** 2).mean(axis=-1)
+    return _mean_square(c.sim.serial_v - c.ref.serial_v)
 
 
 def feet_pos(c: RewardContext) -> np.ndarray:
@@ -94,12 +104,12 @@ def feet_pos(c: RewardContext) -> np.ndarray:
     """
     feet = c.sim.feet - c.sim.base_pos[..., None, :]
     feet_ref = c.ref.feet - c.ref.base_pos[..., None, :]
-    return ((feet - feet_ref) ** 2).sum(axis=-1).mean(axis=-1)
+    return _mean_square((feet - feet_ref).reshape(*feet.shape[:-2], -1)) * feet.shape[-1]
 
 
 def com(c: RewardContext) -> np.ndarray:
     """Centre of mass: squared distance (m²)."""
-    return ((c.sim.com - c.ref.com) ** 2).sum(axis=-1)
+    return _square(c.sim.com - c.ref.com)
 
 
 def base_orientation(c: RewardContext) -> np.ndarray:
@@ -115,22 +125,22 @@ def base_height(c: RewardContext) -> np.ndarray:
 
 def base_position(c: RewardContext) -> np.ndarray:
     """Base horizontal position: squared distance (m²)."""
-    return ((c.sim.base_pos[..., :2] - c.ref.base_pos[..., :2]) ** 2).sum(axis=-1)
+    return _square(c.sim.base_pos[..., :2] - c.ref.base_pos[..., :2])
 
 
 def base_velocity(c: RewardContext) -> np.ndarray:
     """Base horizontal velocity in the world frame: squared error ((m/s)²)."""
-    return ((c.sim.base_vel[..., :2] - c.ref.base_vel[..., :2]) ** 2).sum(axis=-1)
+    return _square(c.sim.base_vel[..., :2] - c.ref.base_vel[..., :2])
 
 
 def torque(c: RewardContext) -> np.ndarray:
     """Actuator effort: mean of (force / limit)², in [0, 1] below the limits."""
-    return ((c.actuator_force / c.torque_limits) ** 2).mean(axis=-1)
+    return _mean_square(c.actuator_force / c.torque_limits)
 
 
 def action_rate(c: RewardContext) -> np.ndarray:
     """Action smoothness: mean squared change of the action (at most 4 in [-1, 1])."""
-    return ((c.action - c.previous_action) ** 2).mean(axis=-1)
+    return _mean_square(c.action - c.previous_action)
 
 
 #: a kernel: (error, weight, scale) -> weighted term

@@ -13,6 +13,8 @@ on the CPU or on MuJoCo Warp:
 - ``foot_pos:<site>`` (``framepos``): each sole, world frame;
 - ``foot_force:<body>`` (``contact``, net force): the floor's force on each foot, world frame;
 - ``com`` (``subtreecom``): the robot's centre of mass;
+- ``base_axis:x``, ``:y``, ``:z`` (``framexaxis``...): the base frame's axes in the world, the
+  columns of its rotation matrix;
 - ``actuator_force:<actuator>`` (``actuatorfrc``).
 """
 
@@ -29,6 +31,13 @@ from parawalk.robots import Robot
 #: name of the floor geom (domain randomisation and contact forces look it up)
 FLOOR = "floor"
 
+#: the sensors of a frame's x, y and z axes
+_AXES = (
+    mujoco.mjtSensor.mjSENS_FRAMEXAXIS,
+    mujoco.mjtSensor.mjSENS_FRAMEYAXIS,
+    mujoco.mjtSensor.mjSENS_FRAMEZAXIS,
+)
+
 #: MuJoCo ``contact`` sensor parameters (``intprm``): the data field "force", the net force
 #: over the matched contacts (world frame), one output
 _CONTACT_FORCE, _CONTACT_NETFORCE = 2, 3
@@ -44,6 +53,8 @@ class Sensors:
         foot_pos: ``(feet, 3)``: sole positions, world frame, in the order of the legs.
         foot_force: ``(feet, 3)``: floor's force on each foot, world frame.
         com: ``(3,)``: centre of mass.
+        base_axes: ``(3, 3)``: the base frame's x, y and z axes, world frame (the rows of the
+            transposed rotation matrix).
         actuator_force: ``(nu,)``: actuator forces, actuator order.
     """
 
@@ -52,6 +63,7 @@ class Sensors:
     foot_pos: np.ndarray
     foot_force: np.ndarray
     com: np.ndarray
+    base_axes: np.ndarray
     actuator_force: np.ndarray
 
     @classmethod
@@ -73,18 +85,22 @@ class Sensors:
             foot_pos=at([f"foot_pos:{s}" for s in robot.feet_frames], 3),
             foot_force=at([f"foot_force:{b}" for b in feet_bodies], 3),
             com=at(["com"], 3)[0],
+            base_axes=at([f"base_axis:{axis}" for axis in "xyz"], 3),
             actuator_force=at([f"actuator_force:{a}" for a in actuators], 1)[:, 0],
         )
 
     def closure(self, sensordata: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Largest opening (m) and rotation error (rad) of the closures: ``sensordata``
-        ``(..., nsensordata)`` gives two ``(...)`` arrays (zeros without closures)."""
-        shape = sensordata.shape[:-1]
+        """Largest opening (m) and rotation error (rad) of the closures in each row of
+        ``sensordata``: ``(n, nsensordata)`` gives two ``(n,)`` arrays, and records ``(n,
+        nrecord, nsensordata)`` the largest over each world's records (zeros without
+        closures)."""
+        n = len(sensordata)
         if len(self.closure_gap) == 0:
-            return np.zeros(shape), np.zeros(shape)
-        gap = sensordata[..., self.closure_gap]
-        gap2 = np.einsum("...i,...i->...", gap, gap).max(axis=-1)
-        w = np.abs(sensordata[..., self.closure_quat[:, 0]]).min(axis=-1)
+            return np.zeros(n), np.zeros(n)
+        rows = sensordata.reshape(n, -1, sensordata.shape[-1])
+        gap = rows[:, :, self.closure_gap].reshape(n, -1, 3)
+        gap2 = np.einsum("nki,nki->nk", gap, gap).max(axis=1)
+        w = np.abs(rows[:, :, self.closure_quat[:, 0]]).reshape(n, -1).min(axis=1)
         return np.sqrt(gap2), 2.0 * np.arccos(np.minimum(w, 1.0))
 
 
@@ -108,6 +124,8 @@ def build_model(robot: Robot, sim: SimCfg) -> mujoco.MjModel:
     """
     spec = mujoco.MjSpec.from_file(str(robot.mjcf_path))
     spec.option.timestep = sim.timestep
+    spec.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{sim.integrator.upper()}")
+    spec.option.jacobian = getattr(mujoco.mjtJacobian, f"mjJAC_{sim.jacobian.upper()}")
     spec.worldbody.add_geom(
         name=FLOOR,
         type=mujoco.mjtGeom.mjGEOM_PLANE,
@@ -182,6 +200,13 @@ def _add_sensors(spec: mujoco.MjSpec, model: mujoco.MjModel, robot: Robot) -> No
         objtype=body,
         objname=robot.cfg.base_body,
     )
+    for axis, sensor in zip("xyz", _AXES, strict=True):
+        spec.add_sensor(
+            name=f"base_axis:{axis}",
+            type=sensor,
+            objtype=mujoco.mjtObj.mjOBJ_XBODY,
+            objname=robot.cfg.base_body,
+        )
     for i in range(model.nu):
         name = model.actuator(i).name
         spec.add_sensor(

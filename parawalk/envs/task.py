@@ -69,22 +69,6 @@ class StepResult:
     closure_rot: np.ndarray
 
 
-def quat_to_mat(quat: np.ndarray) -> np.ndarray:
-    """Rotation matrices (n, 3, 3) of unit quaternions (n, 4), MuJoCo order (w, x, y, z)."""
-    w, x, y, z = quat.T
-    R = np.empty((len(quat), 3, 3))
-    R[:, 0, 0] = 1 - 2 * (y * y + z * z)
-    R[:, 0, 1] = 2 * (x * y - w * z)
-    R[:, 0, 2] = 2 * (x * z + w * y)
-    R[:, 1, 0] = 2 * (x * y + w * z)
-    R[:, 1, 1] = 1 - 2 * (x * x + z * z)
-    R[:, 1, 2] = 2 * (y * z - w * x)
-    R[:, 2, 0] = 2 * (x * z - w * y)
-    R[:, 2, 1] = 2 * (y * z + w * x)
-    R[:, 2, 2] = 1 - 2 * (x * x + y * y)
-    return R
-
-
 def _rows(ref: ReferenceState, rows: slice) -> ReferenceState:
     """The worlds ``rows`` of a batched reference state."""
     return ReferenceState(
@@ -201,19 +185,20 @@ class WalkTask:
         self.sensordata = np.zeros((nworld, m.nsensordata))
 
     # ----- state -------------------------------------------------------------------------------
-    def world_state(
-        self, ids: np.ndarray | slice = slice(None), base_rot: np.ndarray | None = None
-    ) -> observations.WorldState:
-        """The observation terms' view of worlds ``ids`` at their current state (``base_rot``:
-        their base rotations, if already at hand)."""
-        qpos = self.physics.qpos[ids]
+    def base_rotations(self, ids: np.ndarray | slice = slice(None)) -> np.ndarray:
+        """Rotation matrices of the bases of worlds ``ids``, base frame to world (n, 3, 3)."""
+        return self.sensordata[ids][:, self.sensors.base_axes].transpose(0, 2, 1)
+
+    def world_state(self, ids: np.ndarray | slice = slice(None)) -> observations.WorldState:
+        """The observation terms' view of worlds ``ids`` at their current state."""
+        sensordata = self.sensordata[ids]
         return observations.WorldState(
-            qpos=qpos,
+            qpos=self.physics.qpos[ids],
             qvel=self.physics.qvel[ids],
-            base_rot=quat_to_mat(qpos[:, 3:7]) if base_rot is None else base_rot,
-            feet_force=self.sensordata[ids][:, self.sensors.foot_force],
+            base_rot=sensordata[:, self.sensors.base_axes].transpose(0, 2, 1),
+            feet_force=sensordata[:, self.sensors.foot_force],
             previous_action=self.action[ids],
-            speed=np.full(len(qpos), self.reference.speed),
+            speed=np.full(len(sensordata), self.reference.speed),
             nominal_qpos=self.nominal_qpos,
             actuated_q=self.actuated_q,
             actuated_v=self.actuated_v,
@@ -232,13 +217,11 @@ class WalkTask:
         ids: np.ndarray | slice,
         rngs: list[np.random.Generator],
         ref: ReferenceState | None = None,
-        base_rot: np.ndarray | None = None,
     ) -> dict[str, np.ndarray]:
         """Every observation group of worlds ``ids`` at their current state (``ref``: the
-        reference at their current times, ``base_rot``: their base rotations, if already at
-        hand), the noise of each world drawn from its generator (``rngs``, one per world of
-        ``ids``) once per term."""
-        state = self.world_state(ids, base_rot)
+        reference at their current times, if already at hand), the noise of each world drawn
+        from its generator (``rngs``, one per world of ``ids``) once per term."""
+        state = self.world_state(ids)
         ref = self.reference_states(ids=ids) if ref is None else ref
         values = {t.name: t.function(state, ref) for t in self._terms}
         if self._noise.any():
@@ -314,21 +297,18 @@ class WalkTask:
         self.sensordata = self.physics.sensordata.copy()
         # the records describe the states the substeps started from: the step's own states are
         # records 1.. and the new state
-        gaps, rots = self.sensors.closure(substeps[:, 1:])
-        gap_now, rot_now = self.sensors.closure(self.sensordata)
-        closure_pos = np.maximum(gaps.max(axis=1, initial=0.0), gap_now)
-        closure_rot = np.maximum(rots.max(axis=1, initial=0.0), rot_now)
+        substeps[:, 0] = self.sensordata
+        closure_pos, closure_rot = self.sensors.closure(substeps)
         self.time += self.dt
         self.elapsed += 1
         terms = rewards.evaluate(self._rewards, self._reward_context(ref, actions))
         self.action = actions
-        base_rot = quat_to_mat(self.physics.qpos[:, 3:7])
-        termination = self._termination(ref, base_rot, unstable)
+        termination = self._termination(ref, unstable)
         truncated = (self.elapsed * self.dt >= self.cfg.termination.max_episode_s - 1e-9) | (
             self.time >= self.reference.duration - 1e-9
         )
         return StepResult(
-            observations=self.observe(slice(None), rngs, ref, base_rot),
+            observations=self.observe(slice(None), rngs, ref),
             phase=np.asarray(ref.phase),
             reward=sum(terms.values()),
             reward_terms=terms,
@@ -345,13 +325,12 @@ class WalkTask:
         """Give the CPU physics the task's models (again, after a randomised reset edited them)."""
         self.physics.set_models(self.models if len(self.models) == self.nworld else self.models[0])
 
-    def _termination(
-        self, ref: ReferenceState, base_rot: np.ndarray, unstable: np.ndarray
-    ) -> np.ndarray:
+    def _termination(self, ref: ReferenceState, unstable: np.ndarray) -> np.ndarray:
         """Why each world's episode ends now (``""`` if it goes on), the first of
         :data:`TERMINATIONS` that holds."""
         term, qpos = self.cfg.termination, self.physics.qpos
-        tilt = np.arccos(np.clip(base_rot[:, 2, 2], -1.0, 1.0))
+        up = self.sensordata[:, self.sensors.base_axes[2, 2]]  # the base z axis' height
+        tilt = np.arccos(np.minimum(np.maximum(up, -1.0), 1.0))
         offset = qpos[:, :2] - ref.qpos[:, :2]
         conditions = (
             unstable,

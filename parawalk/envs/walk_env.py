@@ -14,7 +14,7 @@ import numpy as np
 from parawalk.envs import observations
 from parawalk.envs.config import TaskCfg
 from parawalk.envs.reference import ReferenceState
-from parawalk.envs.task import WalkTask, quat_to_mat
+from parawalk.envs.task import WalkTask
 from parawalk.robots import DEFAULT_ROBOT, robot_cfg
 
 
@@ -256,7 +256,7 @@ class WalkEnv(gym.Env):
 
     def base_rotation(self) -> np.ndarray:
         """Rotation matrix of the base (base frame to world)."""
-        return quat_to_mat(self.task.physics.qpos[:1, 3:7])[0]
+        return self.task.base_rotations(slice(0, 1))[0]
 
     def reference_state(self, offset: float = 0.0) -> ReferenceState:
         """The reference ``offset`` seconds after the current time (MuJoCo conventions)."""
@@ -323,15 +323,15 @@ class WalkEnv(gym.Env):
 
     def _info(self, groups: dict[str, np.ndarray]) -> dict[str, Any]:
         """The info of a reset."""
-        pos, rot = self.task.sensors.closure(self.data.sensordata)
+        pos, rot = self.task.sensors.closure(self.task.sensordata[:1])
         return {
             "reward_terms": {},
             "observations": {"critic": groups["critic"][0]},
             "time": float(self.task.time[0]),
             "phase": float(self.reference_state().phase),
-            "closure_pos": float(pos),
-            "closure_rot": float(rot),
-            "base_height": float(self.data.qpos[2]),
+            "closure_pos": float(pos[0]),
+            "closure_rot": float(rot[0]),
+            "base_height": float(self.task.physics.qpos[0, 2]),
         }
 
     # ----- rendering -----------------------------------------------------------------------
