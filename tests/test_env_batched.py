@@ -158,3 +158,31 @@ def test_batched_rewards_are_the_sum_of_their_terms() -> None:
     terms = {k: v for k, v in info["reward_terms"].items() if not k.startswith("_")}
     assert np.allclose(rewards, sum(terms.values()), rtol=0, atol=1e-12)
     assert set(terms) == {f.name for f in dataclasses.fields(TaskCfg().rewards)}
+
+
+def test_sb3_and_rsl_rl_step_the_batched_env() -> None:
+    """Both learners' adapters drive the batched env: SB3's PPO learns a few steps, rsl-rl's
+    VecEnv gives the policy and critic groups and flags the time-outs."""
+    torch = pytest.importorskip("torch")
+    from stable_baselines3 import PPO
+
+    from parawalk.training.rsl_rl_env import RslRlVecEnv
+    from parawalk.training.sb3_vec_env import Sb3VecEnv
+
+    short = TaskCfg(termination=TerminationCfg(max_episode_s=0.1))  # 5 policy steps
+    vec = Sb3VecEnv(BatchedWalkEnv(2, short, actuation="simplified"), reward_scale=0.1)
+    vec.seed(0)
+    obs = vec.reset()
+    assert obs.shape == (2, vec.observation_space.shape[0])
+    for _ in range(5):
+        obs, rewards, dones, infos = vec.step(np.zeros((2, vec.action_space.shape[0])))
+    assert dones.all() and infos[0]["TimeLimit.truncated"]
+    assert infos[0]["episode"]["l"] == 5 and infos[0]["terminal_observation"].shape == obs[0].shape
+    PPO("MlpPolicy", vec, n_steps=8, batch_size=16, n_epochs=1, seed=0).learn(16)
+
+    envs = RslRlVecEnv(BatchedWalkEnv(2, short, actuation="simplified", privileged=False), 5)
+    groups = envs.get_observations()
+    assert set(groups.keys()) == {"policy", "critic"}
+    for _ in range(5):
+        _, rewards, dones, extras = envs.step(torch.zeros(2, envs.num_actions))
+    assert dones.all() and extras["time_outs"].all()
