@@ -114,6 +114,16 @@ def test_observation_terms_have_their_declared_sizes(actuation: str) -> None:
         env.observation_index("base_height")  # a critic term, not in the policy group
 
 
+def test_every_observation_group_is_a_prefix_of_the_critic_group() -> None:
+    """The environment computes the critic group once and slices the others from it."""
+    critic = observations.GROUPS["critic"]
+    for terms in observations.GROUPS.values():
+        assert critic[: len(terms)] == terms
+    env = WalkEnv(actuation="simplified", privileged=False)
+    obs, info = env.reset(seed=0)
+    assert np.array_equal(obs, info["observations"]["critic"][: obs.size])
+
+
 def test_observation_table_is_the_documented_one() -> None:
     table = observations.observation_table(
         observations.counts(robot_cfg(DEFAULT_ROBOT), "complete")

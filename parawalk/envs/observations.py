@@ -234,7 +234,8 @@ PRIVILEGED: tuple[ObsTerm, ...] = (
     ),
 )
 
-#: the observation groups, by name
+#: the observation groups, by name; each is a prefix of the critic group, which the environment
+#: computes once and slices
 GROUPS: dict[str, tuple[ObsTerm, ...]] = {"policy": POLICY, "critic": POLICY + PRIVILEGED}
 
 

@@ -157,6 +157,10 @@ class WalkTask:
         sizes = observations.counts(self.robot.cfg, self.robot.variant)
         self.layouts = {g: observations.layout(g, sizes) for g in observations.GROUPS}
         self._terms = observations.GROUPS["critic"]  # every term of every group
+        self._group_stops = {
+            group: max(index.stop for index in self.layouts[group].values())
+            for group in observations.GROUPS
+        }
         noisy = [t for t in self._terms if t.noise is not None]
         self._noisy = [(t.name, t.size(sizes)) for t in noisy]
         self._noise = observation_noise(
@@ -230,10 +234,9 @@ class WalkTask:
             for name, n in self._noisy:
                 values[name] = values[name] + noise[:, start : start + n]
                 start += n
-        return {
-            group: np.concatenate([values[t.name] for t in terms], axis=1).astype(np.float32)
-            for group, terms in observations.GROUPS.items()
-        }
+        # every group is the critic group or a prefix of it (observations.GROUPS)
+        critic = np.concatenate([values[t.name] for t in self._terms], axis=1).astype(np.float32)
+        return {group: critic[:, :stop] for group, stop in self._group_stops.items()}
 
     # ----- episodes ----------------------------------------------------------------------------
     def reset(
