@@ -13,7 +13,8 @@ For each actuation it reports, in the same process and on the same model (throug
   its step time over raw ``mj_step``'s;
 - the batched environment (``gym.make_vec``'s vector entry point) at ``--worlds`` worlds and
   ``--threads`` physics threads: env steps/s of all worlds together, and over the single
-  ``gym.make`` environment's;
+  ``gym.make`` environment's; with one thread, its time per world-step over raw ``mj_step``'s
+  (the overhead per world once the numpy work is shared by the worlds);
 - two ``gym.make`` environments in an ``AsyncVectorEnv`` (one process each): env steps/s;
 - (a model with loop closures) the largest weld opening over ``--closure-steps`` random-action
   steps, at every physics substep (``info["closure_pos"]``);
@@ -169,6 +170,8 @@ def main() -> None:
         for (n, t), value in rates.items():
             row[f"batched_{n}w_{t}t_steps_per_s"] = value
             row[f"batched_{n}w_{t}t_over_single"] = value / rate
+            if t == 1:  # one thread: the time per world-step over raw mj_step's
+                row[f"batched_{n}w_1t_overhead_ratio"] = raw / (value * walk.frame_skip)
         if args.warp:
             warp = gym.make_vec(ENV_ID, num_envs=args.warp, actuation=actuation, backend="warp")
             batched_steps(warp, 1)  # compiles the kernels
