@@ -8,9 +8,14 @@ from __future__ import annotations
 
 import crocoddyl
 import numpy as np
+import pinocchio as pin
 import pytest
 
-from parawalk.ocp.residuals import ResidualModelCoMVelocity, ResidualModelFlyHigh
+from parawalk.ocp.residuals import (
+    ResidualModelCoMVelocity,
+    ResidualModelFlyHigh,
+    ResidualModelLoopClosure,
+)
 from parawalk.robots import VARIANTS
 
 
@@ -78,3 +83,24 @@ def test_com_velocity_value(robots) -> None:
     data = residual.createData(crocoddyl.DataCollectorMultibody(robot.model.createData()))
     residual.calc(data, x)
     np.testing.assert_allclose(data.r, [-0.1, 0.0, 0.0], atol=1e-9)
+
+
+def test_loop_closure_derivatives_and_value(robots) -> None:
+    """Zero on the closed nominal pose; off it, the residual is the robot's closure residual and
+    its Jacobian matches finite differences."""
+    robot = robots("complete")
+    state = crocoddyl.StateMultibody(robot.model)
+    residual = ResidualModelLoopClosure(state, robot.closures, 12)
+    data = residual.createData(crocoddyl.DataCollectorMultibody(robot.model.createData()))
+    x = np.concatenate([robot.q0, np.zeros(state.nv)])
+    residual.calc(data, x)
+    assert data.r.shape == (6 * len(robot.closures),) and np.abs(data.r).max() < 1e-9
+    rng = np.random.default_rng(2)
+    dq = np.zeros(state.nv)
+    dq[6:] = 0.05 * rng.normal(size=state.nv - 6)
+    q = pin.integrate(robot.model, robot.q0, dq)  # joints moved apart: the loops open
+    x = np.concatenate([q, rng.normal(size=state.nv)])
+    residual.calc(data, x)
+    np.testing.assert_allclose(data.r, robot.closure_residual(q), atol=1e-12)
+    assert np.abs(data.r).max() > 1e-3
+    _check(residual, state, x)

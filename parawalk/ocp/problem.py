@@ -237,7 +237,16 @@ class WalkingProblem:
             crocoddyl.ActivationModelWeightedQuad(self.state_weights()),
         )
         self._add(costs, "control", crocoddyl.ResidualModelControl(st, nu), w.control)
-        from parawalk.ocp.residuals import ResidualModelCoMVelocity, ResidualModelFlyHigh
+        from parawalk.ocp.residuals import (
+            ResidualModelCoMVelocity,
+            ResidualModelFlyHigh,
+            ResidualModelLoopClosure,
+        )
+
+        if self.robot.closures:
+            self._add(
+                costs, "closure", ResidualModelLoopClosure(st, self.robot.closures, nu), w.closure
+            )
 
         self._add(
             costs,

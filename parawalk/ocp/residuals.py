@@ -5,8 +5,11 @@
 * :class:`ResidualModelFlyHigh`: ``r = exp(-slope (z - z_ground)) * v_xy`` (2), the horizontal
   velocity of a swing foot weighted by an exponential of its altitude: it is cheap to move the
   foot forward only once it is lifted, which makes the foot lift without an altitude target.
+* :class:`ResidualModelLoopClosure`: ``r = Log(1M2)`` of every loop closure (6 per closure), the
+  position-level opening of the loops, which the closed-loop dynamics only hold at the
+  acceleration level (Baumgarte gains), so that a cost can keep them shut.
 
-Both compute on a private Pinocchio data: they need the kinematic derivatives
+They compute on a private Pinocchio data: they need the kinematic derivatives
 (``computeForwardKinematicsDerivatives``), which neither Crocoddyl's contact dynamics nor the
 closed-loop action model leave in the shared data, and computing them privately keeps the
 shared data untouched for the other costs. That data is a scratch space, one per model and per
@@ -23,6 +26,8 @@ import threading
 import crocoddyl
 import numpy as np
 import pinocchio as pin
+
+from parawalk.robots.closed_loop_kinematics import closure_jacobian, closure_residual
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 LOCAL = pin.ReferenceFrame.LOCAL
@@ -167,6 +172,60 @@ class ResidualDataFlyHigh(crocoddyl.ResidualDataAbstract):
         self.zero_a = np.zeros(model.state.nv)
         self.weight = 1.0
         self.vxy = np.zeros(2)
+
+    @property
+    def pinocchio(self) -> pin.Data:
+        """The calling thread's scratch data of the model."""
+        return scratch_data(self.model_pinocchio)
+
+
+class ResidualModelLoopClosure(crocoddyl.ResidualModelAbstract):
+    """Stacked ``Log(1M2)`` of the loop closures (6 rows each): zero when every loop is shut.
+
+    Args:
+        state: multibody state of the complete model.
+        closures: the loop closures (``RigidConstraintModel``, as the robot's).
+        nu: control dimension.
+    """
+
+    def __init__(
+        self,
+        state: crocoddyl.StateMultibody,
+        closures: list[pin.RigidConstraintModel],
+        nu: int,
+    ) -> None:
+        crocoddyl.ResidualModelAbstract.__init__(
+            self, state, 6 * len(closures), nu, True, False, False
+        )
+        self.closures = list(closures)
+
+    def calc(
+        self, data: ResidualDataLoopClosure, x: np.ndarray, u: np.ndarray | None = None
+    ) -> None:
+        """Residual: the closures' relative placements' logarithms."""
+        model, nq = self.state.pinocchio, self.state.nq
+        data.r[:] = closure_residual(model, data.pinocchio, self.closures, x[:nq])
+
+    def calcDiff(
+        self, data: ResidualDataLoopClosure, x: np.ndarray, u: np.ndarray | None = None
+    ) -> None:
+        """Jacobian with respect to the configuration (the velocity does not enter)."""
+        model, nq, nv = self.state.pinocchio, self.state.nq, self.state.nv
+        data.Rx[:, :nv] = closure_jacobian(model, data.pinocchio, self.closures, x[:nq])[1]
+
+    def createData(self, collector: crocoddyl.DataCollectorAbstract) -> ResidualDataLoopClosure:
+        """The residual's data."""
+        return ResidualDataLoopClosure(self, collector)
+
+
+class ResidualDataLoopClosure(crocoddyl.ResidualDataAbstract):
+    """Data of :class:`ResidualModelLoopClosure`."""
+
+    def __init__(
+        self, model: ResidualModelLoopClosure, collector: crocoddyl.DataCollectorAbstract
+    ) -> None:
+        crocoddyl.ResidualDataAbstract.__init__(self, model, collector)
+        self.model_pinocchio = model.state.pinocchio
 
     @property
     def pinocchio(self) -> pin.Data:

@@ -48,6 +48,10 @@ class CostWeights:
         friction_margin: fraction by which the OCP's cone is tighter than ``friction_mu``.
         cop_half_size: half-size of the square sole the CoP must stay in (m).
         terminal_state: terminal state toward the nominal pose moved by the walk.
+        closure: the loops' opening, ``Log(1M2)`` of every closure (complete model): the
+            closed-loop dynamics hold the loops at the acceleration level only (Baumgarte
+            gains), and on stairs the optima let them drift open to pass the knee's dead
+            centre; 0 leaves the loops to the dynamics, as the reference OCP does.
         base_q: importances of the base position and orientation (x, y, z, roll, pitch, yaw).
         base_v: importances of the base linear and angular velocity.
     """
@@ -68,6 +72,7 @@ class CostWeights:
     friction_margin: float = 0.1
     cop_half_size: float = 0.05
     terminal_state: float = 100.0
+    closure: float = 0.0
     base_q: tuple[float, ...] = (0.0, 5.0, 0.0, 50.0, 50.0, 50.0)
     base_v: tuple[float, ...] = (0.0, 0.0, 0.0, 3.0, 3.0, 1.0)
 
