@@ -23,8 +23,8 @@ from parawalk.envs.config import (
 )
 from parawalk.envs.reference import standing
 from parawalk.envs.walk_env import WalkEnv
-from parawalk.gaits.feasibility import InfeasibleGaitError
-from parawalk.gaits.reference_gait import default_gait_path
+from parawalk.gaits.feasibility import InfeasibleGaitError, gait_feasibility
+from parawalk.gaits.reference_gait import ReferenceGait, default_gait_path
 from parawalk.robots import DEFAULT_ROBOT, ROBOTS, VARIANTS, robot_cfg
 from parawalk.utils.config import from_dict, to_dict
 
@@ -143,6 +143,34 @@ def test_registered_ids_and_horizon() -> None:
         env = gym.make(env_id("Walk", robot), gait="standing")
         assert env.unwrapped.cfg.robot == robot
         env.close()
+
+
+@pytest.mark.parametrize("task", list(TASKS))
+@pytest.mark.parametrize("actuation", ACTUATIONS)
+def test_every_task_imitates_its_shipped_motion(task: str, actuation: str) -> None:
+    """Each registered task, on both models: its shipped reference (feasible, of the task's speed),
+    reset, a few steps, and Gymnasium's checks."""
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make(env_id(task), actuation=actuation)
+    inner = env.unwrapped
+    motion = TASKS[task].config.motion
+    assert inner.cfg.motion == motion
+    gait = ReferenceGait.load(default_gait_path(actuation, inner.cfg.robot, motion))
+    assert gait_feasibility(gait.metadata).feasible and gait.variant == actuation
+    assert inner.reference.speed == pytest.approx(gait.metadata["speed"])
+    obs, _ = env.reset(seed=0)
+    assert obs[inner.observation_index("command_speed")] == pytest.approx(inner.reference.speed)
+    for _ in range(5):
+        obs, reward, terminated, truncated, info = env.step(np.zeros(env.action_space.shape))
+        assert np.isfinite(obs).all() and np.isfinite(reward) and not info["unstable"]
+    env.close()
+    check_env(WalkEnv(TASKS[task].config, actuation=actuation), skip_render_check=True)
+
+
+def test_an_unknown_or_missing_motion_is_refused() -> None:
+    with pytest.raises(ValueError, match="walk_fast"):
+        WalkEnv(TaskCfg(motion="run"))
 
 
 def test_the_env_and_the_time_limit_truncate_at_the_same_step() -> None:

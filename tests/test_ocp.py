@@ -13,6 +13,7 @@ from parawalk.experiments.paper_comparison import Case, findings, finished_recor
 from parawalk.experiments.paper_comparison.runner import _worker
 from parawalk.gaits import Gait, ReferenceGait, default_gait_path
 from parawalk.gaits.feasibility import gait_feasibility
+from parawalk.gaits.reference_gait import MOTIONS
 from parawalk.ocp import CostWeights, OcpCfg, WalkingProblem, lift, solution_gait
 from parawalk.ocp.solve import gait_metrics, solve, solve_gait
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS, load
@@ -282,8 +283,9 @@ def test_each_infeasibility_is_named(metadata: dict, reason: str) -> None:
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
-def test_the_shipped_walks_are_feasible(variant: str) -> None:
-    gait = ReferenceGait.load(default_gait_path(variant))
+@pytest.mark.parametrize("motion", MOTIONS)
+def test_the_shipped_walks_are_feasible(variant: str, motion: str) -> None:
+    gait = ReferenceGait.load(default_gait_path(variant, motion=motion))
     assert gait_feasibility(gait.metadata).feasible
 
 

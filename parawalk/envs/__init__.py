@@ -39,13 +39,23 @@ class Task:
     #: Gymnasium vector entry point: many worlds of the task in one object (``gym.make_vec``
     #: with ``vectorization_mode="vector_entry_point"``)
     vector_entry_point: str
-    #: the task's configuration dataclass; its defaults give ``max_episode_steps``
-    config: type[TaskCfg]
+    #: the task's configuration (the environment's default ``config``); it gives
+    #: ``max_episode_steps``
+    config: TaskCfg
 
 
 #: the tasks, by the name their Gymnasium ids start with
 TASKS: dict[str, Task] = {
-    "Walk": Task("parawalk.envs.walk_env:WalkEnv", "parawalk.envs.batched:BatchedWalkEnv", TaskCfg)
+    # the reference walk, 0.5 m/s on flat ground
+    "Walk": Task(
+        "parawalk.envs.walk_env:WalkEnv", "parawalk.envs.batched:BatchedWalkEnv", TaskCfg()
+    ),
+    # the fast walk, 0.7 m/s: the paper's simplified solution is no longer liftable there
+    "WalkFast": Task(
+        "parawalk.envs.walk_env:WalkEnv",
+        "parawalk.envs.batched:BatchedWalkEnv",
+        TaskCfg(motion="walk_fast"),
+    ),
 }
 
 
@@ -64,8 +74,11 @@ ENV_ID = env_id("Walk")
 def register_envs() -> None:
     """Register every task, on the default robot and on each robot (idempotent)."""
     for name, task in TASKS.items():
-        steps = task.config().max_episode_steps
-        ids = {env_id(name): {}} | {env_id(name, robot): {"robot": robot} for robot in ROBOTS}
+        steps = task.config.max_episode_steps
+        base = {"config": task.config}
+        ids = {env_id(name): base} | {
+            env_id(name, robot): base | {"robot": robot} for robot in ROBOTS
+        }
         for id_, kwargs in ids.items():
             if id_ not in gym.registry:
                 gym.register(

@@ -181,7 +181,7 @@ def _complete_reference(gait: Path | None, task: TaskCfg, policy: dict) -> Refer
     from parawalk.training.transfer import complete_gait_from_serial
 
     source = gait or task.gait or policy.get("reference")
-    path = Path(source) if source else default_gait_path("simplified", task.robot)
+    path = Path(source) if source else default_gait_path("simplified", task.robot, task.motion)
     serial = ReferenceGait.load(path)
     if serial.variant == "complete":
         return serial

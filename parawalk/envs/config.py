@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
+from parawalk.gaits.reference_gait import Motion
 from parawalk.robots import DEFAULT_ROBOT, Variant
 
 
@@ -167,9 +168,14 @@ class TaskCfg:
     #: the model simulated, a variant of :data:`parawalk.robots.VARIANTS`: ``"complete"``
     #: (motors through the linkages) or ``"simplified"`` (serial joints)
     actuation: Variant = "complete"
-    #: reference gait file (``.npz``); ``None``: the robot's shipped walk of the actuation if
-    #: there is one, else standing; ``"standing"``: a standing reference at the nominal pose
+    #: reference gait file (``.npz``); ``None``: the robot's shipped ``motion`` of the actuation
+    #: (a shipped walk missing: standing); ``"standing"``: a standing reference at the nominal
+    #: pose
     gait: str | None = None
+    #: the shipped reference imitated when ``gait`` is ``None``, one of
+    #: :data:`parawalk.gaits.reference_gait.MOTIONS`: ``"walk"`` (0.5 m/s, ``parawalk/Walk-v0``)
+    #: or ``"walk_fast"`` (0.7 m/s, ``parawalk/WalkFast-v0``)
+    motion: Motion = "walk"
     #: imitate a reference gait marked infeasible (not converged, over a torque limit, out of
     #: the friction cone or the sole, loops open: :mod:`parawalk.gaits.feasibility`); refused
     #: by default, since such a motion is not one the robot can make

@@ -252,10 +252,11 @@ def load_reference(
     duration: float = 10.0,
     extend: bool = True,
     allow_infeasible: bool = False,
+    motion: str = "walk",
 ) -> ReferenceMotion:
-    """A :class:`ReferenceMotion` from ``source``: ``None`` (the shipped walking gait of the
-    variant if present, else :func:`standing`), ``"standing"``, a gait file path, a gait object,
-    or a :class:`ReferenceMotion` (returned as is).
+    """A :class:`ReferenceMotion` from ``source``: ``None`` (the shipped ``motion`` of the
+    variant; without a shipped walk, :func:`standing`), ``"standing"``, a gait file path, a gait
+    object, or a :class:`ReferenceMotion` (returned as is).
 
     ``duration`` is the length wanted (s): the standing reference lasts that long, and with
     ``extend`` a shorter walking gait (one whose metadata gives its step timing, as the OCP
@@ -269,13 +270,19 @@ def load_reference(
     closure manifold takes about a second, and vector environments in one process share it.
 
     Raises:
-        FileNotFoundError: no gait file at ``source``.
+        FileNotFoundError: no gait file at ``source``, or no shipped ``motion`` other than the
+            walk for the robot.
         InfeasibleGaitError: the gait is marked infeasible and ``allow_infeasible`` is false.
     """
     if isinstance(source, ReferenceMotion):
         return source
     if source is None:
-        path = default_gait_path(robot.variant, robot.name)
+        path = default_gait_path(robot.variant, robot.name, motion)
+        if not path.is_file() and motion != "walk":
+            raise FileNotFoundError(
+                f"no shipped {motion!r} reference for the {robot.name} {robot.variant} model "
+                f"({path.name}): give a gait file"
+            )
         source = path if path.is_file() else "standing"
     if isinstance(source, str) and source == "standing":
         return standing(robot, duration)

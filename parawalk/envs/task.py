@@ -130,6 +130,7 @@ class WalkTask:
             duration=horizon if np.isfinite(horizon) else 10.0,
             extend=cfg.extend_reference,
             allow_infeasible=cfg.allow_infeasible_reference,
+            motion=cfg.motion,
         )
         self.frame_skip = cfg.sim.frame_skip
         self.dt = self.model.opt.timestep * self.frame_skip

@@ -60,7 +60,8 @@ def check_actions(actions: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
 
 
 class WalkEnv(gym.Env):
-    """A parallel biped imitating an optimal-control gait (``parawalk/Walk-v0``).
+    """A parallel biped imitating an optimal-control gait (``parawalk/Walk-v0``: 0.5 m/s;
+    ``parawalk/WalkFast-v0``: 0.7 m/s; see :data:`parawalk.envs.TASKS`).
 
     The robot (``TaskCfg.robot``, a name of :data:`parawalk.robots.ROBOTS`) is simulated in
     MuJoCo with its leg-linkage loops closed by ``weld`` equality constraints (the complete
@@ -77,8 +78,9 @@ class WalkEnv(gym.Env):
     below override its fields.
 
     **Reference.** An OCP gait of the same model (:mod:`parawalk.envs.reference`): by default the
-    robot's shipped walk of the actuation (``parawalk.gaits.reference_gait.default_gait_path``),
-    else a standing reference at the nominal pose with gravity-compensation torques. Episodes
+    robot's shipped ``TaskCfg.motion`` of the actuation (``walk`` or ``walk_fast``,
+    ``parawalk.gaits.reference_gait.default_gait_path``); without a shipped walk, a standing
+    reference at the nominal pose with gravity-compensation torques. Episodes
     start at a random time of the reference (reference state initialisation) on its state,
     which is closed for the complete model.
 

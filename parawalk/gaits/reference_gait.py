@@ -48,7 +48,7 @@ import zipfile
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, get_args
 
 import numpy as np
 import pinocchio as pin
@@ -76,9 +76,23 @@ class GaitFileError(ValueError):
     """A gait file is missing, malformed or of another format version."""
 
 
-def default_gait_path(variant: str, robot: str = DEFAULT_ROBOT) -> Path:
-    """Path of the reference walk shipped with the package for a robot variant."""
-    return ASSETS / f"{robot}_{variant}_walk.npz"
+#: the reference motions shipped per robot and variant (``<robot>_<variant>_<motion>.npz``): the
+#: walk at 0.5 m/s, and the fast walk at 0.7 m/s, where the paper's simplified solution stops
+#: being liftable onto the complete model
+Motion = Literal["walk", "walk_fast"]
+MOTIONS: tuple[str, ...] = get_args(Motion)
+
+
+def default_gait_path(variant: str, robot: str = DEFAULT_ROBOT, motion: str = "walk") -> Path:
+    """Path of a reference motion (:data:`MOTIONS`) shipped with the package for a robot
+    variant.
+
+    Raises:
+        ValueError: an unknown motion (the message lists them).
+    """
+    if motion not in MOTIONS:
+        raise ValueError(f"unknown reference motion {motion!r}; motions: {', '.join(MOTIONS)}")
+    return ASSETS / f"{robot}_{variant}_{motion}.npz"
 
 
 def cycle_phase(

@@ -62,7 +62,9 @@ def serial_gait_path(run: RunCfg) -> Path:
     from parawalk.gaits.reference_gait import default_gait_path
 
     task = run.task
-    return Path(task.gait) if task.gait else default_gait_path("simplified", task.robot)
+    return (
+        Path(task.gait) if task.gait else default_gait_path("simplified", task.robot, task.motion)
+    )
 
 
 def make_eval_env(

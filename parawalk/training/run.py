@@ -191,10 +191,10 @@ def _reference(run: RunCfg, run_dir: Path) -> RunCfg:
     from parawalk.gaits.reference_gait import default_gait_path
     from parawalk.training.transfer import complete_gait_path
 
-    if default_gait_path("complete", task.robot).is_file():
+    if default_gait_path("complete", task.robot, task.motion).is_file():
         return run
     run_dir.mkdir(parents=True, exist_ok=True)
-    serial = default_gait_path("simplified", task.robot)
+    serial = default_gait_path("simplified", task.robot, task.motion)
     gait = str(complete_gait_path(serial, run_dir, task.robot))
     return dataclasses.replace(run, task=dataclasses.replace(task, gait=gait))
 
