@@ -169,6 +169,8 @@ def test_the_round_trip_covers_every_configuration_class():
         _config_types(cfg, covered)
     defined = set()
     for module_info in pkgutil.walk_packages(parawalk.__path__, "parawalk."):
+        if module_info.name.endswith(".__main__"):  # importing one runs its program
+            continue
         module = importlib.import_module(module_info.name)
         for obj in vars(module).values():
             if (

@@ -4,6 +4,7 @@ is consistent, the simplified variant is the complete one frozen, and bad input 
 from __future__ import annotations
 
 import csv
+import re
 from pathlib import Path
 
 import mujoco
@@ -297,11 +298,23 @@ def test_bad_input_is_named(tmp_path):
         load("battobot").project(np.zeros(61), hold="knees")
 
 
+def _tokens(text: str) -> tuple[list[str], np.ndarray]:
+    """The text with every number replaced by a marker, and the numbers."""
+    pattern = r"-?\d+(?:\.\d+)?(?:e-?\d+)?"
+    return re.split(pattern, text), np.array([float(x) for x in re.findall(pattern, text)])
+
+
 def test_committed_assets_are_up_to_date(tmp_path):
+    """The committed MJCF files are what the description generates: the same text, and the same
+    numbers to 1e-12 (the keyframe's closed loops come from a Newton projection, whose last
+    digits follow the linear-algebra build)."""
     texts = battobot.generate(out_dir=tmp_path)
     for variant, text in texts.items():
-        committed = battobot.VARIANT_FILES[variant].read_text()
-        assert committed == text, f"{battobot.VARIANT_FILES[variant].name} is stale: regenerate it"
+        name = battobot.VARIANT_FILES[variant].name
+        words, numbers = _tokens(text)
+        words_c, numbers_c = _tokens(battobot.VARIANT_FILES[variant].read_text())
+        assert words_c == words and numbers_c.shape == numbers.shape, f"{name} is stale"
+        np.testing.assert_allclose(numbers_c, numbers, rtol=1e-12, atol=1e-12, err_msg=name)
 
 
 def test_model_cli_prints_summary_and_writes_plot(tmp_path, capsys):
