@@ -85,3 +85,23 @@ def test_complete_state_and_ratio(robots) -> None:
 def test_lifting_needs_complete_model(robots, simplified_walk: ReferenceGait) -> None:
     with pytest.raises(ValueError, match="complete model"):
         lift(robots("simplified"), simplified_walk)
+
+
+def test_a_serial_walk_out_of_the_linkages_range_converts_to_the_nearest_closed_motion() -> None:
+    """The shipped fast simplified walk leaves the ankle rods' range at one node: converted for
+    the complete robot (as a simplified policy is deployed), that node gets the closest closed
+    configuration and the metadata names it; every other node moves the serial joints as the
+    simplified walk does."""
+    from parawalk.gaits import default_gait_path
+    from parawalk.robots import load
+    from parawalk.training.transfer import complete_gait_from_serial
+
+    robot = load("battobot", "complete")
+    serial = ReferenceGait.load(default_gait_path("simplified", motion="walk_fast"))
+    gait = complete_gait_from_serial(serial, robot)
+    assert gait.metadata["unreachable_nodes"] == [200]
+    assert 0.0 < gait.metadata["unreachable_serial_error_max"] < 0.1
+    assert max(np.abs(robot.closure_residual(q)).max() for q in gait.q) < 1e-9
+    index = robot.q_index(robot.serial_joints)
+    reached = np.delete(np.arange(len(gait.t)), 200)
+    np.testing.assert_allclose(gait.q[reached][:, index], serial.serial_q[reached], atol=1e-8)

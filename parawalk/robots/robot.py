@@ -131,10 +131,12 @@ class Robot:
 
     def project(self, q: np.ndarray, hold: str = "motors", **kwargs) -> np.ndarray:
         """Closest closed configuration to ``q`` holding the base and the ``"motors"`` or the
-        ``"serial"`` joints fixed. Raises :class:`ClosureError` outside the linkage's range."""
-        fixed = {"motors": self.motor_v, "serial": self.serial_v}
+        ``"serial"`` joints fixed, or the base alone (``"base"``: every joint moves, by the
+        least change; a closed configuration exists near any ``q`` the linkages nearly reach).
+        Raises :class:`ClosureError` outside the linkage's range."""
+        fixed = {"motors": self.motor_v, "serial": self.serial_v, "base": np.zeros(0, int)}
         if hold not in fixed:
-            raise ValueError(f"hold must be 'motors' or 'serial', not {hold!r}")
+            raise ValueError(f"hold must be 'motors', 'serial' or 'base', not {hold!r}")
         return clk.project(
             self.model, self.closures, q, np.concatenate([self.base_v, fixed[hold]]), **kwargs
         )[0]

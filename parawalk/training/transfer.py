@@ -36,9 +36,16 @@ SERIAL_TERMS = {"joint_pos": "serial_joint_pos", "joint_vel": "serial_joint_vel"
 def complete_gait_from_serial(gait: ReferenceGait, robot: Robot) -> ReferenceGait:
     """The gait of ``robot`` (its complete model) that moves the serial joints as ``gait`` does.
 
+    A node whose serial configuration the linkages cannot reach (a simplified walk can leave
+    their range) gets the closest closed configuration, every joint moving by the least change
+    (``robot.project(..., hold="base")``): the complete robot's reference then departs from the
+    simplified motion there, and the metadata says where and by how much
+    (``unreachable_nodes``, ``unreachable_serial_error_max``).
+
     Raises:
         ValueError: ``gait`` is not a serial (simplified) gait.
-        parawalk.robots.ClosureError: a node lies outside the linkages' range.
+        parawalk.robots.ClosureError: a node is too far outside the linkages' range for any
+            closed configuration near it.
     """
     if gait.variant != "simplified":
         raise ValueError(f"expected a simplified-model gait, got variant {gait.variant!r}")
@@ -46,9 +53,18 @@ def complete_gait_from_serial(gait: ReferenceGait, robot: Robot) -> ReferenceGai
         raise ValueError(f"expected a complete model, got variant {robot.variant!r}")
     q = np.empty((len(gait.t), robot.model.nq))
     guess = robot.q0.copy()
+    serial_q = robot.q_index(robot.serial_joints)
+    unreachable, error = [], 0.0
     for k, serial in enumerate(gait.serial_q):
         guess[:7] = gait.q[k, :7]
-        q[k] = guess = robot.inverse_kinematics(serial, q_guess=guess)
+        try:
+            q[k] = guess = robot.inverse_kinematics(serial, q_guess=guess)
+        except ClosureError:
+            target = guess.copy()
+            target[serial_q] = serial
+            q[k] = guess = robot.project(target, hold="base")
+            unreachable.append(k)
+            error = max(error, float(np.abs(q[k, serial_q] - serial).max()))
     v = np.empty((len(gait.t), robot.model.nv))
     for k in range(len(gait.t) - 1):
         v[k] = pin.difference(robot.model, q[k], q[k + 1]) / (gait.t[k + 1] - gait.t[k])
@@ -61,6 +77,9 @@ def complete_gait_from_serial(gait: ReferenceGait, robot: Robot) -> ReferenceGai
         "variant": "complete",
         "converted_from": "simplified gait by closed-loop inverse kinematics",
     }
+    if unreachable:
+        metadata["unreachable_nodes"] = unreachable
+        metadata["unreachable_serial_error_max"] = error
     return ReferenceGait(
         t=gait.t.copy(),
         q=q,
