@@ -23,7 +23,8 @@ import pinocchio as pin
 from parawalk.dynamics import KinematicConstraint
 from parawalk.gaits import Gait
 from parawalk.ocp import OcpCfg, WalkingProblem
-from parawalk.ocp.solve import lifted_guess, limit_blas_threads, make_solver, solve
+from parawalk.ocp.fddp import limit_blas_threads, make_solver, solve
+from parawalk.ocp.solve import lifted_guess
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS, load
 
 

@@ -9,8 +9,8 @@ import pytest
 
 from parawalk.gaits import Gait, GaitLayout, ReferenceGait
 from parawalk.ocp import WalkingProblem, lift, solution_gait
+from parawalk.ocp.fddp import solve
 from parawalk.ocp.lifting import complete_state, linkage_ratios
-from parawalk.ocp.solve import solve
 from parawalk.robots import ClosureError
 
 

@@ -15,7 +15,8 @@ from parawalk.gaits import Gait, ReferenceGait, default_gait_path
 from parawalk.gaits.feasibility import gait_feasibility
 from parawalk.gaits.reference_gait import MOTIONS
 from parawalk.ocp import CostWeights, OcpCfg, WalkingProblem, lift, solution_gait
-from parawalk.ocp.solve import gait_metrics, solve, solve_gait
+from parawalk.ocp.fddp import solve
+from parawalk.ocp.solve import gait_metrics, solve_gait
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS, load
 from parawalk.utils.config import from_dict, to_dict
 

@@ -6,8 +6,9 @@
 * :class:`OcpCfg` (:mod:`~parawalk.ocp.config`): one walking OCP as data, with its
   :class:`CostWeights` and :class:`ModelOptions` (:mod:`~parawalk.ocp.weights`);
 * :class:`WalkingProblem` (:mod:`~parawalk.ocp.problem`): the shooting problem and its initial
-  guess; :func:`solve` / :func:`solve_gait` (:mod:`~parawalk.ocp.solve`); the solution as a
-  reference gait (:mod:`~parawalk.ocp.export`);
+  guess; :func:`solve` (FDDP, :mod:`~parawalk.ocp.fddp`) and :func:`solve_gait` (the walk of an
+  ``OcpCfg`` as a gait, :mod:`~parawalk.ocp.solve`); the solution as a reference gait
+  (:mod:`~parawalk.ocp.export`);
 * :func:`lift` (:mod:`~parawalk.ocp.lifting`): a simplified motion on the complete model.
 
 ``Gait`` and ``ContactSchedule`` live in :mod:`parawalk.gaits` and are re-exported here.
@@ -21,10 +22,11 @@ from parawalk.ocp.action_model import (
 from parawalk.ocp.actuation import ActuationModelJointSelection
 from parawalk.ocp.config import OcpCfg
 from parawalk.ocp.export import solution_gait
+from parawalk.ocp.fddp import SolveResult, solve
 from parawalk.ocp.lifting import LiftingResult, lift
 from parawalk.ocp.problem import WalkingProblem
 from parawalk.ocp.residuals import ResidualModelCoMVelocity, ResidualModelFlyHigh
-from parawalk.ocp.solve import SolveResult, solve, solve_gait
+from parawalk.ocp.solve import solve_gait
 from parawalk.ocp.weights import CostWeights, ModelOptions
 
 __all__ = [

@@ -427,7 +427,7 @@ def lift(
     """
     import time
 
-    from parawalk.ocp.solve import limit_blas_threads
+    from parawalk.ocp.fddp import limit_blas_threads
 
     if robot.variant != "complete" or not robot.closures:
         raise ValueError(f"lifting needs the complete model, got {robot.name}/{robot.variant}")
