@@ -13,8 +13,8 @@ from importlib import metadata
 from pathlib import Path
 from typing import IO, Any
 
+#: the third-party packages whose versions a result records (beside parawalk's own)
 TRACKED_PACKAGES = (
-    "parawalk",
     "pin",
     "crocoddyl",
     "mujoco",
@@ -76,7 +76,11 @@ def read_json(path: str | Path, what: str) -> dict[str, Any]:
 
 def versions() -> dict[str, str]:
     """Versions of Python and of the packages that shape the results."""
-    out = {"python": platform.python_version(), "platform": platform.platform()}
+    from parawalk import __version__
+
+    # the source's own version: an editable install's metadata keeps the one it was built with
+    out = {"parawalk": __version__}
+    out |= {"python": platform.python_version(), "platform": platform.platform()}
     for name in TRACKED_PACKAGES:
         try:
             out[name] = metadata.version(name)
