@@ -212,12 +212,14 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
             info[key][ids] = values
             info[f"_{key}"] = np.ones(n, bool)
         # the reset worlds' info has no step entries
+        stepped = np.ones(n, bool)
+        stepped[ids] = False
         for key in ("unstable", "termination"):
             if key in info:
-                info[f"_{key}"] = info[f"_{key}"] & ~np.isin(np.arange(n), ids)
+                info[f"_{key}"] = info[f"_{key}"] & stepped
         terms = info["reward_terms"]
         for k in [k for k in terms if not k.startswith("_")]:
-            terms[f"_{k}"] = terms[f"_{k}"] & ~np.isin(np.arange(n), ids)
+            terms[f"_{k}"] = terms[f"_{k}"] & stepped
         return info
 
     def close_extras(self, **kwargs: Any) -> None:

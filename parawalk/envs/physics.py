@@ -43,10 +43,8 @@ class BatchPhysics:
         self.qpos = self._batch.bind("qpos")
         self.qvel = self._batch.bind("qvel")
         self._ctrl = self._batch.bind("ctrl")
-        self._warmstart = self._batch.bind("qacc_warmstart")
-        self._time = self._batch.bind("time")
         self.sensordata = self._batch.bind("sensordata")
-        self._records: dict[str, np.ndarray] = {}
+        self._substeps: np.ndarray | None = None  # the records' buffer, reused step to step
 
     @property
     def nthread(self) -> int:
@@ -85,19 +83,17 @@ class BatchPhysics:
         """
         nstep = ctrl.shape[1]
         before = self._warnings()
-        out = self._records.get("sensordata")
-        if out is None or out.shape[1] != nstep:
-            out = None
+        reuse = self._substeps is not None and self._substeps.shape[1] == nstep
         records = self._batch.rollout(
             nstep,
             control=ctrl,
             record=("sensordata",),
-            out=None if out is None else {"sensordata": out},
+            out={"sensordata": self._substeps} if reuse else None,
         )
-        self._records["sensordata"] = records["sensordata"]
+        self._substeps = records["sensordata"]
         self._batch.forward(stage=mujoco.mjtStage.mjSTAGE_VEL)
         unstable = (self._warnings() > before) | ~np.isfinite(self.qpos).all(axis=1)
-        return records["sensordata"], unstable
+        return self._substeps, unstable
 
     def _warnings(self) -> np.ndarray:
         """Count of divergence warnings per world."""

@@ -104,7 +104,7 @@ def feet_pos(c: RewardContext) -> np.ndarray:
     """
     feet = c.sim.feet - c.sim.base_pos[..., None, :]
     feet_ref = c.ref.feet - c.ref.base_pos[..., None, :]
-    return _mean_square((feet - feet_ref).reshape(*feet.shape[:-2], -1)) * feet.shape[-1]
+    return _square(feet - feet_ref).sum(axis=-1) / feet.shape[-2]
 
 
 def com(c: RewardContext) -> np.ndarray:

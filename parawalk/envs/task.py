@@ -200,7 +200,7 @@ class WalkTask:
         return observations.WorldState(
             qpos=self.physics.qpos[ids],
             qvel=self.physics.qvel[ids],
-            base_rot=sensordata[:, self.sensors.base_axes].transpose(0, 2, 1),
+            base_rot=self.base_rotations(ids),
             feet_force=sensordata[:, self.sensors.foot_force],
             previous_action=self.action[ids],
             speed=np.full(len(sensordata), self.reference.speed),
@@ -254,11 +254,9 @@ class WalkTask:
         term = self.cfg.termination
         qpos = np.empty((len(ids), self.model.nq))
         qvel = np.empty((len(ids), self.model.nv))
-        randomised = False
         for row, (world, rng, time) in enumerate(zip(ids, rngs, times, strict=True)):
             model = self.models[world] if len(self.models) > 1 else self.models[0]
             self.latency[world] = self._randomizer.sample(model, rng).latency_steps
-            randomised |= self.cfg.randomization.enabled
             latest = max(0.0, self.reference.duration - term.min_remaining_s)
             if rng.uniform() < term.reset_at_start_prob:
                 latest = 0.0
@@ -274,7 +272,7 @@ class WalkTask:
                 v = self.robot.project_velocity(q, self.robot.qvel_to_v(qpos[row], qvel[row]))
                 qpos[row], qvel[row] = self.robot.q_to_qpos(q), self.robot.v_to_qvel(q, v)
             self.time[world], self.elapsed[world] = t0, 0
-        if randomised:
+        if self.cfg.randomization.enabled:  # the worlds' models were edited
             self._set_models()
         self.action[ids] = 0.0
         self.ctrl[ids] = self._targets(self.reference_states(ids=ids), self.action[ids])

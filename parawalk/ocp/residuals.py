@@ -46,6 +46,22 @@ def scratch_data(model: pin.Model) -> pin.Data:
     return entry[1]
 
 
+class ScratchResidualData(crocoddyl.ResidualDataAbstract):
+    """Data of a residual that computes on the thread's scratch Pinocchio data (see the module
+    docstring) rather than on the collector's."""
+
+    def __init__(
+        self, model: crocoddyl.ResidualModelAbstract, collector: crocoddyl.DataCollectorAbstract
+    ) -> None:
+        crocoddyl.ResidualDataAbstract.__init__(self, model, collector)
+        self.model_pinocchio = model.state.pinocchio
+
+    @property
+    def pinocchio(self) -> pin.Data:
+        """The calling thread's scratch data of the model."""
+        return scratch_data(self.model_pinocchio)
+
+
 class ResidualModelCoMVelocity(crocoddyl.ResidualModelAbstract):
     """Centre-of-mass velocity minus a reference, in the world frame.
 
@@ -83,20 +99,14 @@ class ResidualModelCoMVelocity(crocoddyl.ResidualModelAbstract):
         return ResidualDataCoMVelocity(self, collector)
 
 
-class ResidualDataCoMVelocity(crocoddyl.ResidualDataAbstract):
+class ResidualDataCoMVelocity(ScratchResidualData):
     """Data of :class:`ResidualModelCoMVelocity`."""
 
     def __init__(
         self, model: ResidualModelCoMVelocity, collector: crocoddyl.DataCollectorAbstract
     ) -> None:
-        crocoddyl.ResidualDataAbstract.__init__(self, model, collector)
-        self.model_pinocchio = model.state.pinocchio
+        ScratchResidualData.__init__(self, model, collector)
         self.zero_a = np.zeros(model.state.nv)
-
-    @property
-    def pinocchio(self) -> pin.Data:
-        """The calling thread's scratch data of the model."""
-        return scratch_data(self.model_pinocchio)
 
 
 class ResidualModelFlyHigh(crocoddyl.ResidualModelAbstract):
@@ -160,23 +170,17 @@ class ResidualModelFlyHigh(crocoddyl.ResidualModelAbstract):
         return ResidualDataFlyHigh(self, collector)
 
 
-class ResidualDataFlyHigh(crocoddyl.ResidualDataAbstract):
+class ResidualDataFlyHigh(ScratchResidualData):
     """Data of :class:`ResidualModelFlyHigh`: the altitude weight and the horizontal velocity
     of the last ``calc``."""
 
     def __init__(
         self, model: ResidualModelFlyHigh, collector: crocoddyl.DataCollectorAbstract
     ) -> None:
-        crocoddyl.ResidualDataAbstract.__init__(self, model, collector)
-        self.model_pinocchio = model.state.pinocchio
+        ScratchResidualData.__init__(self, model, collector)
         self.zero_a = np.zeros(model.state.nv)
         self.weight = 1.0
         self.vxy = np.zeros(2)
-
-    @property
-    def pinocchio(self) -> pin.Data:
-        """The calling thread's scratch data of the model."""
-        return scratch_data(self.model_pinocchio)
 
 
 class ResidualModelLoopClosure(crocoddyl.ResidualModelAbstract):
@@ -218,16 +222,10 @@ class ResidualModelLoopClosure(crocoddyl.ResidualModelAbstract):
         return ResidualDataLoopClosure(self, collector)
 
 
-class ResidualDataLoopClosure(crocoddyl.ResidualDataAbstract):
+class ResidualDataLoopClosure(ScratchResidualData):
     """Data of :class:`ResidualModelLoopClosure`."""
 
     def __init__(
         self, model: ResidualModelLoopClosure, collector: crocoddyl.DataCollectorAbstract
     ) -> None:
-        crocoddyl.ResidualDataAbstract.__init__(self, model, collector)
-        self.model_pinocchio = model.state.pinocchio
-
-    @property
-    def pinocchio(self) -> pin.Data:
-        """The calling thread's scratch data of the model."""
-        return scratch_data(self.model_pinocchio)
+        ScratchResidualData.__init__(self, model, collector)
