@@ -13,10 +13,13 @@ place they are defined. This file only assembles them:
 - ``parawalk train`` / ``eval`` / ``export`` / ``bench``: PPO (:mod:`parawalk.training.cli`);
 - ``parawalk demo``: the main job of the README.
 
-Two options come before the fields: ``--config FILE`` reads a command's configuration (its
+Three options come before the fields: ``--config FILE`` reads a command's configuration (its
 ``cfg`` field: a run's ``config.json``, a gait's OCP configuration) as the defaults that the
-other options then override, and ``--preset NAME`` starts from one of a command's ``PRESETS``
-(``parawalk train --preset warm``).
+other options then override, ``--preset NAME`` starts from one of a command's ``PRESETS``
+(``parawalk train --preset warm``), and ``--task NAME`` puts a registered task
+(:data:`parawalk.envs.TASKS`: ``Walk``, ``WalkFast``, ``WalkCommand``, ``Stairs``) in the
+command's task configuration (``parawalk bench rl --task Stairs``), the ``--task.*`` options
+then overriding its fields.
 """
 
 from __future__ import annotations
@@ -59,7 +62,8 @@ def _usage(table: dict[str, type]) -> str:
     from parawalk import __version__
 
     lines = [
-        f"usage: parawalk COMMAND [--config FILE] [--preset NAME] [OPTIONS]   (parawalk "
+        f"usage: parawalk COMMAND [--config FILE] [--preset NAME] [--task NAME] [OPTIONS]  "
+        f"(parawalk "
         f"{__version__})",
         "",
         "Closed-chain dynamics, optimal control and RL for walkers with parallel actuation.",
@@ -75,11 +79,12 @@ def _usage(table: dict[str, type]) -> str:
 
 def _defaults(name: str, cls: type, argv: list[str]) -> tuple[Any, list[str]]:
     """The command's starting point: a preset, a configuration file, both, or the defaults."""
-    pre = argparse.ArgumentParser(add_help=False)
+    pre = argparse.ArgumentParser(add_help=False, allow_abbrev=False)
     pre.add_argument("--config")
     pre.add_argument("--preset")
+    pre.add_argument("--task")
     known, rest = pre.parse_known_args(argv)
-    if known.config is None and known.preset is None:
+    if known.config is None and known.preset is None and known.task is None:
         return None, rest
     import tyro
 
@@ -104,7 +109,29 @@ def _defaults(name: str, cls: type, argv: list[str]) -> tuple[Any, list[str]]:
         if "cfg" not in {f.name for f in dataclasses.fields(cls)}:
             raise ValueError(f"{name} takes no --config")
         default = dataclasses.replace(default, cfg=load(_field_type(cls, "cfg"), known.config))
+    if known.task is not None:
+        default = dataclasses.replace(default, cfg=_with_task(name, default.cfg, known.task))
     return default, rest
+
+
+def _with_task(name: str, cfg: Any, task: str) -> Any:
+    """``cfg`` (a command's configuration) running the registered task ``task``: the task's
+    configuration, with the actuation ``cfg`` had, in place of ``cfg``'s task.
+
+    Raises:
+        ValueError: an unknown task (the message lists them), or a command without a task.
+    """
+    from parawalk.envs import TASKS
+    from parawalk.envs.config import TaskCfg
+
+    if task not in TASKS:
+        raise ValueError(f"--task {task}: unknown task; tasks: {', '.join(TASKS)}")
+    if isinstance(cfg, TaskCfg):
+        return dataclasses.replace(TASKS[task].config, actuation=cfg.actuation)
+    if not isinstance(getattr(cfg, "task", None), TaskCfg):
+        raise ValueError(f"{name} takes no --task")
+    chosen = dataclasses.replace(TASKS[task].config, actuation=cfg.task.actuation)
+    return dataclasses.replace(cfg, task=chosen)
 
 
 def _field_type(cls: type, name: str) -> type:

@@ -145,18 +145,23 @@ def test_registered_ids_and_horizon() -> None:
         env.close()
 
 
-@pytest.mark.parametrize("task", list(TASKS))
+@pytest.mark.parametrize(
+    "task", [name for name, task in TASKS.items() if task.config.command.speed_range is None]
+)
 @pytest.mark.parametrize("actuation", ACTUATIONS)
 def test_every_task_imitates_its_shipped_motion(task: str, actuation: str) -> None:
-    """Each registered task, on both models: its shipped reference (feasible, of the task's speed),
-    reset, a few steps, and Gymnasium's checks."""
+    """Each registered task of one reference (the commanded walk's library: ``test_tasks``), on
+    both models: its shipped reference (feasible, of the task's speed), reset, a few steps, and
+    Gymnasium's checks."""
     from gymnasium.utils.env_checker import check_env
 
     env = gym.make(env_id(task), actuation=actuation)
     inner = env.unwrapped
-    motion = TASKS[task].config.motion
-    assert inner.cfg.motion == motion
-    gait = ReferenceGait.load(default_gait_path(actuation, inner.cfg.robot, motion))
+    cfg = TASKS[task].config
+    assert inner.cfg.motion == cfg.motion
+    gait = ReferenceGait.load(
+        default_gait_path(actuation, inner.cfg.robot, cfg.motion, cfg.stair_height)
+    )
     assert gait_feasibility(gait.metadata).feasible and gait.variant == actuation
     assert inner.reference.speed == pytest.approx(gait.metadata["speed"])
     obs, _ = env.reset(seed=0)

@@ -13,7 +13,7 @@ from parawalk.experiments.paper_comparison import Case, findings, finished_recor
 from parawalk.experiments.paper_comparison.runner import _worker
 from parawalk.gaits import Gait, ReferenceGait, default_gait_path
 from parawalk.gaits.feasibility import gait_feasibility
-from parawalk.gaits.reference_gait import MOTIONS
+from parawalk.gaits.reference_gait import MOTIONS, SHIPPED_STAIR_HEIGHTS
 from parawalk.ocp import CostWeights, OcpCfg, WalkingProblem, lift, solution_gait
 from parawalk.ocp.fddp import solve
 from parawalk.ocp.solve import gait_metrics, solve_gait
@@ -284,10 +284,18 @@ def test_each_infeasibility_is_named(metadata: dict, reason: str) -> None:
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
-@pytest.mark.parametrize("motion", MOTIONS)
+@pytest.mark.parametrize("motion", [m for m in MOTIONS if m != "stairs"])
 def test_the_shipped_walks_are_feasible(variant: str, motion: str) -> None:
     gait = ReferenceGait.load(default_gait_path(variant, motion=motion))
     assert gait_feasibility(gait.metadata).feasible
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+@pytest.mark.parametrize("height", SHIPPED_STAIR_HEIGHTS)
+def test_the_shipped_climbs_are_feasible_and_of_their_height(variant: str, height: float) -> None:
+    gait = ReferenceGait.load(default_gait_path(variant, motion="stairs", stair_height=height))
+    assert gait_feasibility(gait.metadata).feasible
+    assert gait.metadata["gait"]["step_heights"][0] == pytest.approx(height)
 
 
 @pytest.mark.parametrize(

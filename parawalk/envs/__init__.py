@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import gymnasium as gym
 
-from parawalk.envs.config import TaskCfg
+from parawalk.envs.config import CommandCfg, TaskCfg
 from parawalk.robots import ROBOTS, robot_cfg
 
 
@@ -55,6 +55,20 @@ TASKS: dict[str, Task] = {
         "parawalk.envs.walk_env:WalkEnv",
         "parawalk.envs.batched:BatchedWalkEnv",
         TaskCfg(motion="walk_fast"),
+    ),
+    # a forward speed commanded per episode in [0.1, 0.7] m/s, the reference blended from the
+    # OCP walks at 0.1, 0.3, 0.5 and 0.7 m/s
+    "WalkCommand": Task(
+        "parawalk.envs.walk_env:WalkEnv",
+        "parawalk.envs.batched:BatchedWalkEnv",
+        TaskCfg(command=CommandCfg(speed_range=(0.1, 0.7))),
+    ),
+    # a flight of stairs (box geoms as the OCP's climb: up six steps, then on a landing), the
+    # stair height a keyword (``stair_height=``, the shipped climbs' heights)
+    "Stairs": Task(
+        "parawalk.envs.walk_env:WalkEnv",
+        "parawalk.envs.batched:BatchedWalkEnv",
+        TaskCfg(motion="stairs"),
     ),
 }
 

@@ -41,7 +41,7 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
 
     Args:
         num_envs: number of worlds.
-        config, robot, actuation, gait, privileged, randomize: as for ``WalkEnv``.
+        config, robot, actuation, gait, privileged, randomize, stair_height: as for ``WalkEnv``.
         backend: ``"cpu"`` (MuJoCo's thread pool) or ``"warp"`` (MuJoCo Warp, ``pip install
             parawalk[warp]``).
         num_threads: CPU threads stepping the worlds (``backend="cpu"``); 0: one per core.
@@ -63,11 +63,12 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         gait: Any = None,
         privileged: bool | None = None,
         randomize: bool | None = None,
+        stair_height: float | None = None,
         backend: str = "cpu",
         num_threads: int = 0,
         max_episode_steps: int | None = None,
     ) -> None:
-        cfg = task_config(config, robot, actuation, gait, privileged, randomize)
+        cfg = task_config(config, robot, actuation, gait, privileged, randomize, stair_height)
         self.cfg = cfg
         self.task = WalkTask(
             cfg,
@@ -95,7 +96,8 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Reset every world (``seed``: one int for ``seed + i``, or one seed per world;
-        ``options={"time": t}`` starts every world at reference time ``t``)."""
+        ``options={"time": t}`` starts every world at reference time ``t``, ``{"speed": v}``
+        commands every world forward speed ``v`` in a commanded task)."""
         seeds = (
             seed
             if isinstance(seed, list)
@@ -108,8 +110,11 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         for i, s in enumerate(seeds):
             if s is not None:
                 self._rngs[i] = seeding.np_random(s)[0]
-        time = (options or {}).get("time")
-        groups = self.task.reset(self._all, self._rngs, [time] * self.num_envs)
+        options = options or {}
+        n = self.num_envs
+        groups = self.task.reset(
+            self._all, self._rngs, [options.get("time")] * n, [options.get("speed")] * n
+        )
         self._obs = groups[self.cfg.observation]
         return self._obs.copy(), self._info(self._all, groups, {})
 
@@ -156,6 +161,7 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
             "reward_terms": {**r.reward_terms, **{f"_{k}": all_ for k in r.reward_terms}},
             "observations": {"critic": r.observations["critic"], "_critic": all_},
             "time": self.task.time.copy(),
+            "speed_command": self.task.command.copy(),
             "phase": r.phase.copy(),
             "closure_pos": r.closure_pos,
             "closure_rot": r.closure_rot,
@@ -165,6 +171,7 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         }
         for key in (
             "time",
+            "speed_command",
             "phase",
             "closure_pos",
             "closure_rot",
@@ -191,6 +198,7 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
                 "reward_terms": {},
                 "observations": {"critic": np.zeros((n, groups["critic"].shape[1]), np.float32)},
                 "time": np.zeros(n),
+                "speed_command": np.zeros(n),
                 "phase": np.zeros(n),
                 "closure_pos": np.zeros(n),
                 "closure_rot": np.zeros(n),
@@ -203,6 +211,7 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         ref = self.task.reference_states(ids=ids)
         for key, values in (
             ("time", self.task.time[ids]),
+            ("speed_command", self.task.command[ids]),
             ("phase", ref.phase),
             ("closure_pos", pos),
             ("closure_rot", rot),

@@ -176,12 +176,12 @@ def _complete_reference(gait: Path | None, task: TaskCfg, policy: dict) -> Refer
     """The complete robot's version of a simplified policy's reference (the given gait, else
     the task's, else the policy's own, else the robot's shipped simplified walk): the serial
     motion by closed-loop inverse kinematics, as ``parawalk eval`` runs it."""
-    from parawalk.gaits.reference_gait import ReferenceGait, default_gait_path
+    from parawalk.gaits.reference_gait import ReferenceGait
     from parawalk.robots import load
     from parawalk.training.transfer import complete_gait_from_serial
 
     source = gait or task.gait or policy.get("reference")
-    path = Path(source) if source else default_gait_path("simplified", task.robot, task.motion)
+    path = Path(source) if source else Path(task.gait_files("simplified")[0])
     serial = ReferenceGait.load(path)
     if serial.variant == "complete":
         return serial

@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-from parawalk.gaits.reference_gait import Motion
+from parawalk.gaits.reference_gait import SPEED_LIBRARY, Motion, default_gait_path
 from parawalk.robots import DEFAULT_ROBOT, Variant
 
 
@@ -159,6 +159,30 @@ class RandomizationCfg:
 
 
 @dataclass
+class CommandCfg:
+    """A forward speed commanded per episode (``parawalk/WalkCommand-v0``): the reference is a
+    library of OCP walks at several speeds blended at the commanded one
+    (:class:`parawalk.envs.reference.SpeedLibrary`), and the command is the ``speed``
+    observation term."""
+
+    #: the commanded forward speed (m/s) is drawn uniformly in this range at every reset (within
+    #: the library's speeds); ``None``: no command, the reference's own speed
+    speed_range: tuple[float, float] | None = None
+    #: gait files of the speed library (one gait timing, two or more speeds); empty: the robot's
+    #: shipped walks of :data:`parawalk.gaits.reference_gait.SPEED_LIBRARY` (0.1 to 0.7 m/s)
+    gaits: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.speed_range is not None:
+            low, high = self.speed_range
+            if not 0.0 <= low <= high:
+                raise ValueError(
+                    f"command speed_range must be (low, high) with 0 <= low <= high, got "
+                    f"{self.speed_range}"
+                )
+
+
+@dataclass
 class TaskCfg:
     """The whole walking task: robot, reference, actions, observations, rewards, physics,
     episodes and randomisation."""
@@ -173,9 +197,16 @@ class TaskCfg:
     #: pose
     gait: str | None = None
     #: the shipped reference imitated when ``gait`` is ``None``, one of
-    #: :data:`parawalk.gaits.reference_gait.MOTIONS`: ``"walk"`` (0.5 m/s, ``parawalk/Walk-v0``)
-    #: or ``"walk_fast"`` (0.7 m/s, ``parawalk/WalkFast-v0``)
+    #: :data:`parawalk.gaits.reference_gait.MOTIONS`: ``"walk"`` (0.5 m/s, ``parawalk/Walk-v0``),
+    #: ``"walk_fast"`` (0.7 m/s, ``parawalk/WalkFast-v0``), ``"walk_slow"`` (0.3 m/s) or
+    #: ``"walk_slowest"`` (0.1 m/s), or ``"stairs"`` (a climb of ``stair_height``)
     motion: Motion = "walk"
+    #: the stair height (m) of the ``"stairs"`` motion (``parawalk/Stairs-v0``): the shipped
+    #: climb of that height, whose steps the scene builds as box geoms
+    stair_height: float = 0.05
+    #: a commanded forward speed per episode (``command.speed_range``): the reference is then a
+    #: speed library (``command.gaits``) and ``gait`` and ``motion`` are not used
+    command: CommandCfg = field(default_factory=CommandCfg)
     #: imitate a reference gait marked infeasible (not converged, over a torque limit, out of
     #: the friction cone or the sole, loops open: :mod:`parawalk.gaits.feasibility`); refused
     #: by default, since such a motion is not one the robot can make
@@ -205,6 +236,22 @@ class TaskCfg:
     termination: TerminationCfg = field(default_factory=TerminationCfg)
     #: domain randomisation
     randomization: RandomizationCfg = field(default_factory=RandomizationCfg)
+
+    def gait_files(self, variant: str | None = None) -> tuple[str, ...]:
+        """The gait files the task's reference is made of on ``variant`` (default: the
+        actuation): ``command.gaits``, else the robot's shipped speed library, for a commanded
+        speed; ``gait``, else the robot's shipped ``motion`` (the climb of ``stair_height`` for
+        the stairs), otherwise; empty for the standing reference."""
+        variant = variant or self.actuation
+        if self.command.speed_range is not None:
+            if self.command.gaits:
+                return self.command.gaits
+            return tuple(str(default_gait_path(variant, self.robot, m)) for m in SPEED_LIBRARY)
+        if self.gait == "standing":
+            return ()
+        if self.gait is not None:
+            return (self.gait,)
+        return (str(default_gait_path(variant, self.robot, self.motion, self.stair_height)),)
 
     @property
     def max_episode_steps(self) -> int | None:

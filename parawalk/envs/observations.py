@@ -35,7 +35,8 @@ class WorldState:
         base_rot: base rotation matrices, base frame to world (n, 3, 3).
         feet_force: contact force of the floor on each foot, world frame (n, feet, 3).
         previous_action: the action of the step that led here (n, nu); zero after a reset.
-        speed: commanded forward speed of each world's reference (n,).
+        speed: each world's commanded forward speed (n,): its reference's speed, or the
+            episode's command in a commanded task.
         nominal_qpos: the nominal pose (nq,), the origin of the joint terms.
         actuated_q, actuated_v: ``qpos``/``qvel`` addresses of the actuated joints.
         serial_q, serial_v: ``qpos``/``qvel`` addresses of the serial joints.
@@ -122,7 +123,7 @@ def gait_phase(s: WorldState, ref: ReferenceState) -> np.ndarray:
 
 
 def command_speed(s: WorldState, ref: ReferenceState) -> np.ndarray:
-    """The reference's commanded forward speed."""
+    """The commanded forward speed: the reference's, or the episode's command."""
     return s.speed[:, None]
 
 
@@ -199,7 +200,11 @@ POLICY: tuple[ObsTerm, ...] = (
     ObsTerm("last_action", 1, "actuator", last_action, "previous action"),
     ObsTerm("gait_phase", 2, "", gait_phase, "gait phase: sin(2 pi phase), cos(2 pi phase)"),
     ObsTerm(
-        "command_speed", 1, "", command_speed, "commanded forward speed (m/s), the reference's"
+        "command_speed",
+        1,
+        "",
+        command_speed,
+        "commanded forward speed (m/s): the reference's or the episode's command",
     ),
     ObsTerm("base_lin_vel", 3, "", base_lin_vel, "base linear velocity, base frame (m/s)"),
     ObsTerm(

@@ -24,7 +24,12 @@ import pinocchio as pin
 
 from parawalk.gaits.extend import cycle_starts, extend_gait
 from parawalk.gaits.feasibility import Feasibility, InfeasibleGaitError, gait_feasibility
-from parawalk.gaits.reference_gait import ReferenceGait, cycle_phase, default_gait_path
+from parawalk.gaits.reference_gait import (
+    SPEED_LIBRARY,
+    ReferenceGait,
+    cycle_phase,
+    default_gait_path,
+)
 from parawalk.robots import Robot
 from parawalk.robots.closed_loop_kinematics import closure_jacobian
 
@@ -58,6 +63,8 @@ class ReferenceMotion:
             :func:`parawalk.gaits.reference_gait.cycle_phase`): the phase is 0 at the first
             lift-off; a period of 0 (a standing reference) gives phase 0 throughout.
         variant: model variant the reference was computed for.
+        step_heights: ground height under the landing foot of each step (m), the gait's
+            (:attr:`parawalk.gaits.Gait.step_heights`); empty on flat ground.
     """
 
     t: np.ndarray
@@ -70,6 +77,7 @@ class ReferenceMotion:
     speed: float
     cycle: tuple[float, float, float]
     variant: str
+    step_heights: tuple[float, ...] = ()
     #: the interpolated fields side by side, one row per node (built on first use)
     _table: np.ndarray | None = dataclasses.field(default=None, init=False, repr=False)
     #: (nquat, 4) qpos indices of the quaternions, by the addresses given to :meth:`states`
@@ -82,43 +90,177 @@ class ReferenceMotion:
         """Length of the reference (s)."""
         return float(self.t[-1])
 
-    def state(self, time: float, quat_adr: np.ndarray) -> ReferenceState:
-        """The reference at ``time``: :meth:`states` of one time."""
-        s = self.states(np.array([time], dtype=float), quat_adr)
+    @property
+    def speed_range(self) -> tuple[float, float]:
+        """Forward speeds the reference can be commanded at: its own speed only."""
+        return self.speed, self.speed
+
+    def state(
+        self, time: float, quat_adr: np.ndarray, speed: float | None = None
+    ) -> ReferenceState:
+        """The reference at ``time``: :meth:`states` of one time (and one speed)."""
+        s = self.states(
+            np.array([time], dtype=float), quat_adr, None if speed is None else np.array([speed])
+        )
         return ReferenceState(
             s.qpos[0], s.qvel[0], s.tau[0], s.feet[0], s.com[0], float(s.phase[0])
         )
 
-    def states(self, times: np.ndarray, quat_adr: np.ndarray) -> ReferenceState:
+    def states(
+        self, times: np.ndarray, quat_adr: np.ndarray, speeds: np.ndarray | None = None
+    ) -> ReferenceState:
         """Linear interpolation at each of ``times`` (clamped to the reference), quaternions
         renormalised (``quat_adr``: qpos addresses of the quaternions); every field gets a
-        leading axis of ``len(times)``. Torques are piecewise constant."""
+        leading axis of ``len(times)``. Torques are piecewise constant. ``speeds`` is ignored:
+        the motion has one speed (a :class:`SpeedLibrary` blends several)."""
+        times = np.asarray(times, dtype=float)
+        rows, tau = self.rows(times)
+        return _state(rows, tau, times, self, quat_adr)
+
+    def rows(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The fields ``qpos, qvel, feet, com`` side by side, linearly interpolated at each of
+        ``times`` (clamped to the reference), and the torques of the intervals they fall in."""
         if self._table is None:
             n = len(self.t)
             self._table = np.hstack([self.qpos, self.qvel, self.feet.reshape(n, -1), self.com])
-        quats = self._quats.get(quat_adr.tobytes())
-        if quats is None:
-            quats = self._quats[quat_adr.tobytes()] = quat_adr[:, None] + np.arange(4)
         t = self.t
-        times = np.minimum(np.maximum(np.asarray(times, dtype=float), t[0]), t[-1])
+        times = np.minimum(np.maximum(times, t[0]), t[-1])
         k = np.minimum(np.maximum(np.searchsorted(t, times, side="right") - 1, 0), len(t) - 2)
         a = ((times - t[k]) / (t[k + 1] - t[k]))[:, None]
         rows = (1.0 - a) * self._table[k] + a * self._table[k + 1]
-        nq, nv = self.qpos.shape[1], self.qvel.shape[1]
-        qpos = rows[:, :nq]
-        q = qpos[:, quats]
-        qpos[:, quats] = q / np.sqrt(np.einsum("nqi,nqi->nq", q, q))[..., None]
-        feet = rows[:, nq + nv : nq + nv + self.feet[0].size].reshape(
-            len(times), *self.feet.shape[1:]
-        )
+        return rows, self.tau[np.minimum(k, len(self.tau) - 1)]
+
+    def quaternions(self, quat_adr: np.ndarray) -> np.ndarray:
+        """(nquat, 4) qpos indices of the quaternions at the addresses ``quat_adr``."""
+        quats = self._quats.get(quat_adr.tobytes())
+        if quats is None:
+            quats = self._quats[quat_adr.tobytes()] = quat_adr[:, None] + np.arange(4)
+        return quats
+
+
+def _state(
+    rows: np.ndarray,
+    tau: np.ndarray,
+    times: np.ndarray,
+    motion: ReferenceMotion,
+    quat_adr: np.ndarray,
+) -> ReferenceState:
+    """Interpolated rows of ``motion``'s fields (:meth:`ReferenceMotion.rows`) as a
+    :class:`ReferenceState`, quaternions renormalised."""
+    nq, nv = motion.qpos.shape[1], motion.qvel.shape[1]
+    qpos = rows[:, :nq]
+    quats = motion.quaternions(quat_adr)
+    q = qpos[:, quats]
+    qpos[:, quats] = q / np.sqrt(np.einsum("nqi,nqi->nq", q, q))[..., None]
+    feet = rows[:, nq + nv : nq + nv + motion.feet[0].size].reshape(
+        len(times), *motion.feet.shape[1:]
+    )
+    return ReferenceState(
+        qpos=qpos,
+        qvel=rows[:, nq : nq + nv],
+        tau=tau,
+        feet=feet,
+        com=rows[:, -3:],
+        phase=cycle_phase(times, *motion.cycle),
+    )
+
+
+@dataclass
+class SpeedLibrary:
+    """Reference motions of one gait timing at several forward speeds, commanded at any speed
+    between the slowest and the fastest: the motions at the two nearest speeds are blended
+    linearly in speed at the same time, hence at the same gait phase (they share their node
+    times and cycle), as the velocity-command tasks of motion-imitation benchmarks use a library
+    of clips.
+
+    Attributes:
+        motions: the motions, by increasing speed (at least two).
+    """
+
+    motions: list[ReferenceMotion]
+
+    def __post_init__(self) -> None:
+        self.motions = sorted(self.motions, key=lambda m: m.speed)
+        if len(self.motions) < 2:
+            raise ValueError(f"a speed library needs at least two motions, got {len(self.motions)}")
+        first = self.motions[0]
+        for m in self.motions[1:]:
+            if m.variant != first.variant:
+                raise ValueError(
+                    f"the speed library mixes {first.variant!r} and {m.variant!r} motions"
+                )
+            if (
+                m.cycle != first.cycle
+                or m.t.shape != first.t.shape
+                or not np.allclose(m.t, first.t)
+            ):
+                raise ValueError(
+                    f"the motions at {first.speed} and {m.speed} m/s have different timings "
+                    f"(cycles {first.cycle} and {m.cycle}, {len(first.t)} and {len(m.t)} nodes): "
+                    "a speed library blends motions of one gait timing"
+                )
+        self.speeds = np.array([m.speed for m in self.motions])
+        if np.any(np.diff(self.speeds) <= 0.0):
+            raise ValueError(f"the speed library has two motions at one speed: {self.speeds}")
+
+    @property
+    def t(self) -> np.ndarray:
+        """Node times, shared by the motions."""
+        return self.motions[0].t
+
+    @property
+    def duration(self) -> float:
+        """Length of the motions (s)."""
+        return self.motions[0].duration
+
+    @property
+    def cycle(self) -> tuple[float, float, float]:
+        """The shared gait cycle (see :attr:`ReferenceMotion.cycle`)."""
+        return self.motions[0].cycle
+
+    @property
+    def variant(self) -> str:
+        """Model variant the motions were computed for."""
+        return self.motions[0].variant
+
+    @property
+    def speed_range(self) -> tuple[float, float]:
+        """Slowest and fastest speeds of the library (m/s)."""
+        return float(self.speeds[0]), float(self.speeds[-1])
+
+    @property
+    def speed(self) -> float:
+        """The middle of :attr:`speed_range`: the command before any is drawn."""
+        return 0.5 * sum(self.speed_range)
+
+    def state(
+        self, time: float, quat_adr: np.ndarray, speed: float | None = None
+    ) -> ReferenceState:
+        """The reference at ``time`` commanded at ``speed`` (default :attr:`speed`)."""
+        speed = self.speed if speed is None else speed
+        s = self.states(np.array([time], dtype=float), quat_adr, np.array([speed], dtype=float))
         return ReferenceState(
-            qpos=qpos,
-            qvel=rows[:, nq : nq + nv],
-            tau=self.tau[np.minimum(k, len(self.tau) - 1)],
-            feet=feet,
-            com=rows[:, -3:],
-            phase=cycle_phase(times, *self.cycle),
+            s.qpos[0], s.qvel[0], s.tau[0], s.feet[0], s.com[0], float(s.phase[0])
         )
+
+    def states(
+        self, times: np.ndarray, quat_adr: np.ndarray, speeds: np.ndarray | None = None
+    ) -> ReferenceState:
+        """The blended reference at each of ``times``, the i-th commanded at ``speeds[i]``
+        (clamped to :attr:`speed_range`; ``None``: :attr:`speed`): the two motions around the
+        speed interpolated in time, then linearly in speed; quaternions renormalised."""
+        times = np.asarray(times, dtype=float)
+        speeds = np.full(len(times), self.speed) if speeds is None else np.asarray(speeds, float)
+        speeds = np.minimum(np.maximum(speeds, self.speeds[0]), self.speeds[-1])
+        j = np.minimum(np.searchsorted(self.speeds, speeds, side="right") - 1, len(self.speeds) - 2)
+        w = (speeds - self.speeds[j]) / (self.speeds[j + 1] - self.speeds[j])
+        rows: Any = 0.0
+        tau: Any = 0.0
+        for i in np.unique(np.concatenate([j, j + 1])):  # only the motions some world needs
+            weight = (np.where(j == i, 1.0 - w, 0.0) + np.where(j + 1 == i, w, 0.0))[:, None]
+            r, u = self.motions[i].rows(times)
+            rows, tau = rows + weight * r, tau + weight * u
+        return _state(rows, tau, times, self.motions[0], quat_adr)
 
 
 def from_gait(gait: ReferenceGait, robot: Robot) -> ReferenceMotion:
@@ -160,6 +302,7 @@ def from_gait(gait: ReferenceGait, robot: Robot) -> ReferenceMotion:
         speed=float(gait.metadata.get("speed", 0.0)),
         cycle=_shifted(gait.phase_timing(), t0),
         variant=robot.variant,
+        step_heights=tuple(float(h) for h in gait.metadata.get("gait", {}).get("step_heights", ())),
     )
 
 
@@ -253,10 +396,12 @@ def load_reference(
     extend: bool = True,
     allow_infeasible: bool = False,
     motion: str = "walk",
-) -> ReferenceMotion:
+    stair_height: float = 0.05,
+) -> ReferenceMotion | SpeedLibrary:
     """A :class:`ReferenceMotion` from ``source``: ``None`` (the shipped ``motion`` of the
-    variant; without a shipped walk, :func:`standing`), ``"standing"``, a gait file path, a gait
-    object, or a :class:`ReferenceMotion` (returned as is).
+    variant, the climb of ``stair_height`` for ``"stairs"``; without a shipped walk,
+    :func:`standing`), ``"standing"``, a gait file path, a gait
+    object, or a :class:`ReferenceMotion` or :class:`SpeedLibrary` (returned as is).
 
     ``duration`` is the length wanted (s): the standing reference lasts that long, and with
     ``extend`` a shorter walking gait (one whose metadata gives its step timing, as the OCP
@@ -274,10 +419,17 @@ def load_reference(
             walk for the robot.
         InfeasibleGaitError: the gait is marked infeasible and ``allow_infeasible`` is false.
     """
-    if isinstance(source, ReferenceMotion):
+    if isinstance(source, ReferenceMotion | SpeedLibrary):
         return source
     if source is None:
-        path = default_gait_path(robot.variant, robot.name, motion)
+        path = default_gait_path(robot.variant, robot.name, motion, stair_height)
+        if not path.is_file() and motion == "stairs":
+            raise FileNotFoundError(
+                f"no shipped climb of {stair_height} m stairs for the {robot.name} "
+                f"{robot.variant} model ({path.name}); solve one with `parawalk gait --variant "
+                f"{robot.variant} --stair-height {stair_height} --gait.n-steps 6 -o stairs.npz` "
+                "and give it as the gait"
+            )
         if not path.is_file() and motion != "walk":
             raise FileNotFoundError(
                 f"no shipped {motion!r} reference for the {robot.name} {robot.variant} model "
@@ -307,3 +459,32 @@ def load_reference(
     if extend and (source.variant or robot.variant) == robot.variant and cycle_starts(source):
         source = extend_gait(source, robot, duration)  # unchanged when already long enough
     return from_gait(source, robot)
+
+
+def load_library(
+    sources: tuple[Any, ...],
+    robot: Robot,
+    duration: float = 10.0,
+    allow_infeasible: bool = False,
+) -> SpeedLibrary:
+    """A :class:`SpeedLibrary` of the walks ``sources`` (gait files or gait objects, as
+    :func:`load_reference` takes them; empty: the robot's shipped walks of
+    :data:`~parawalk.gaits.reference_gait.SPEED_LIBRARY`), each lengthened to ``duration``.
+
+    Raises:
+        FileNotFoundError: a gait file, or a shipped walk of the library, is missing.
+        ValueError: fewer than two walks, or walks of different timings.
+        InfeasibleGaitError: a walk is marked infeasible and ``allow_infeasible`` is false.
+    """
+    if not sources:
+        sources = tuple(default_gait_path(robot.variant, robot.name, m) for m in SPEED_LIBRARY)
+        missing = [p.name for p in sources if not p.is_file()]
+        if missing:
+            raise FileNotFoundError(
+                f"the {robot.name} {robot.variant} model has no shipped speed library "
+                f"(missing {', '.join(missing)}): give the walks as command.gaits"
+            )
+    motions = [load_reference(s, robot, duration, True, allow_infeasible) for s in sources]
+    if any(isinstance(m, SpeedLibrary) for m in motions):
+        raise ValueError("a speed library is made of single walks, not of libraries")
+    return SpeedLibrary(motions)  # type: ignore[arg-type]

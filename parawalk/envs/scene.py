@@ -1,4 +1,5 @@
-"""The MuJoCo scene of a walking task: the robot's MJCF plus a floor, a light and sensors.
+"""The MuJoCo scene of a walking task: the robot's MJCF plus a floor (and stairs), a light and
+sensors.
 
 The robot file stays the one description shared with Pinocchio; :func:`build_model` adds what
 the simulation needs around it, applies the physics settings of a
@@ -11,7 +12,8 @@ on the CPU or on MuJoCo Warp:
   weld point in the frame of the first, two sites placed where the weld holds them together; the
   norm is the loop's opening, the quaternion its rotation error;
 - ``foot_pos:<site>`` (``framepos``): each sole, world frame;
-- ``foot_force:<body>`` (``contact``, net force): the floor's force on each foot, world frame;
+- ``foot_force:<body>`` (``contact``, net force): the ground's force on each foot (the floor
+  and the stairs: every geom of the world body), world frame;
 - ``com`` (``subtreecom``): the robot's centre of mass;
 - ``base_axis:x``, ``:y``, ``:z`` (``framexaxis``...): the base frame's axes in the world, the
   columns of its rotation matrix;
@@ -21,6 +23,7 @@ on the CPU or on MuJoCo Warp:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -28,8 +31,13 @@ import numpy as np
 from parawalk.envs.config import SimCfg
 from parawalk.robots import Robot
 
-#: name of the floor geom (domain randomisation and contact forces look it up)
+if TYPE_CHECKING:
+    from parawalk.envs.reference import ReferenceMotion
+
+#: name of the floor geom
 FLOOR = "floor"
+#: name prefix of the stair geoms (``stair:0`` is the lowest)
+STAIR = "stair"
 
 #: the sensors of a frame's x, y and z axes
 _AXES = (
@@ -104,6 +112,82 @@ class Sensors:
         return np.sqrt(gap2), 2.0 * np.arccos(np.minimum(w, 1.0))
 
 
+@dataclass(frozen=True)
+class Stairs:
+    """A flight of steps on the floor, along the walking direction (x): tread ``i`` is a solid
+    block from riser ``risers[i]`` to the next riser (the last one, the landing, ``landing``
+    beyond its riser), its top at ``heights[i]``, ``width`` wide across the walk.
+
+    Attributes:
+        risers: x of the front edge of each tread (m), increasing.
+        heights: height of each tread's top (m), above the floor.
+        landing: length of the last tread (m).
+        width: width of the treads (m), centred on the walk.
+    """
+
+    risers: tuple[float, ...]
+    heights: tuple[float, ...]
+    landing: float = 1.0
+    width: float = 1.0
+
+    def __post_init__(self) -> None:
+        if len(self.risers) != len(self.heights) or not self.risers:
+            raise ValueError(
+                f"stairs need one height per riser, got {len(self.risers)} risers and "
+                f"{len(self.heights)} heights"
+            )
+        if np.any(np.diff(self.risers) <= 0.0) or min(self.heights) <= 0.0:
+            raise ValueError(
+                f"stair risers must increase and treads stand above the floor: risers "
+                f"{self.risers}, heights {self.heights}"
+            )
+
+    @classmethod
+    def of_reference(cls, reference: ReferenceMotion) -> Stairs | None:
+        """The stairs a reference climbs, ``None`` on flat ground: one tread per change of the
+        ground height under its steps (``reference.step_heights``, the gait's), the riser
+        halfway between the footholds on either side of it (each step's landing place, the
+        first contact of its foot)."""
+        heights = reference.step_heights
+        if not heights or max(abs(h) for h in heights) < 1e-9:
+            return None
+        feet_x = reference.feet[:, :, 0]
+        landings = [
+            (k, i)
+            for k in range(1, len(reference.contacts))
+            for i in range(reference.contacts.shape[1])
+            if reference.contacts[k, i] and not reference.contacts[k - 1, i]
+        ]
+        if len(landings) != len(heights):
+            raise ValueError(
+                f"the reference has {len(landings)} touchdowns for {len(heights)} step heights"
+            )
+        x = [float(feet_x[0].max())] + [float(feet_x[k, i]) for k, i in landings]
+        ground = [0.0, *heights]
+        risers, tops = [], []
+        for step in range(1, len(ground)):
+            if abs(ground[step] - ground[step - 1]) > 1e-9:
+                risers.append(0.5 * (x[step - 1] + x[step]))
+                tops.append(ground[step])
+        return cls(tuple(risers), tuple(tops))
+
+    def add_to(self, spec: mujoco.MjSpec, friction: float) -> None:
+        """Add the treads to ``spec``'s world body as box geoms named ``stair:<i>``."""
+        ends = [*self.risers[1:], self.risers[-1] + self.landing]
+        for i, (start, end, top) in enumerate(zip(self.risers, ends, self.heights, strict=True)):
+            spec.worldbody.add_geom(
+                name=f"{STAIR}:{i}",
+                type=mujoco.mjtGeom.mjGEOM_BOX,
+                size=[0.5 * (end - start), 0.5 * self.width, 0.5 * top],
+                pos=[0.5 * (start + end), 0.0, 0.5 * top],
+                rgba=[0.55, 0.55, 0.6, 1.0],
+                contype=1,
+                conaffinity=1,
+                condim=3,
+                friction=[friction, 0.005, 0.0001],
+            )
+
+
 def _weld_names(model: mujoco.MjModel) -> list[str]:
     """Names of the weld equalities (the loop closures), in model order."""
     return [
@@ -113,9 +197,9 @@ def _weld_names(model: mujoco.MjModel) -> list[str]:
     ]
 
 
-def build_model(robot: Robot, sim: SimCfg) -> mujoco.MjModel:
-    """The robot's MJCF plus a floor, a light and the :class:`Sensors`, with the physics
-    settings of ``sim``.
+def build_model(robot: Robot, sim: SimCfg, stairs: Stairs | None = None) -> mujoco.MjModel:
+    """The robot's MJCF plus a floor, ``stairs`` if given, a light and the :class:`Sensors`,
+    with the physics settings of ``sim``.
 
     The loop-closure welds get the stiffness of ``sim`` (their weld points come from the robot
     file, the same closures as Pinocchio's). Actuator control ranges are lifted (the joint ranges
@@ -136,6 +220,8 @@ def build_model(robot: Robot, sim: SimCfg) -> mujoco.MjModel:
         condim=3,
         friction=[sim.floor_friction, 0.005, 0.0001],
     )
+    if stairs is not None:
+        stairs.add_to(spec, sim.floor_friction)
     spec.worldbody.add_light(
         pos=[0, 0, 3],
         dir=[0, 0, -1],
@@ -156,7 +242,7 @@ def build_model(robot: Robot, sim: SimCfg) -> mujoco.MjModel:
 def _add_sensors(spec: mujoco.MjSpec, model: mujoco.MjModel, robot: Robot) -> None:
     """Add the :class:`Sensors` to ``spec``; ``model`` (its compilation) gives the weld points
     as MuJoCo resolved them."""
-    site, body, geom = mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_GEOM
+    site, body = mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_BODY
     welds = [i for i in range(model.neq) if model.eq_type[i] == mujoco.mjtEq.mjEQ_WELD]
     for i, name in zip(welds, _weld_names(model), strict=True):
         # eq_data: the anchor on body2, then body2's pose relative to body1 (MuJoCo's weld)
@@ -188,8 +274,8 @@ def _add_sensors(spec: mujoco.MjSpec, model: mujoco.MjModel, robot: Robot) -> No
         sensor = spec.add_sensor(
             name=f"foot_force:{foot}",
             type=mujoco.mjtSensor.mjSENS_CONTACT,
-            objtype=geom,
-            objname=FLOOR,
+            objtype=body,
+            objname="world",
             reftype=body,
             refname=foot,
         )

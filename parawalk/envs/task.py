@@ -27,8 +27,14 @@ from parawalk.envs import observations, rewards
 from parawalk.envs.config import TaskCfg
 from parawalk.envs.physics import BatchPhysics
 from parawalk.envs.randomization import ModelRandomizer, observation_noise
-from parawalk.envs.reference import ReferenceMotion, ReferenceState, load_reference
-from parawalk.envs.scene import Sensors, build_model
+from parawalk.envs.reference import (
+    ReferenceMotion,
+    ReferenceState,
+    SpeedLibrary,
+    load_library,
+    load_reference,
+)
+from parawalk.envs.scene import Sensors, Stairs, build_model
 from parawalk.robots import load
 
 #: the physics engines a task can run on
@@ -87,8 +93,9 @@ class WalkTask:
     Args:
         cfg: the task.
         nworld: number of worlds.
-        gait: an in-memory reference (``ReferenceGait`` or :class:`ReferenceMotion`) used
-            instead of ``cfg.gait``, or ``None``.
+        gait: an in-memory reference (``ReferenceGait``, :class:`ReferenceMotion` or, for a
+            commanded speed, :class:`SpeedLibrary`) used instead of ``cfg.gait`` (or
+            ``cfg.command.gaits``), or ``None``.
         backend: ``"cpu"`` (MuJoCo, ``nthread`` threads) or ``"warp"`` (MuJoCo Warp, the
             ``warp`` extra; no domain randomisation of the model).
         nthread: CPU threads stepping the worlds (``backend="cpu"``).
@@ -122,16 +129,40 @@ class WalkTask:
         self.cfg = cfg
         self.nworld = nworld
         self.robot = load(cfg.robot, cfg.actuation)
-        self.model = build_model(self.robot, cfg.sim)
         horizon = cfg.termination.max_episode_s
-        self.reference: ReferenceMotion = load_reference(
-            cfg.gait if gait is None else gait,
-            self.robot,
-            duration=horizon if np.isfinite(horizon) else 10.0,
-            extend=cfg.extend_reference,
-            allow_infeasible=cfg.allow_infeasible_reference,
-            motion=cfg.motion,
+        duration = horizon if np.isfinite(horizon) else 10.0
+        speed_range = cfg.command.speed_range
+        if speed_range is not None and not isinstance(gait, SpeedLibrary):
+            self.reference: ReferenceMotion | SpeedLibrary = load_library(
+                cfg.command.gaits if gait is None else tuple(gait),
+                self.robot,
+                duration=duration,
+                allow_infeasible=cfg.allow_infeasible_reference,
+            )
+        else:
+            self.reference = load_reference(
+                cfg.gait if gait is None else gait,
+                self.robot,
+                duration=duration,
+                extend=cfg.extend_reference,
+                allow_infeasible=cfg.allow_infeasible_reference,
+                motion=cfg.motion,
+                stair_height=cfg.stair_height,
+            )
+        if speed_range is not None:
+            low, high = self.reference.speed_range
+            if not low - 1e-9 <= speed_range[0] <= speed_range[1] <= high + 1e-9:
+                raise ValueError(
+                    f"command speed_range {speed_range} m/s is outside the speed library's "
+                    f"[{low}, {high}] m/s"
+                )
+        #: the stairs the reference climbs, built into the scene (``None`` on flat ground)
+        self.stairs = (
+            Stairs.of_reference(self.reference)
+            if isinstance(self.reference, ReferenceMotion)
+            else None
         )
+        self.model = build_model(self.robot, cfg.sim, self.stairs)
         self.frame_skip = cfg.sim.frame_skip
         self.dt = self.model.opt.timestep * self.frame_skip
 
@@ -183,6 +214,8 @@ class WalkTask:
             self._set_models()
 
         self.time = np.zeros(nworld)
+        #: each world's commanded forward speed (m/s): the reference's own without a command
+        self.command = np.full(nworld, self.reference.speed)
         self.elapsed = np.zeros(nworld, dtype=int)
         self.latency = np.zeros(nworld, dtype=int)
         self.action = np.zeros((nworld, m.nu))
@@ -203,7 +236,7 @@ class WalkTask:
             base_rot=self.base_rotations(ids),
             feet_force=sensordata[:, self.sensors.foot_force],
             previous_action=self.action[ids],
-            speed=np.full(len(sensordata), self.reference.speed),
+            speed=self.command[ids],
             nominal_qpos=self.nominal_qpos,
             actuated_q=self.actuated_q,
             actuated_v=self.actuated_v,
@@ -215,7 +248,7 @@ class WalkTask:
         self, offset: float = 0.0, ids: np.ndarray | slice = slice(None)
     ) -> ReferenceState:
         """The reference ``offset`` seconds after each world's current time."""
-        return self.reference.states(self.time[ids] + offset, self.quat_adr)
+        return self.reference.states(self.time[ids] + offset, self.quat_adr, self.command[ids])
 
     def observe(
         self,
@@ -245,23 +278,42 @@ class WalkTask:
         ids: np.ndarray,
         rngs: list[np.random.Generator],
         times: list[float | None] | None = None,
+        speeds: list[float | None] | None = None,
     ) -> dict[str, np.ndarray]:
         """Start a new episode in worlds ``ids``, each at a random reference time drawn from its
-        generator (``rngs``, one per world of ``ids``) unless ``times`` gives it; returns their
-        observation groups."""
+        generator (``rngs``, one per world of ``ids``) unless ``times`` gives it, and, with a
+        commanded speed (``cfg.command``), at a random command unless ``speeds`` gives it;
+        returns their observation groups.
+
+        Raises:
+            ValueError: a speed given without a command, or outside the command's range.
+        """
         ids = np.asarray(ids, dtype=int)
         times = [None] * len(ids) if times is None else times
+        speeds = [None] * len(ids) if speeds is None else speeds
+        speed_range = self.cfg.command.speed_range
+        for speed in speeds:
+            if speed is not None and (
+                speed_range is None or not speed_range[0] <= speed <= speed_range[1]
+            ):
+                raise ValueError(
+                    f"commanded speed {speed} m/s: the task commands "
+                    + (f"speeds in {list(speed_range)} m/s" if speed_range else "no speed")
+                )
         term = self.cfg.termination
         qpos = np.empty((len(ids), self.model.nq))
         qvel = np.empty((len(ids), self.model.nv))
-        for row, (world, rng, time) in enumerate(zip(ids, rngs, times, strict=True)):
+        for row, (world, rng, time, speed) in enumerate(zip(ids, rngs, times, speeds, strict=True)):
             model = self.models[world] if len(self.models) > 1 else self.models[0]
             self.latency[world] = self._randomizer.sample(model, rng).latency_steps
+            if speed_range is not None:
+                drawn = rng.uniform(*speed_range)
+                self.command[world] = drawn if speed is None else speed
             latest = max(0.0, self.reference.duration - term.min_remaining_s)
             if rng.uniform() < term.reset_at_start_prob:
                 latest = 0.0
             t0 = float(time if time is not None else rng.uniform(0.0, latest))
-            ref = self.reference.state(t0, self.quat_adr)
+            ref = self.reference.state(t0, self.quat_adr, self.command[world])
             qpos[row], qvel[row] = ref.qpos, ref.qvel
             if self.cfg.reset_noise_scale > 0.0:
                 qpos[row, self.actuated_q] += rng.uniform(
@@ -287,7 +339,9 @@ class WalkTask:
         n = self.nworld
         # the reference mid-step (the targets) and at the end of the step, in one lookup
         both = self.reference.states(
-            np.concatenate([self.time + 0.5 * self.dt, self.time + self.dt]), self.quat_adr
+            np.concatenate([self.time + 0.5 * self.dt, self.time + self.dt]),
+            self.quat_adr,
+            np.concatenate([self.command, self.command]),
         )
         ref_mid, ref = _rows(both, slice(0, n)), _rows(both, slice(n, 2 * n))
         target = self._targets(ref_mid, actions)

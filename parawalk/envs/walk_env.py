@@ -25,6 +25,7 @@ def task_config(
     gait: Any = None,
     privileged: bool | None = None,
     randomize: bool | None = None,
+    stair_height: float | None = None,
 ) -> TaskCfg:
     """``config`` (default ``TaskCfg()``) with the shortcut keyword arguments of the walking
     environments applied (see :class:`WalkEnv`)."""
@@ -38,6 +39,8 @@ def task_config(
         overrides["gait"] = str(gait)
     if privileged is not None:
         overrides["observation"] = "critic" if privileged else "policy"
+    if stair_height is not None:
+        overrides["stair_height"] = stair_height
     if randomize is not None:
         overrides["randomization"] = dataclasses.replace(cfg.randomization, enabled=randomize)
     return dataclasses.replace(cfg, **overrides)
@@ -60,17 +63,19 @@ def check_actions(actions: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
 
 
 class WalkEnv(gym.Env):
-    """A parallel biped imitating an optimal-control gait (``parawalk/Walk-v0``: 0.5 m/s;
-    ``parawalk/WalkFast-v0``: 0.7 m/s; see :data:`parawalk.envs.TASKS`).
+    """A parallel biped imitating an optimal-control gait (see :data:`parawalk.envs.TASKS`):
+    ``parawalk/Walk-v0`` (0.5 m/s), ``parawalk/WalkFast-v0`` (0.7 m/s),
+    ``parawalk/WalkCommand-v0`` (a forward speed commanded per episode in [0.1, 0.7] m/s) and
+    ``parawalk/Stairs-v0`` (up a flight of six steps, ``stair_height`` each, onto a landing).
 
     The robot (``TaskCfg.robot``, a name of :data:`parawalk.robots.ROBOTS`) is simulated in
     MuJoCo with its leg-linkage loops closed by ``weld`` equality constraints (the complete
     model) or with the loops frozen (the simplified, serial model). Its actuators are MuJoCo
     ``position`` actuators (PD inside the simulator, force range = torque limits): on the motors
     for ``actuation="complete"``, on the serial joints for ``"simplified"``. Physics runs at
-    1 kHz, the policy at 50 Hz (``frame_skip`` 20, ``dt`` = 0.02 s); the loop openings are
-    measured at every substep (see ``docs/env.md``). The task itself is a
-    :class:`~parawalk.envs.task.WalkTask` of one world;
+    500 Hz (MuJoCo's ``discrete`` integrator), the policy at 50 Hz (``frame_skip`` 10, ``dt`` =
+    0.02 s); the loop openings are measured at every substep (see ``docs/env.md``). The task
+    itself is a :class:`~parawalk.envs.task.WalkTask` of one world;
     :class:`~parawalk.envs.batched.BatchedWalkEnv` runs many worlds of it (``gym.make_vec``).
 
     **Task.** Everything that defines the task is one :class:`~parawalk.envs.config.TaskCfg`
@@ -78,11 +83,28 @@ class WalkEnv(gym.Env):
     below override its fields.
 
     **Reference.** An OCP gait of the same model (:mod:`parawalk.envs.reference`): by default the
-    robot's shipped ``TaskCfg.motion`` of the actuation (``walk`` or ``walk_fast``,
+    robot's shipped ``TaskCfg.motion`` of the actuation (``walk``, ``walk_fast``, ``walk_slow``,
+    ``walk_slowest``, or ``stairs`` of ``stair_height``,
     ``parawalk.gaits.reference_gait.default_gait_path``); without a shipped walk, a standing
     reference at the nominal pose with gravity-compensation torques. Episodes
     start at a random time of the reference (reference state initialisation) on its state,
     which is closed for the complete model.
+
+    **Commanded speed** (``TaskCfg.command``, ``parawalk/WalkCommand-v0``). Every reset draws a
+    forward speed uniformly in ``command.speed_range`` (``options={"speed": v}`` fixes it); the
+    reference is then a library of OCP walks of one timing at several speeds (shipped: 0.1, 0.3,
+    0.5 and 0.7 m/s), the two walks around the command blended linearly at the same time, so at
+    the same gait phase (:class:`~parawalk.envs.reference.SpeedLibrary`). The command is the
+    ``command_speed`` observation and ``info["speed_command"]``; every reward term then tracks
+    the blended reference.
+
+    **Stairs** (``TaskCfg.motion="stairs"``, ``parawalk/Stairs-v0``). The reference is the OCP's
+    climb of stairs ``stair_height`` high (``gym.make(..., stair_height=0.05)``, a shipped
+    height, or ``gait=`` a climb solved with ``parawalk gait --stair-height``), and the scene has
+    its flight of steps: one box per tread, as high as the gait's step heights, the risers
+    halfway between the OCP's footholds, the last tread a 1 m landing
+    (:class:`~parawalk.envs.scene.Stairs`). A climb is not lengthened (its cycles do not repeat
+    on the same ground): an episode ends with the reference, on the landing.
 
     **Action space.** ``Box(-1, 1, (nu,), float32)``, one entry per actuator, in the order of
     ``robot.cfg.actuated_names(actuation)``: leg by leg, the motors (complete) or the serial
@@ -130,10 +152,11 @@ class WalkEnv(gym.Env):
     :func:`parawalk.gaits.extend.extend_gait`).
 
     **Info.** ``reward_terms``, ``observations`` (``{"critic": ...}``), ``time`` (reference time,
-    s), ``phase``, ``closure_pos`` and ``closure_rot`` (largest weld violation, m and rad: after
-    a step, the largest over its physics substeps), ``base_height``; after a step, ``unstable``
-    and ``termination`` (why the episode was terminated: ``"unstable"``, ``"base_height"``,
-    ``"tilt"``, ``"off_path"``, or ``""``).
+    s), ``speed_command`` (the commanded forward speed, m/s), ``phase``, ``closure_pos`` and
+    ``closure_rot`` (largest weld violation, m and rad: after a step, the largest over its
+    physics substeps), ``base_height``; after a step, ``unstable`` and ``termination`` (why the
+    episode was terminated: ``"unstable"``, ``"base_height"``, ``"tilt"``, ``"off_path"``, or
+    ``""``).
 
     Args:
         config: the task (:class:`~parawalk.envs.config.TaskCfg`); default ``TaskCfg()``.
@@ -145,6 +168,8 @@ class WalkEnv(gym.Env):
         privileged: return the critic group as the observation (``True``) or the policy group
             (overrides ``config.observation``).
         randomize: enable domain randomisation (overrides ``config.randomization.enabled``).
+        stair_height: the stair height of the stairs task (m, overrides
+            ``config.stair_height``): the shipped climb of that height and its scene.
         render_mode: ``None``, ``"rgb_array"`` (offscreen; set ``MUJOCO_GL=egl`` or ``osmesa`` on
             a machine without a display) or ``"human"`` (MuJoCo's viewer).
         width, height: image size of ``rgb_array``.
@@ -161,13 +186,14 @@ class WalkEnv(gym.Env):
         gait: Any = None,
         privileged: bool | None = None,
         randomize: bool | None = None,
+        stair_height: float | None = None,
         render_mode: str | None = None,
         width: int = 640,
         height: int = 480,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
-        cfg = task_config(config, robot, actuation, gait, privileged, randomize)
+        cfg = task_config(config, robot, actuation, gait, privileged, randomize, stair_height)
         self.cfg = cfg
         self.render_mode = render_mode
         self.width, self.height = width, height
@@ -256,22 +282,31 @@ class WalkEnv(gym.Env):
         """Physics substeps of this episode during which the previous targets still apply."""
         return int(self.task.latency[0])
 
+    @property
+    def speed_command(self) -> float:
+        """The episode's commanded forward speed (m/s): the reference's own speed unless the
+        task commands one (``TaskCfg.command``)."""
+        return float(self.task.command[0])
+
     def base_rotation(self) -> np.ndarray:
         """Rotation matrix of the base (base frame to world)."""
         return self.task.base_rotations(slice(0, 1))[0]
 
     def reference_state(self, offset: float = 0.0) -> ReferenceState:
         """The reference ``offset`` seconds after the current time (MuJoCo conventions)."""
-        return self.reference.state(self.task.time[0] + offset, self.quat_adr)
+        return self.reference.state(self.task.time[0] + offset, self.quat_adr, self.task.command[0])
 
     # ----- episode -------------------------------------------------------------------------
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
-        """Start at a random reference time (``options={"time": t}`` fixes it)."""
+        """Start at a random reference time (``options={"time": t}`` fixes it) and, in a
+        commanded task, at a random commanded speed (``options={"speed": v}`` fixes it)."""
         super().reset(seed=seed)
-        time = (options or {}).get("time")
-        groups = self.task.reset(np.array([0]), [self.np_random], [time])
+        options = options or {}
+        groups = self.task.reset(
+            np.array([0]), [self.np_random], [options.get("time")], [options.get("speed")]
+        )
         self._data_current = False
         return groups[self.cfg.observation][0], self._info(groups)
 
@@ -287,6 +322,7 @@ class WalkEnv(gym.Env):
             "reward_terms": {k: float(v[0]) for k, v in result.reward_terms.items()},
             "observations": {"critic": result.observations["critic"][0]},
             "time": float(self.task.time[0]),
+            "speed_command": self.speed_command,
             "phase": float(result.phase[0]),
             "closure_pos": float(result.closure_pos[0]),
             "closure_rot": float(result.closure_rot[0]),
@@ -330,6 +366,7 @@ class WalkEnv(gym.Env):
             "reward_terms": {},
             "observations": {"critic": groups["critic"][0]},
             "time": float(self.task.time[0]),
+            "speed_command": self.speed_command,
             "phase": float(self.reference_state().phase),
             "closure_pos": float(pos[0]),
             "closure_rot": float(rot[0]),

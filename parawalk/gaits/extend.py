@@ -29,8 +29,11 @@ from parawalk.robots import Robot
 
 def cycle_starts(gait: ReferenceGait) -> list[int]:
     """First node of every complete gait cycle (two steps) of a walking gait, from the step
-    timing of its metadata; empty when the gait holds fewer than two steps or no timing."""
+    timing of its metadata; empty when the gait holds fewer than two steps or no timing, or
+    climbs (a cycle of a climb does not repeat on the same ground)."""
     timing = gait.metadata.get("gait", {})
+    if any(abs(h) > 1e-9 for h in timing.get("step_heights", ())):
+        return []
     step = int(timing.get("single_support_nodes", 0)) + int(timing.get("double_support_nodes", 0))
     n_steps = int(timing.get("n_steps", 0))
     first = int(timing.get("initial_nodes", 0))

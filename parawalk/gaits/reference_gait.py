@@ -77,21 +77,40 @@ class GaitFileError(ValueError):
 
 
 #: the reference motions shipped per robot and variant (``<robot>_<variant>_<motion>.npz``): the
-#: walk at 0.5 m/s, and the fast walk at 0.7 m/s, where the paper's simplified solution stops
-#: being liftable onto the complete model
-Motion = Literal["walk", "walk_fast"]
+#: walk at 0.5 m/s; the fast walk at 0.7 m/s, where the paper's simplified solution stops being
+#: liftable onto the complete model; the slow walks at 0.3 and 0.1 m/s, which with the other two
+#: make the speed library of the commanded walk (:data:`SPEED_LIBRARY`); the stair climbs, one
+#: file per stair height (``<robot>_<variant>_stairs_<mm>mm.npz``, see :func:`default_gait_path`)
+Motion = Literal["walk", "walk_fast", "walk_slow", "walk_slowest", "stairs"]
 MOTIONS: tuple[str, ...] = get_args(Motion)
+#: the shipped walks a commanded forward speed is blended from, slowest first (one gait timing:
+#: the reference's, 8 steps)
+SPEED_LIBRARY: tuple[str, ...] = ("walk_slowest", "walk_slow", "walk", "walk_fast")
+#: the stair heights (m) whose climbs are shipped for both variants
+SHIPPED_STAIR_HEIGHTS: tuple[float, ...] = (0.05,)
 
 
-def default_gait_path(variant: str, robot: str = DEFAULT_ROBOT, motion: str = "walk") -> Path:
+def default_gait_path(
+    variant: str, robot: str = DEFAULT_ROBOT, motion: str = "walk", stair_height: float = 0.05
+) -> Path:
     """Path of a reference motion (:data:`MOTIONS`) shipped with the package for a robot
-    variant.
+    variant; for ``"stairs"``, the climb of stairs ``stair_height`` high (m, a whole number of
+    millimetres).
 
     Raises:
-        ValueError: an unknown motion (the message lists them).
+        ValueError: an unknown motion (the message lists them), or a stair height that is not a
+            positive whole number of millimetres.
     """
     if motion not in MOTIONS:
         raise ValueError(f"unknown reference motion {motion!r}; motions: {', '.join(MOTIONS)}")
+    if motion == "stairs":
+        mm = round(stair_height * 1000.0)
+        if mm <= 0 or abs(stair_height * 1000.0 - mm) > 1e-6:
+            raise ValueError(
+                f"stair height {stair_height} m: the shipped climbs are named by whole "
+                "millimetres (e.g. 0.05)"
+            )
+        return ASSETS / f"{robot}_{variant}_stairs_{mm}mm.npz"
     return ASSETS / f"{robot}_{variant}_{motion}.npz"
 
 

@@ -6,6 +6,7 @@ Every field of :class:`~parawalk.ocp.config.OcpCfg` is an option, by its path in
     parawalk gait --variant simplified --stair-height 0.05 --gait.n-steps 6 -o stairs.npz
     parawalk gait --weights.com-height 500 --options.closure-kp 0 --options.closure-kd 0 -o g.npz
     parawalk gait --config cfg.json -o walk.npz       # an OcpCfg file; the options override it
+    parawalk gait --stair-height 0.05 --gait.n-steps 6 --warm-start stairs_2cm.npz -o s.npz
 
 The solution is written as a reference gait (:mod:`parawalk.gaits.reference_gait`) whose
 metadata holds the whole configuration, the command that reproduces it and its mark
@@ -39,6 +40,10 @@ class Gait:
     stair_height: float = 0.0
     """climb stairs of this height (m, at most 0.2), every step one stair up with the stair
     timing of the reference (single support 0.5 s, double support 0.1 s); 0 is flat ground"""
+    warm_start: Path | None = None
+    """a gait file whose solution starts FDDP instead of ``--initial-guess``: a solved walk of
+    the same robot, variant and number of nodes (continuation from a neighbouring speed or
+    stair height)"""
     quiet: bool = False
     """no per-iteration progress"""
 
@@ -48,8 +53,8 @@ class Gait:
         :mod:`parawalk.gaits.feasibility`).
 
         Raises:
-            ValueError: a walk without steps or stairs out of range (naming the option), before
-                anything is solved.
+            ValueError: a walk without steps or stairs out of range, or a warm start of another
+                robot, variant or length (naming the option), before anything is solved.
         """
         from parawalk.gaits.pattern import Gait as GaitPattern
         from parawalk.ocp.solve import solve_gait
@@ -75,6 +80,7 @@ class Gait:
             cfg = dataclasses.replace(cfg, gait=stairs)
         robot = load(cfg.robot, cfg.variant)
         gait = cfg.gait
+        init = self._warm_start(robot.name, robot.variant, gait.n_nodes)
         print(
             f"{robot.name}/{robot.variant}: {gait.n_steps} steps at {gait.speed} m/s, "
             f"{gait.n_nodes} nodes ({gait.duration:.2f} s)",
@@ -83,12 +89,30 @@ class Gait:
         argv = ["parawalk", "gait", *to_flags(self.cfg, OcpCfg())]
         if self.stair_height:
             argv += ["--stair-height", repr(self.stair_height)]
+        if self.warm_start is not None:
+            argv += ["--warm-start", str(self.warm_start)]
         command = shlex.join([*argv, "-o", str(self.output)])
-        gait_file, _, summary = solve_gait(cfg, robot, verbose=not self.quiet, command=command)
+        gait_file, _, summary = solve_gait(
+            cfg, robot, verbose=not self.quiet, command=command, init=init
+        )
         path = gait_file.save(self.output)
         print(summary)
         print(f"wrote {path}")
         return 0 if gait_file.metadata["feasibility"]["feasible"] else 1
+
+    def _warm_start(self, robot: str, variant: str, n_nodes: int) -> tuple[list, list] | None:
+        """The states and controls of the ``--warm-start`` gait, checked against the OCP."""
+        if self.warm_start is None:
+            return None
+        from parawalk.gaits.reference_gait import ReferenceGait
+
+        ref = ReferenceGait.load(self.warm_start)
+        if (ref.robot, ref.variant) != (robot, variant) or ref.n_intervals != n_nodes:
+            raise ValueError(
+                f"--warm-start {self.warm_start}: a {ref.robot}/{ref.variant} gait of "
+                f"{ref.n_intervals} nodes, the OCP is {robot}/{variant} with {n_nodes} nodes"
+            )
+        return list(ref.xs), list(ref.tau)
 
 
 COMMANDS = {"gait": Gait}

@@ -131,12 +131,33 @@ def run_cell(cfg: BenchCfg, actuation: str, init: Init, seed: int, out: Path) ->
         "ends_complete": ev["ends"],
         "speed_mps_complete": ev["speed_mps"],
         "reference_speed_mps_complete": ev["reference_speed_mps"],
+        "speed_error_rms_mps_complete": ev["speed_error_rms_mps"],
+        "nominal_speed_mps_complete": ev["nominal_speed_mps"],
+        "climb_m_complete": ev["climb_m"],
+        "reference_climb_m_complete": ev["reference_climb_m"],
+        "joint_rms_rad_complete": ev["joint_rms_rad"],
+        "rms_motor_torque_ratio": ev["rms_torque_ratio"],
+        "closure_pos_m_complete": ev["closure_pos_m"],
         "evaluated_policy": ev_result["policy"],
         "evaluated_policy_env_steps": ev_result["env_steps"],
         "peak_motor_torque_ratio": ev["peak_torque_ratio"],
         **linkages,
         "run_dir": str(run_dir),
     }
+
+
+def task_name(task: dict[str, Any]) -> str:
+    """The registered task a bench's task configuration (a dict) is, by its reference, or
+    ``"a custom task"``."""
+    from parawalk.envs import TASKS
+
+    def key(cfg: dict[str, Any]) -> tuple:
+        return cfg["motion"], cfg["stair_height"], cfg["command"]["speed_range"], cfg["gait"]
+
+    for name, registered in TASKS.items():
+        if key(to_dict(registered.config)) == key(task):
+            return name
+    return "a custom task"
 
 
 def format_table(result: dict[str, Any]) -> str:
@@ -148,10 +169,11 @@ def format_table(result: dict[str, Any]) -> str:
     head = (
         "| model | init | seed | steps to threshold | wall s to threshold | final return "
         "| wall s | evaluated policy | success (complete) | walked s (complete) | ends "
-        "| speed (reference) m/s | peak torque / limit |"
+        "| speed (reference) m/s | speed RMS error m/s | climb (reference) m | joint RMS rad "
+        "| torque / limit: peak, RMS | loop opening mm |"
         + "".join(f" {n} min (rad) | {n} motor Nm, rad/s |" for n in names)
     )
-    lines = [head, "|" + "---|" * (13 + 2 * len(names))]
+    lines = [head, "|" + "---|" * (17 + 2 * len(names))]
     for r in result["rows"]:
         linkages = "".join(
             f" {r[n + LINKAGE_MIN]:.3f} | {r[n + torque]:.1f}, {r[n + speed]:.1f} |" for n in names
@@ -166,7 +188,11 @@ def format_table(result: dict[str, Any]) -> str:
             f"| {100 * r['success_rate_complete']:.0f} % | {r['duration_s_complete']:.2f} "
             f"| {', '.join(f'{n} {why}' for why, n in r['ends_complete'].items())} "
             f"| {r['speed_mps_complete']:.3f} ({r['reference_speed_mps_complete']:.3f}) "
-            f"| {r['peak_motor_torque_ratio']:.2f} |{linkages}"
+            f"| {r['speed_error_rms_mps_complete']:.3f} "
+            f"| {r['climb_m_complete']:.3f} ({r['reference_climb_m_complete']:.3f}) "
+            f"| {r['joint_rms_rad_complete']:.3f} "
+            f"| {r['peak_motor_torque_ratio']:.2f}, {r['rms_motor_torque_ratio']:.2f} "
+            f"| {1e3 * r['closure_pos_m_complete']:.2f} |{linkages}"
         )
     return "\n".join(lines)
 
@@ -200,7 +226,7 @@ def plot_curves(result: dict[str, Any], path: Path) -> None:
     ax.axhline(result["bench"]["threshold"], color="k", ls="--", lw=0.8, label="threshold")
     ax.set_xlabel("environment steps")
     ax.set_ylabel("mean training-episode return")
-    ax.set_title(f"PPO ({result['bench']['algo']}) on the walking reference")
+    ax.set_title(f"PPO ({result['bench']['algo']}) on {task_name(result['bench']['task'])}")
     ax.legend(fontsize=8)
     fig.tight_layout()
     with atomic_open(path, "wb") as f:

@@ -13,7 +13,10 @@ Per episode it measures:
 * ``base_error_m``: horizontal distance between the base and the reference base at the end;
 * ``speed_mps``: achieved mean forward speed, next to the reference's over the same span
   (``reference_speed_mps``: the walk starts from rest, so it is below the OCP's nominal speed,
-  ``nominal_speed_mps``);
+  ``nominal_speed_mps``, the episode's command in a commanded task, drawn from the episode's
+  seed), and ``speed_error_mps``, the achieved minus the reference's;
+* ``climb_m``: how much higher the base ends than it started, next to the reference's
+  (``reference_climb_m``): 0 on flat ground, the flight's height on the stairs;
 * ``peak_torque_ratio`` / ``rms_torque_ratio``: largest and RMS actuator torque over its limit
   (sampled at the policy rate), per actuator, and their maxima;
 * ``closure_pos_m`` / ``closure_rot_rad``: largest loop-closure violation (complete robot);
@@ -57,16 +60,6 @@ LINKAGE_MIN = "_flexion_min_rad"
 LINKAGE_PEAKS = ("_motor_torque_peak_nm", "_motor_speed_peak_radps")
 
 
-def serial_gait_path(run: RunCfg) -> Path:
-    """The simplified reference of a run (its own, else the robot's shipped one)."""
-    from parawalk.gaits.reference_gait import default_gait_path
-
-    task = run.task
-    return (
-        Path(task.gait) if task.gait else default_gait_path("simplified", task.robot, task.motion)
-    )
-
-
 def make_eval_env(
     run: RunCfg,
     robot: str,
@@ -76,23 +69,29 @@ def make_eval_env(
     render_mode: str | None = None,
 ) -> gym.Env:
     """The environment a policy of ``run`` is evaluated in, on the ``robot`` model (a variant):
-    the run's task with ``reset_noise`` and the randomisation on or off."""
+    the run's task with ``reset_noise`` and the randomisation on or off; a simplified policy on
+    the complete robot tracks its references converted by closed-loop inverse kinematics
+    (converted once into ``work_dir``)."""
     task = run.task
     transfer = task.actuation == "simplified" and robot == "complete"
     if not transfer and robot != task.actuation:
         raise ValueError(f"a {task.actuation} policy cannot be evaluated on the {robot} robot")
-    gait = (
-        str(complete_gait_path(serial_gait_path(run), work_dir, task.robot))
-        if transfer
-        else task.gait
-    )
     eval_task = dataclasses.replace(
         task,
         actuation=robot,
-        gait=gait,
         reset_noise_scale=reset_noise,
         randomization=dataclasses.replace(task.randomization, enabled=randomize),
     )
+    if transfer:
+        converted = tuple(
+            str(complete_gait_path(path, work_dir, task.robot))
+            for path in task.gait_files("simplified")
+        )
+        if task.command.speed_range is not None:
+            command = dataclasses.replace(task.command, gaits=converted)
+            eval_task = dataclasses.replace(eval_task, command=command)
+        elif converted:  # (the standing reference is the same on both models)
+            eval_task = dataclasses.replace(eval_task, gait=converted[0])
     env = make_env(run, eval_task, render_mode)
     return SerialPolicyOnComplete(env) if transfer else env
 
@@ -135,7 +134,7 @@ def run_episode(
     """One evaluation episode from the start of the reference; its metrics."""
     walk = env.unwrapped
     obs, info = env.reset(seed=seed, options={"time": 0.0})
-    x0, x0_ref = walk.data.qpos[:2].copy(), walk.reference_state().qpos[:2].copy()
+    x0, x0_ref = walk.data.qpos[:3].copy(), walk.reference_state().qpos[:3].copy()
     limits = walk.model.actuator_forcerange[:, 1]
     sq_err, peak, sq_tau, closure_pos, closure_rot = [], np.zeros(walk.model.nu), 0.0, 0.0, 0.0
     linkages = [_LinkageWatch(walk, link) for link in walk.robot.cfg.singular_linkages]
@@ -160,6 +159,8 @@ def run_episode(
     duration = steps * walk.dt
     ref_end = walk.reference_state()
     rms = np.sqrt(sq_tau / steps)
+    speed = float((walk.data.qpos[0] - x0[0]) / duration)
+    reference_speed = float((ref_end.qpos[0] - x0_ref[0]) / duration)
     result = {
         "seed": seed,
         "success": bool(not terminated and duration >= horizon - walk.dt),
@@ -168,9 +169,12 @@ def run_episode(
         "target_duration_s": horizon,
         "joint_rms_rad": float(np.sqrt(np.mean(sq_err))),
         "base_error_m": float(np.linalg.norm(walk.data.qpos[:2] - ref_end.qpos[:2])),
-        "speed_mps": float((walk.data.qpos[0] - x0[0]) / duration),
-        "reference_speed_mps": float((ref_end.qpos[0] - x0_ref[0]) / duration),
-        "nominal_speed_mps": float(walk.reference.speed),
+        "speed_mps": speed,
+        "reference_speed_mps": reference_speed,
+        "speed_error_mps": speed - reference_speed,
+        "nominal_speed_mps": walk.speed_command,
+        "climb_m": float(walk.data.qpos[2] - x0[2]),
+        "reference_climb_m": float(ref_end.qpos[2] - x0_ref[2]),
         "peak_torque_ratio": float(peak.max()),
         "rms_torque_ratio": float(rms.max()),
         "peak_torque_ratio_per_actuator": peak.tolist(),
@@ -231,8 +235,14 @@ def summarize(episodes: list[dict[str, Any]]) -> dict[str, float]:
             "base_error_m",
             "speed_mps",
             "reference_speed_mps",
+            "nominal_speed_mps",
+            "climb_m",
+            "reference_climb_m",
         )
     }
+    mean["speed_error_rms_mps"] = float(
+        np.sqrt(np.mean([e["speed_error_mps"] ** 2 for e in episodes]))
+    )
     peaks = ("peak_torque_ratio", "rms_torque_ratio", "closure_pos_m", "closure_rot_rad")
     peaks += tuple(k for k in episodes[0] if k.endswith(LINKAGE_PEAKS))
     worst = {k: float(np.max([e[k] for e in episodes])) for k in peaks}
@@ -245,7 +255,6 @@ def summarize(episodes: list[dict[str, Any]]) -> dict[str, float]:
         "success_rate": mean.pop("success"),
         **mean,
         "ends": ends,
-        "nominal_speed_mps": episodes[0]["nominal_speed_mps"],
         "target_duration_s": episodes[0]["target_duration_s"],
         **worst,
     }
@@ -330,7 +339,9 @@ def format_summary(result: dict[str, Any]) -> str:
         f"ends: {', '.join(f'{n} {why}' for why, n in s['ends'].items())}",
         f"  joint RMS error {s['joint_rms_rad']:.3f} rad   base error {s['base_error_m']:.3f} m",
         f"  speed {s['speed_mps']:.3f} m/s (reference {s['reference_speed_mps']:.3f} over the "
-        f"same time, nominal {s['nominal_speed_mps']:.3f})",
+        f"same time, nominal {s['nominal_speed_mps']:.3f}; RMS error "
+        f"{s['speed_error_rms_mps']:.3f})",
+        f"  climb {s['climb_m']:.3f} m (reference {s['reference_climb_m']:.3f})",
         f"  torque / limit: peak {s['peak_torque_ratio']:.2f}, RMS {s['rms_torque_ratio']:.2f}",
         f"  closure violation {1e3 * s['closure_pos_m']:.3f} mm, {s['closure_rot_rad']:.2e} rad",
     ]

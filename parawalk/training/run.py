@@ -188,13 +188,14 @@ def _reference(run: RunCfg, run_dir: Path) -> RunCfg:
     task = run.task
     if task.gait is not None or task.actuation != "complete" or run.env_id != ENV_ID:
         return run
-    from parawalk.gaits.reference_gait import default_gait_path
     from parawalk.training.transfer import complete_gait_path
 
-    if default_gait_path("complete", task.robot, task.motion).is_file():
+    if task.command.speed_range is not None or all(
+        Path(p).is_file() for p in task.gait_files("complete")
+    ):
         return run
     run_dir.mkdir(parents=True, exist_ok=True)
-    serial = default_gait_path("simplified", task.robot, task.motion)
+    (serial,) = task.gait_files("simplified")
     gait = str(complete_gait_path(serial, run_dir, task.robot))
     return dataclasses.replace(run, task=dataclasses.replace(task, gait=gait))
 
