@@ -110,7 +110,9 @@ def _defaults(name: str, cls: type, argv: list[str]) -> tuple[Any, list[str]]:
             raise ValueError(f"{name} takes no --config")
         default = dataclasses.replace(default, cfg=load(_field_type(cls, "cfg"), known.config))
     if known.task is not None:
-        default = dataclasses.replace(default, cfg=_with_task(name, default.cfg, known.task))
+        default = dataclasses.replace(
+            default, cfg=_with_task(name, getattr(default, "cfg", None), known.task)
+        )
     return default, rest
 
 

@@ -62,6 +62,37 @@ def test_train_preset_and_config_file(tmp_path: Path) -> None:
         parse("train", ["--preset", "lukewarm"])
 
 
+def test_a_registered_task_by_name_then_its_fields(capsys: pytest.CaptureFixture) -> None:
+    """``--task NAME`` puts the task's configuration in the command's, under a preset too, and
+    the ``--task.*`` options override its fields."""
+    from parawalk.envs import TASKS
+
+    bench = parse("bench", ["rl", "--task", "WalkCommand", "--task.actuation", "simplified"])
+    assert bench.cfg.task == replace(TASKS["WalkCommand"].config, actuation="simplified")
+    train = parse("train", ["--preset", "warm", "--task", "Stairs", "--task.stair-height", "0.02"])
+    assert train.cfg.train == PRESETS["warm"]
+    assert train.cfg.task == replace(TASKS["Stairs"].config, stair_height=0.02)
+    assert parse("replay", ["--task", "WalkFast", "g.npz"]).cfg == TASKS["WalkFast"].config
+    assert main(["train", "--task", "Run"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown task" in err and "Walk, WalkFast, WalkCommand, Stairs" in err
+    assert main(["model", "--task", "Walk"]) == 2
+    assert "takes no --task" in capsys.readouterr().err
+
+
+def test_gait_warm_start_of_another_length_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    from parawalk.gaits.reference_gait import default_gait_path
+
+    out = tmp_path / "g.npz"
+    walk = default_gait_path("simplified")
+    argv = ["gait", "--variant", "simplified", "--gait.n-steps", "2", "--quiet", "-o", str(out)]
+    assert main([*argv, "--warm-start", str(walk)]) == 2
+    err = capsys.readouterr().err
+    assert "--warm-start" in err and "242 nodes" in err and not out.exists()
+
+
 def test_a_config_file_that_does_not_fit_is_refused(
     tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:
