@@ -315,6 +315,43 @@ def test_bench_table_and_curves(tmp_path: Path) -> None:
     assert "| simplified | warm | 0 |" in format_table(result)
 
 
+@pytest.mark.parametrize("task", ["WalkCommand", "Stairs"])
+def test_bench_runs_each_demanding_task(task: str, tmp_path: Path) -> None:
+    """A tiny bench cell of the commanded walk and of the stairs, evaluated on the complete robot
+    through the converted references (the speed library's four walks, the climb)."""
+    from parawalk.envs import TASKS
+    from parawalk.training.bench import BenchCfg, format_table, run_bench, task_name
+
+    warm = dataclasses.replace(
+        preset("warm"),
+        num_envs=2,
+        checkpoint_every=1,
+        norm_episodes=1,
+        ppo=dataclasses.replace(preset("warm").ppo, n_steps=16),
+        policy=dataclasses.replace(preset("warm").policy, hidden=(16,)),
+        warm=WarmStartCfg(episodes=2, bc_epochs=2, critic_epochs=2),
+    )
+    cfg = BenchCfg(
+        steps=32,
+        actuations=("simplified",),
+        inits=("warm",),
+        eval_seeds=2,
+        warm=warm,
+        task=TASKS[task].config,
+    )
+    result = run_bench(cfg, tmp_path)
+    (row,) = result["rows"]
+    assert task_name(result["bench"]["task"]) == task
+    if task == "WalkCommand":  # two episodes, two commands drawn from their seeds
+        assert 0.1 <= row["nominal_speed_mps_complete"] <= 0.7
+        converted = sorted(p.name for p in (tmp_path / "runs").rglob("*_as_complete.npz"))
+        assert len(converted) == 4
+    else:  # the converted climb keeps its stairs: the reference rises while the episode lasts
+        assert row["reference_climb_m_complete"] > 0.0
+    assert np.isfinite(row["speed_error_rms_mps_complete"]) and row["closure_pos_m_complete"] < 1e-3
+    assert "| simplified | warm | 0 |" in format_table(result)
+
+
 def test_presets_hold_each_starts_step_size() -> None:
     from parawalk.training.rsl_rl_runner import rsl_rl_config
 
