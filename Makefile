@@ -12,7 +12,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet --upgrade pip
 	# A CPU build of torch first, so the training extra does not pull a CUDA build.
 	$(PY) -m pip install --quiet "torch==2.13.0" || $(PY) -m pip install --quiet "torch>=2.8"
-	$(PY) -m pip install --quiet -e ".[train,dev,warp]"
+	$(PY) -m pip install --quiet -e ".[train,dev,warp,ray]"
 	touch $(STAMP)
 
 venv: $(STAMP)

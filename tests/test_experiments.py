@@ -1,4 +1,4 @@
-"""The paper comparison's case sets: studies and walk lengths."""
+"""The paper comparison: its case sets (studies and walk lengths) and its workers."""
 
 from __future__ import annotations
 
@@ -25,3 +25,28 @@ def test_bad_case_sets_are_refused() -> None:
         cases(studies=("sprint",))
     with pytest.raises(ValueError, match="at least one step"):
         cases(n_steps=0)
+
+
+def _solved(record: dict) -> dict:
+    """What a case's record says about its solution (not where or how fast it ran)."""
+    solver = {k: record["solver"][k] for k in ("converged", "iterations", "cost", "stop")}
+    kept = ("name", "metrics", "costs", "knee_torque", "motor_peak", "warm_start")
+    return {"solver": solver, **{k: record[k] for k in kept}}
+
+
+def test_a_sweep_on_a_local_ray_gives_the_serial_records(tmp_path) -> None:
+    """Two short cases solved in this process and as the tasks of a local Ray of two CPUs: the
+    same records."""
+    pytest.importorskip("ray")
+    from parawalk.experiments.paper_comparison import Case
+    from parawalk.experiments.paper_comparison.runner import ray_tasks, solve_cases
+
+    two = [
+        Case("reference", "simplified", n_steps=2, max_iter=3),
+        Case("speed", "simplified", speed=0.3, n_steps=2, max_iter=3),
+    ]
+    serial = solve_cases(two, tmp_path / "serial", lambda f, items: [f(x) for x in items])
+    with ray_tasks("local", jobs=2) as map_:
+        on_ray = solve_cases(two, tmp_path / "ray", map_)
+    assert [_solved(r) for r in on_ray] == [_solved(r) for r in serial]
+    assert all((tmp_path / "ray" / "cases" / f"{c.name}.json").is_file() for c in two)

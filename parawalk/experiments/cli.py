@@ -21,7 +21,11 @@ class Compare:
     quick: bool = False
     """a reduced set: 4-step walks, 12 cases"""
     jobs: int | None = None
-    """parallel processes (default: the cores)"""
+    """parallel processes (default: the cores); with --ray local, the local Ray's CPUs"""
+    ray: str | None = None
+    """run the cases on Ray (pip install 'parawalk[ray]'): ``local`` starts one on this machine,
+    ``auto`` or ``ray://HEAD:10001`` joins a cluster (parawalk installed on every node, the
+    output folder shared)"""
     redo: bool = False
     """solve every case again (default: keep the cases an earlier run into the same folder
     finished, so an interrupted comparison resumes)"""
@@ -44,6 +48,7 @@ class Compare:
             robot=self.robot,
             studies=self.studies,
             n_steps=self.n_steps,
+            ray=self.ray,
         )
         return 0
 

@@ -1,20 +1,29 @@
-"""Solving the cases of the paper's comparison: process pool, warm starts, resumable records.
+"""Solving the cases of the paper's comparison: workers, warm starts, resumable records.
 
 Each case (:func:`run_case`) is solved, its simplified solutions lifted onto the complete model,
 and its gait file and record (``cases/<case>.json``) written as soon as it is done; a rerun into
 the same folder keeps the finished records (:func:`finished_record`).
-:func:`run_comparison` solves the reference walks first (the complete-model sweeps on the same
+:func:`solve_cases` solves the reference walks first (the complete-model sweeps on the same
 contact pattern are warm-started from its solution), the stairs of each model in order of
-height, each from the solution below it, then writes the report (:mod:`.report`).
+height, each from the solution below it; :func:`run_comparison` then writes the report
+(:mod:`.report`).
+
+The cases run on workers: local processes (:func:`local_processes`, ``--jobs N``) or the tasks
+of a Ray cluster (:func:`ray_tasks`, ``--ray ADDRESS``, the ``ray`` extra), each worker solving
+one case at a time in a fresh process (a complete-model solve holds gigabytes until it ends).
+The records are the same on either; on a cluster, every node needs parawalk installed and the
+output folder on a shared file system.
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import multiprocessing
 import os
 import time
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -158,6 +167,81 @@ def _chain_worker(args: tuple[list[Case], str]) -> list[dict[str, Any]]:
     return records
 
 
+#: ``map(function, items)``: the results of ``function`` on each item, in order, computed on
+#: the workers
+CaseMap = Callable[[Callable[[Any], Any], Sequence[Any]], list[Any]]
+#: the environment of every worker: one BLAS thread (the cases are the parallelism)
+WORKER_ENV = {"OPENBLAS_NUM_THREADS": "1"}
+
+
+@contextlib.contextmanager
+def local_processes(jobs: int) -> Iterator[CaseMap]:
+    """A :data:`CaseMap` on ``jobs`` local processes (spawned, one case per process)."""
+    for key, value in WORKER_ENV.items():
+        os.environ.setdefault(key, value)
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(jobs, maxtasksperchild=1) as pool:
+        yield lambda function, items: pool.map(function, items, chunksize=1)
+
+
+@contextlib.contextmanager
+def ray_tasks(address: str, jobs: int | None = None) -> Iterator[CaseMap]:
+    """A :data:`CaseMap` on Ray tasks (one CPU each, a fresh worker process per case).
+
+    ``address``: ``"local"`` starts a Ray instance on this machine with ``jobs`` CPUs (default:
+    the cores), stopped afterwards; anything else (``"auto"``, ``"ray://head:10001"``) connects
+    to that cluster. An already initialised Ray is used as it is.
+
+    Raises:
+        ModuleNotFoundError: Ray is not installed (the ``ray`` extra).
+    """
+    try:
+        import ray
+    except ModuleNotFoundError as exc:
+        raise ModuleNotFoundError(
+            "--ray needs Ray: pip install 'parawalk[ray]'", name=exc.name
+        ) from None
+    started = not ray.is_initialized()
+    if started:
+        runtime_env = {"env_vars": dict(WORKER_ENV)}
+        if address == "local":
+            ray.init(
+                num_cpus=jobs or os.cpu_count() or 1,
+                include_dashboard=False,
+                runtime_env=runtime_env,
+                log_to_driver=False,
+            )
+        else:
+            ray.init(address=address, runtime_env=runtime_env, log_to_driver=False)
+
+    def map_(function: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
+        remote = ray.remote(num_cpus=1, max_calls=1)(function)
+        return ray.get([remote.remote(item) for item in items])
+
+    try:
+        yield map_
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def solve_cases(all_cases: list[Case], folder: str | Path, map_: CaseMap) -> list[dict[str, Any]]:
+    """Solve ``all_cases`` (the two reference walks first) on the workers of ``map_``: the
+    references, then the flat cases (the complete ones warm-started from the complete
+    reference), then each chain of stairs in order of height; the records, in that order."""
+    folder = str(folder)
+    refs = map_(_worker, [(c, folder, None) for c in all_cases[:2]])
+    warm = next((r.get("file") for r in refs if r["case"]["variant"] == "complete"), None)
+    flat = [c for c in all_cases[2:] if c.chain is None]
+    rest = map_(_worker, [(c, folder, warm if c.variant == "complete" else None) for c in flat])
+    chains: dict[tuple[str, str], list[Case]] = {}
+    for c in sorted(all_cases[2:], key=lambda c: c.stair_height):
+        if c.chain is not None:
+            chains.setdefault(c.chain, []).append(c)
+    chained = map_(_chain_worker, [(ch, folder) for ch in chains.values()])
+    return refs + rest + [r for ch in chained for r in ch]
+
+
 def run_comparison(
     folder: str | Path = "results/compare",
     quick: bool = False,
@@ -166,9 +250,12 @@ def run_comparison(
     robot: str = DEFAULT_ROBOT,
     studies: tuple[str, ...] = STUDIES,
     n_steps: int | None = None,
+    ray: str | None = None,
 ) -> dict[str, Any]:
     """Run the cases of ``studies`` on ``robot`` (the reference walks always), then write the
     figures, ``results.json`` and ``summary.md``; ``n_steps`` overrides the set's walk length.
+    The cases run on ``jobs`` local processes (default: the cores), or on the Ray cluster at
+    ``ray`` (:func:`ray_tasks`; ``"local"``: a local Ray of ``jobs`` CPUs).
 
     Each finished case leaves its gait file and its record (``cases/<case>.json``) in
     ``folder`` as soon as it is done, so that an interrupted comparison rerun into the same
@@ -180,35 +267,27 @@ def run_comparison(
 
     folder = Path(folder)
     (folder / "cases").mkdir(parents=True, exist_ok=True)
-    jobs = jobs or os.cpu_count() or 1
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     all_cases = cases(quick, robot, studies, n_steps)
     if redo:
         for case in all_cases:
             _record_path(case, folder).unlink(missing_ok=True)
     start = time.perf_counter()
-    ctx = multiprocessing.get_context("spawn")
-    print(f"comparison: {len(all_cases)} cases on {jobs} processes -> {folder}", flush=True)
-    with ctx.Pool(jobs, maxtasksperchild=1) as pool:
-        refs = pool.map(_worker, [(c, str(folder), None) for c in all_cases[:2]])
-        warm = refs[0].get("file")
-        flat = [c for c in all_cases[2:] if c.chain is None]
-        rest = pool.map(
-            _worker,
-            [(c, str(folder), warm if c.variant == "complete" else None) for c in flat],
-            chunksize=1,
-        )
-        chains: dict[tuple[str, str], list[Case]] = {}
-        for c in sorted(all_cases[2:], key=lambda c: c.stair_height):
-            if c.chain is not None:
-                chains.setdefault(c.chain, []).append(c)
-        chained = pool.map(_chain_worker, [(ch, str(folder)) for ch in chains.values()])
-    records = refs + rest + [r for ch in chained for r in ch]
+    if ray is None:
+        jobs = jobs or os.cpu_count() or 1
+        workers = local_processes(jobs)
+        where = f"{jobs} processes"
+    else:
+        workers = ray_tasks(ray, jobs)
+        where = f"Ray ({ray})"
+    print(f"comparison: {len(all_cases)} cases on {where} -> {folder}", flush=True)
+    with workers as map_:
+        records = solve_cases(all_cases, folder, map_)
     results = {
         "robot": robot,
         "quick": quick,
         "studies": ["reference", *(s for s in studies if s != "reference")],
         "wall_time": time.perf_counter() - start,
+        "workers": where,
         "versions": {
             "parawalk": parawalk.__version__,
             "pinocchio": pin.__version__,
