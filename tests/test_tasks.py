@@ -11,7 +11,7 @@ import pytest
 
 from parawalk.envs import TASKS, env_id
 from parawalk.envs.batched import BatchedWalkEnv
-from parawalk.envs.config import CommandCfg, TaskCfg
+from parawalk.envs.config import CommandCfg, TaskCfg, TerminationCfg
 from parawalk.envs.reference import SpeedLibrary, load_reference
 from parawalk.envs.walk_env import WalkEnv
 from parawalk.gaits.extend import cycle_starts
@@ -194,3 +194,20 @@ def test_a_stair_height_without_a_shipped_climb_names_the_command() -> None:
 def test_a_climb_is_not_extended_into_a_walk() -> None:
     gait = ReferenceGait.load(default_gait_path("simplified", motion="stairs", stair_height=0.05))
     assert cycle_starts(gait) == []
+
+
+def test_a_commanded_task_is_evaluated_over_its_whole_range() -> None:
+    """Evaluation and selection command speeds spread from the slowest to the fastest, so that
+    every policy is judged on the same commands; a task without a command keeps its own."""
+    pytest.importorskip("torch")
+    from parawalk.training.evaluate import commands, run_episode
+
+    assert commands(COMMAND, 5) == pytest.approx([0.1, 0.25, 0.4, 0.55, 0.7])
+    assert commands(COMMAND, 1) == [0.1] and commands(TASKS["Walk"].config, 2) == [None, None]
+    env = gym.make(
+        env_id("WalkCommand"),
+        actuation="simplified",
+        config=dataclasses.replace(COMMAND, termination=TerminationCfg(max_episode_s=0.2)),
+    )
+    episode = run_episode(env, lambda obs: np.zeros(env.action_space.shape), 0, speed=0.55)
+    assert episode["nominal_speed_mps"] == 0.55 and episode["duration_s"] == pytest.approx(0.2)

@@ -13,8 +13,9 @@ Per episode it measures:
 * ``base_error_m``: horizontal distance between the base and the reference base at the end;
 * ``speed_mps``: achieved mean forward speed, next to the reference's over the same span
   (``reference_speed_mps``: the walk starts from rest, so it is below the OCP's nominal speed,
-  ``nominal_speed_mps``, the episode's command in a commanded task, drawn from the episode's
-  seed), and ``speed_error_mps``, the achieved minus the reference's;
+  ``nominal_speed_mps``, the episode's command in a commanded task: the episodes' commands
+  spread evenly over the task's range, :func:`commands`), and ``speed_error_mps``, the
+  achieved minus the reference's;
 * ``climb_m``: how much higher the base ends than it started, next to the reference's
   (``reference_climb_m``): 0 on flat ground, the flight's height on the stairs;
 * ``peak_torque_ratio`` / ``rms_torque_ratio``: largest and RMS actuator torque over its limit
@@ -45,6 +46,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from parawalk.envs.config import TaskCfg
 from parawalk.envs.rendering import write_mp4
 from parawalk.policies import Policy, load_policy
 from parawalk.robots import Linkage
@@ -128,12 +130,29 @@ class _LinkageWatch:
         }
 
 
+def commands(task: TaskCfg, episodes: int) -> list[float | None]:
+    """The commanded speed of each of ``episodes`` evaluation episodes: spread evenly over the
+    task's command range (both ends included), so that every policy of a commanded task is
+    judged on the same speeds from the slowest to the fastest; ``None`` (the reference's own
+    speed) without a command."""
+    if task.command.speed_range is None:
+        return [None] * episodes
+    low, high = task.command.speed_range
+    return [float(v) for v in np.linspace(low, high, episodes)] if episodes > 1 else [low]
+
+
 def run_episode(
-    env: gym.Env, policy: Policy, seed: int, frames: list[np.ndarray] | None = None
+    env: gym.Env,
+    policy: Policy,
+    seed: int,
+    frames: list[np.ndarray] | None = None,
+    speed: float | None = None,
 ) -> dict[str, Any]:
-    """One evaluation episode from the start of the reference; its metrics."""
+    """One evaluation episode from the start of the reference (commanded at ``speed`` in a
+    commanded task); its metrics."""
     walk = env.unwrapped
-    obs, info = env.reset(seed=seed, options={"time": 0.0})
+    options: dict[str, float] = {"time": 0.0} | ({} if speed is None else {"speed": speed})
+    obs, info = env.reset(seed=seed, options=options)
     x0, x0_ref = walk.data.qpos[:3].copy(), walk.reference_state().qpos[:3].copy()
     limits = walk.model.actuator_forcerange[:, 1]
     sq_err, peak, sq_tau, closure_pos, closure_rot = [], np.zeros(walk.model.nu), 0.0, 0.0, 0.0
@@ -204,10 +223,15 @@ class PolicySelector:
         robot = run.train.select_robot
         self.env = make_eval_env(run, robot, work_dir, reset_noise, randomize=False)
         self.episodes = episodes
+        self.speeds = commands(run.task, episodes)
 
     def score(self, policy: Policy) -> dict[str, Any]:
-        """Mean time walked, base error, speed and success rate of ``policy``."""
-        eps = [run_episode(self.env, policy, SELECTION_SEED + k) for k in range(self.episodes)]
+        """Mean time walked, base error, speed and success rate of ``policy`` (a commanded
+        task's episodes at speeds spread over its range, :func:`commands`)."""
+        eps = [
+            run_episode(self.env, policy, SELECTION_SEED + k, speed=v)
+            for k, v in enumerate(self.speeds)
+        ]
         summary = summarize(eps)
         return {k: summary[k] for k in ("duration_s", "base_error_m", "speed_mps", "success_rate")}
 
@@ -273,7 +297,8 @@ def evaluate(
     """Evaluate the policy of ``run_dir`` on ``robot`` over ``seeds`` episodes.
 
     ``which="best"`` takes the policy kept by the selection during training (``<run>/best``)
-    when there is one, else the final policy; ``"final"`` the last one.
+    when there is one, else the final policy; ``"final"`` the last one. The episodes of a
+    commanded task are commanded at speeds spread evenly over its range (:func:`commands`).
 
     Writes ``eval_<robot>.json`` (and ``eval_<robot>.mp4``) into ``out_dir`` (default: the run
     directory) and returns the summary and the episodes.
@@ -292,7 +317,8 @@ def evaluate(
     policy_path, chosen = ck.policy_dir(run_dir, which)
     policy = load_policy(policy_path)
     env = make_eval_env(run, robot, out, reset_noise, randomize)
-    episodes = [run_episode(env, policy, seed) for seed in range(seeds)]
+    speeds = commands(run.task, seeds)
+    episodes = [run_episode(env, policy, seed, speed=speeds[seed]) for seed in range(seeds)]
     env.close()
     result: dict[str, Any] = {
         "run": str(run_dir),
@@ -318,7 +344,7 @@ def _record(
     try:
         env = make_eval_env(run, robot, out, reset_noise, randomize, render_mode="rgb_array")
         frames: list[np.ndarray] = []
-        run_episode(env, policy, 0, frames)
+        run_episode(env, policy, 0, frames, speed=commands(run.task, 1)[0])
         fps = env.metadata.get("render_fps", 50)
         env.close()
         path = write_mp4(frames, out / f"eval_{robot}.mp4", fps)
