@@ -207,7 +207,11 @@ def test_bench_draws_a_one_point_curve(tmp_path: Path, monkeypatch: pytest.Monke
     run.mkdir()
     (run / ck.PROGRESS).write_text(ck.PROGRESS_HEADER + "4096,10.0,150.0,120.0\n")
     row = {"run_dir": str(run), "actuation": "complete", "init": "warm", "seed": 0}
-    result = {"bench": {"threshold": 250.0, "algo": "rsl-rl"}, "rows": [row]}
+    from parawalk.envs.config import TaskCfg
+    from parawalk.utils.config import to_dict
+
+    bench = {"threshold": 250.0, "algo": "rsl-rl", "task": to_dict(TaskCfg())}
+    result = {"bench": bench, "rows": [row]}
     figures = []
     monkeypatch.setattr(plt, "close", figures.append)  # keep the figure to look at it
     plot_curves(result, tmp_path / "curves.png")
