@@ -16,7 +16,12 @@ from parawalk.envs.reference import SpeedLibrary, load_reference
 from parawalk.envs.walk_env import WalkEnv
 from parawalk.gaits.extend import cycle_starts
 from parawalk.gaits.feasibility import gait_feasibility
-from parawalk.gaits.reference_gait import SPEED_LIBRARY, ReferenceGait, default_gait_path
+from parawalk.gaits.reference_gait import (
+    SHIPPED_STAIR_HEIGHTS,
+    SPEED_LIBRARY,
+    ReferenceGait,
+    default_gait_path,
+)
 from parawalk.robots import VARIANTS
 
 COMMAND = TASKS["WalkCommand"].config
@@ -134,14 +139,16 @@ def test_a_library_of_walks_of_different_timings_is_refused(robots) -> None:
 
 # ----- the stairs ------------------------------------------------------------------------------
 @pytest.mark.parametrize("variant", VARIANTS)
-def test_the_stairs_scene_is_the_gaits_climb(variant: str) -> None:
+@pytest.mark.parametrize("height", SHIPPED_STAIR_HEIGHTS)
+def test_the_stairs_scene_is_the_gaits_climb(variant: str, height: float) -> None:
     """One tread per stair of the gait, each as high as the gait's step heights, each foothold of
     the OCP on the tread of its step's height, the risers between footholds."""
-    env = WalkEnv(STAIRS, actuation=variant)
-    gait = ReferenceGait.load(default_gait_path(variant, motion="stairs", stair_height=0.05))
+    env = WalkEnv(STAIRS, actuation=variant, stair_height=height)
+    gait = ReferenceGait.load(default_gait_path(variant, motion="stairs", stair_height=height))
     heights = gait.metadata["gait"]["step_heights"]
     stairs, model = env.task.stairs, env.model
     assert stairs is not None and stairs.heights == tuple(sorted(set(heights)))
+    assert stairs.heights[0] == pytest.approx(height)
     assert env.reference.duration == pytest.approx(gait.duration)  # a climb is not extended
     tops = {}
     for i in range(len(stairs.heights)):

@@ -87,7 +87,7 @@ MOTIONS: tuple[str, ...] = get_args(Motion)
 #: the reference's, 8 steps)
 SPEED_LIBRARY: tuple[str, ...] = ("walk_slowest", "walk_slow", "walk", "walk_fast")
 #: the stair heights (m) whose climbs (at 0.3 m/s) are shipped for both variants
-SHIPPED_STAIR_HEIGHTS: tuple[float, ...] = (0.05,)
+SHIPPED_STAIR_HEIGHTS: tuple[float, ...] = (0.05, 0.08)
 
 
 def default_gait_path(
