@@ -35,7 +35,7 @@ from parawalk.envs.reference import (
     load_reference,
 )
 from parawalk.envs.scene import Sensors, Stairs, build_model
-from parawalk.robots import load
+from parawalk.robots import Robot, load
 
 #: the physics engines a task can run on
 BACKENDS = ("cpu", "warp")
@@ -87,6 +87,45 @@ def _rows(ref: ReferenceState, rows: slice) -> ReferenceState:
     )
 
 
+def task_reference(cfg: TaskCfg, robot: Robot, gait: Any = None) -> ReferenceMotion | SpeedLibrary:
+    """The reference of the task ``cfg`` on ``robot``, as long as its horizon: the speed library
+    of a commanded task (``cfg.command.gaits``, or the walks ``gait``), else its gait (or
+    ``gait``, an in-memory one).
+
+    Raises:
+        ValueError: a command range outside the library's speeds, and whatever
+            :func:`~parawalk.envs.reference.load_reference` refuses.
+    """
+    horizon = cfg.termination.max_episode_s
+    duration = horizon if np.isfinite(horizon) else 10.0
+    speed_range = cfg.command.speed_range
+    if speed_range is None or isinstance(gait, SpeedLibrary):
+        reference = load_reference(
+            cfg.gait if gait is None else gait,
+            robot,
+            duration=duration,
+            extend=cfg.extend_reference,
+            allow_infeasible=cfg.allow_infeasible_reference,
+            motion=cfg.motion,
+            stair_height=cfg.stair_height,
+        )
+    else:
+        reference = load_library(
+            cfg.command.gaits if gait is None else tuple(gait),
+            robot,
+            duration=duration,
+            allow_infeasible=cfg.allow_infeasible_reference,
+        )
+    if speed_range is not None:
+        low, high = reference.speed_range
+        if not low - 1e-9 <= speed_range[0] <= speed_range[1] <= high + 1e-9:
+            raise ValueError(
+                f"command speed_range {speed_range} m/s is outside the speed library's "
+                f"[{low}, {high}] m/s"
+            )
+    return reference
+
+
 class WalkTask:
     """The walking task of ``cfg`` in ``nworld`` worlds (see :class:`WalkEnv` for the task).
 
@@ -129,33 +168,7 @@ class WalkTask:
         self.cfg = cfg
         self.nworld = nworld
         self.robot = load(cfg.robot, cfg.actuation)
-        horizon = cfg.termination.max_episode_s
-        duration = horizon if np.isfinite(horizon) else 10.0
-        speed_range = cfg.command.speed_range
-        if speed_range is not None and not isinstance(gait, SpeedLibrary):
-            self.reference: ReferenceMotion | SpeedLibrary = load_library(
-                cfg.command.gaits if gait is None else tuple(gait),
-                self.robot,
-                duration=duration,
-                allow_infeasible=cfg.allow_infeasible_reference,
-            )
-        else:
-            self.reference = load_reference(
-                cfg.gait if gait is None else gait,
-                self.robot,
-                duration=duration,
-                extend=cfg.extend_reference,
-                allow_infeasible=cfg.allow_infeasible_reference,
-                motion=cfg.motion,
-                stair_height=cfg.stair_height,
-            )
-        if speed_range is not None:
-            low, high = self.reference.speed_range
-            if not low - 1e-9 <= speed_range[0] <= speed_range[1] <= high + 1e-9:
-                raise ValueError(
-                    f"command speed_range {speed_range} m/s is outside the speed library's "
-                    f"[{low}, {high}] m/s"
-                )
+        self.reference = task_reference(cfg, self.robot, gait)
         #: the stairs the reference climbs, built into the scene (``None`` on flat ground)
         self.stairs = (
             Stairs.of_reference(self.reference)
