@@ -288,11 +288,9 @@ def test_environments_in_subprocesses(algo: str, tmp_path: Path) -> None:
     assert ck.read_progress(run)
 
 
-def test_bench_table_and_curves(tmp_path: Path) -> None:
-    pytest.importorskip("parawalk.envs.walk_env")
-    from parawalk.training.bench import BenchCfg, format_table, run_bench
-
-    warm = dataclasses.replace(
+def _tiny_warm() -> TrainCfg:
+    """The warm preset shrunk to a bench cell of a few seconds."""
+    return dataclasses.replace(
         preset("warm"),
         num_envs=2,
         checkpoint_every=1,
@@ -301,6 +299,13 @@ def test_bench_table_and_curves(tmp_path: Path) -> None:
         policy=dataclasses.replace(preset("warm").policy, hidden=(16,)),
         warm=WarmStartCfg(episodes=2, bc_epochs=2, critic_epochs=2),
     )
+
+
+def test_bench_table_and_curves(tmp_path: Path) -> None:
+    pytest.importorskip("parawalk.envs.walk_env")
+    from parawalk.training.bench import BenchCfg, format_table, run_bench
+
+    warm = _tiny_warm()
     cfg = BenchCfg(steps=32, actuations=("simplified",), inits=("warm",), eval_seeds=1, warm=warm)
     result = run_bench(cfg, tmp_path)
     (row,) = result["rows"]
@@ -322,15 +327,7 @@ def test_bench_runs_each_demanding_task(task: str, tmp_path: Path) -> None:
     from parawalk.envs import TASKS
     from parawalk.training.bench import BenchCfg, format_table, run_bench, task_name
 
-    warm = dataclasses.replace(
-        preset("warm"),
-        num_envs=2,
-        checkpoint_every=1,
-        norm_episodes=1,
-        ppo=dataclasses.replace(preset("warm").ppo, n_steps=16),
-        policy=dataclasses.replace(preset("warm").policy, hidden=(16,)),
-        warm=WarmStartCfg(episodes=2, bc_epochs=2, critic_epochs=2),
-    )
+    warm = _tiny_warm()
     cfg = BenchCfg(
         steps=32,
         actuations=("simplified",),

@@ -47,8 +47,24 @@ class ReferenceState:
     phase: float | np.ndarray
 
 
+class _Lookup:
+    """:meth:`state`, one instant of the ``states`` lookup of a reference."""
+
+    def state(
+        self, time: float, quat_adr: np.ndarray, speed: float | None = None
+    ) -> ReferenceState:
+        """The reference at ``time`` (commanded at ``speed``, if the reference takes one):
+        ``states`` of one time."""
+        s = self.states(  # type: ignore[attr-defined]
+            np.array([time], dtype=float), quat_adr, None if speed is None else np.array([speed])
+        )
+        return ReferenceState(
+            s.qpos[0], s.qvel[0], s.tau[0], s.feet[0], s.com[0], float(s.phase[0])
+        )
+
+
 @dataclass
-class ReferenceMotion:
+class ReferenceMotion(_Lookup):
     """A reference trajectory on the simulation's model.
 
     Attributes:
@@ -94,17 +110,6 @@ class ReferenceMotion:
     def speed_range(self) -> tuple[float, float]:
         """Forward speeds the reference can be commanded at: its own speed only."""
         return self.speed, self.speed
-
-    def state(
-        self, time: float, quat_adr: np.ndarray, speed: float | None = None
-    ) -> ReferenceState:
-        """The reference at ``time``: :meth:`states` of one time (and one speed)."""
-        s = self.states(
-            np.array([time], dtype=float), quat_adr, None if speed is None else np.array([speed])
-        )
-        return ReferenceState(
-            s.qpos[0], s.qvel[0], s.tau[0], s.feet[0], s.com[0], float(s.phase[0])
-        )
 
     def states(
         self, times: np.ndarray, quat_adr: np.ndarray, speeds: np.ndarray | None = None
@@ -166,7 +171,7 @@ def _state(
 
 
 @dataclass
-class SpeedLibrary:
+class SpeedLibrary(_Lookup):
     """Reference motions of one gait timing at several forward speeds, commanded at any speed
     between the slowest and the fastest: the motions at the two nearest speeds are blended
     linearly in speed at the same time, hence at the same gait phase (they share their node
@@ -232,16 +237,6 @@ class SpeedLibrary:
     def speed(self) -> float:
         """The middle of :attr:`speed_range`: the command before any is drawn."""
         return 0.5 * sum(self.speed_range)
-
-    def state(
-        self, time: float, quat_adr: np.ndarray, speed: float | None = None
-    ) -> ReferenceState:
-        """The reference at ``time`` commanded at ``speed`` (default :attr:`speed`)."""
-        speed = self.speed if speed is None else speed
-        s = self.states(np.array([time], dtype=float), quat_adr, np.array([speed], dtype=float))
-        return ReferenceState(
-            s.qpos[0], s.qvel[0], s.tau[0], s.feet[0], s.com[0], float(s.phase[0])
-        )
 
     def states(
         self, times: np.ndarray, quat_adr: np.ndarray, speeds: np.ndarray | None = None

@@ -319,7 +319,7 @@ class WalkTask:
         for row, (world, rng, time, speed) in enumerate(zip(ids, rngs, times, speeds, strict=True)):
             model = self.models[world] if len(self.models) > 1 else self.models[0]
             self.latency[world] = self._randomizer.sample(model, rng).latency_steps
-            if speed_range is not None:
+            if speed_range is not None:  # drawn even when given: the same stream either way
                 drawn = rng.uniform(*speed_range)
                 self.command[world] = drawn if speed is None else speed
             latest = max(0.0, self.reference.duration - term.min_remaining_s)

@@ -137,8 +137,7 @@ def commands(task: TaskCfg, episodes: int) -> list[float | None]:
     speed) without a command."""
     if task.command.speed_range is None:
         return [None] * episodes
-    low, high = task.command.speed_range
-    return [float(v) for v in np.linspace(low, high, episodes)] if episodes > 1 else [low]
+    return [float(v) for v in np.linspace(*task.command.speed_range, episodes)]
 
 
 def run_episode(
