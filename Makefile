@@ -7,12 +7,20 @@ STAMP   = $(VENV)/.installed
 
 .PHONY: demo test lint venv clean render-deps
 
-$(STAMP): pyproject.toml
+# The compiled action model (parawalk/ocp/native, ~4 min to build on 2 cores) is rebuilt when
+# its sources change.
+NATIVE  = setup.py $(wildcard parawalk/ocp/native/*.cpp parawalk/ocp/native/*.hpp)
+BUILD_REQUIRES = "setuptools>=69" "pin==4.0.0" "crocoddyl==3.2.1" "cmeel-eigen==3.4.1"
+
+$(STAMP): pyproject.toml $(NATIVE)
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	# A CPU build of torch first, so the training extra does not pull a CUDA build.
 	$(PY) -m pip install --quiet "torch==2.13.0" || $(PY) -m pip install --quiet "torch>=2.8"
-	$(PY) -m pip install --quiet -e ".[train,dev,warp,ray]"
+	# The C++ extension builds against the Pinocchio and Crocoddyl wheels of the environment
+	# itself (pyproject's build-system lists the same for an isolated `pip install .`).
+	$(PY) -m pip install --quiet $(BUILD_REQUIRES)
+	$(PY) -m pip install --quiet --no-build-isolation -e ".[train,dev,warp,ray]"
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -39,4 +47,4 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff format --check .
 
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf $(VENV) build *.egg-info parawalk/ocp/_native*.so

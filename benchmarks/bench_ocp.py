@@ -9,11 +9,12 @@ Usage::
 Three tables:
 
 1. **per node** (a double-support node of the reference walk, the complete model): ``calc`` and
-   ``calc + calcDiff`` of the closed-loop action model with each derivative back-end, against
-   the floor ``constraintDynamics + computeConstraintDynamicsDerivatives``; the ratio is to the
-   floor;
-2. **per FDDP iteration** of the reference walk (0.5 m/s, ``--steps`` steps), both models, from
-   the quasi-static guess, after one warm-up iteration;
+   ``calc + calcDiff`` of the closed-loop action model, compiled and in Python, with each
+   derivative back-end, against the floor ``constraintDynamics +
+   computeConstraintDynamicsDerivatives``; the ratio is to the floor;
+2. **per FDDP iteration** of the reference walk (0.5 m/s, ``--steps`` steps), both models (the
+   complete one compiled and in Python), from the quasi-static guess, after one warm-up
+   iteration, on one thread (``ShootingProblem.nthreads = 1``) and, compiled, on all cores;
 3. with ``--full``, **the reference walk as a user solves it**: ``parawalk gait --variant V
    --gait.speed 0.5`` in a fresh process per model (model building included), its CPU time
    (user + system), peak resident memory, iterations, stop and cost, and the complete model's
@@ -26,6 +27,7 @@ it on an otherwise idle machine.
 from __future__ import annotations
 
 import argparse
+import os
 import resource
 import subprocess
 import sys
@@ -82,11 +84,15 @@ def floor_per_node(robot, repeats: int) -> tuple[float, float]:
     return _best(forward, repeats), _best(both, repeats)
 
 
-def node_times(robot, gait: Gait, backend: str, repeats: int) -> tuple[float, float]:
+def node_times(
+    robot, gait: Gait, backend: str, compiled: bool, repeats: int
+) -> tuple[float, float]:
     """Seconds of ``calc`` and of ``calc + calcDiff`` of the first double-support node's
     differential model (the walk's first node), at a state near the nominal one."""
     wp = WalkingProblem(
-        robot, Gait(speed=gait.speed, n_steps=1), options=ModelOptions(backend=backend)
+        robot,
+        Gait(speed=gait.speed, n_steps=1),
+        options=ModelOptions(backend=backend, compiled=compiled),
     )
     dam = wp.running_models[0].differential
     data = dam.createData()
@@ -105,9 +111,10 @@ def node_times(robot, gait: Gait, backend: str, repeats: int) -> tuple[float, fl
     return _best(calc, repeats), _best(both, repeats)
 
 
-def iteration_time(wp: WalkingProblem, iterations: int) -> float:
+def iteration_time(wp: WalkingProblem, iterations: int, threads: int) -> float:
     """Mean seconds per FDDP iteration over the first ``iterations`` from the quasi-static guess
-    (after one warm-up iteration)."""
+    (after one warm-up iteration), on ``threads`` threads."""
+    wp.problem.nthreads = threads
     xs, us = wp.initial_guess()
     solver = make_solver(wp.problem)
     solver.solve(xs, us, 1, False)
@@ -157,28 +164,36 @@ def main() -> None:
     print("| | calc | calc + calcDiff | / floor |")
     print("|---|---|---|---|")
     print(f"| floor: Pinocchio | {1e6 * forward:.0f} us | {1e6 * floor:.0f} us | 1.00 |")
-    for backend in BACKENDS:
-        try:
-            calc, both = node_times(complete, gait, backend, args.repeats)
-        except ValueError as error:  # the pinocchio back-end refuses 3D loops
-            print(f"| {backend} back-end | - | - | refused: {error} |")
-            continue
-        print(
-            f"| {backend} back-end | {1e6 * calc:.0f} us | {1e6 * both:.0f} us | "
-            f"{both / floor:.2f} |"
-        )
+    for compiled in (True, False):
+        for backend in BACKENDS:
+            label = f"{'compiled' if compiled else 'Python'}, {backend} back-end"
+            try:
+                calc, both = node_times(complete, gait, backend, compiled, args.repeats)
+            except ValueError as error:  # the pinocchio back-end refuses 3D loops
+                print(f"| {label} | - | - | refused: {error} |")
+                continue
+            print(f"| {label} | {1e6 * calc:.0f} us | {1e6 * both:.0f} us | {both / floor:.2f} |")
 
     print(f"\nper FDDP iteration, reference walk ({gait.n_nodes} nodes, 0.5 m/s)\n")
-    print("| model | build | per iteration | per node |")
-    print("|---|---|---|---|")
-    for variant in variants:
+    print("| model | threads | build | per iteration | per node |")
+    print("|---|---|---|---|---|")
+    runs = [(v, True, 1) for v in variants]
+    runs += [("complete", True, os.cpu_count() or 1), ("complete", False, 1)]
+    for variant, compiled, threads in runs:
+        if variant not in variants:
+            continue
         robot = complete if variant == "complete" else load(args.robot, variant)
         start = time.perf_counter()
-        wp = WalkingProblem(robot, gait)
+        wp = WalkingProblem(robot, gait, options=ModelOptions(compiled=compiled))
         build = time.perf_counter() - start
-        per_iter = iteration_time(wp, args.iterations)
+        per_iter = iteration_time(wp, args.iterations, threads)
+        label = (
+            variant
+            if variant == "simplified"
+            else f"complete ({'compiled' if compiled else 'Python'})"
+        )
         print(
-            f"| {variant} | {build:.1f} s | {1e3 * per_iter:.0f} ms | "
+            f"| {label} | {threads} | {build:.1f} s | {1e3 * per_iter:.0f} ms | "
             f"{1e6 * per_iter / gait.n_nodes:.0f} us |",
             flush=True,
         )

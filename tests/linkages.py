@@ -351,10 +351,12 @@ def regularised_model(
     weight_x: float = 1.0,
     weight_u: float = 0.0,
     backend: str = "analytical",
+    implementation: type = DifferentialActionModelClosedLoopFwdDynamics,
 ) -> DifferentialActionModelClosedLoopFwdDynamics:
     """The closed-loop action model of ``model`` with its ``constraints``, torques on the
     ``actuated`` velocity indices, and costs: the state toward ``x_ref`` (``weight_x``) and,
-    when ``weight_u`` is not 0, the controls toward 0."""
+    when ``weight_u`` is not 0, the controls toward 0 (``implementation``: the model class,
+    compiled by default)."""
     state = crocoddyl.StateMultibody(model)
     actuation = ActuationModelJointSelection(state, actuated)
     nu = actuation.nu
@@ -370,9 +372,7 @@ def regularised_model(
             crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelControl(state, nu)),
             weight_u,
         )
-    return DifferentialActionModelClosedLoopFwdDynamics(
-        state, actuation, constraints, costs, backend=backend
-    )
+    return implementation(state, actuation, constraints, costs, backend=backend)
 
 
 def assert_action_model_matches_finite_differences(dam, x: np.ndarray, u: np.ndarray) -> None:

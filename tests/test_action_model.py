@@ -11,10 +11,15 @@ import pytest
 from linkages import humanoid, project, regularised_model, rel_err, spatial_four_bar
 
 from parawalk.dynamics import BACKENDS, KinematicConstraint
-from parawalk.ocp import ActuationModelJointSelection, DifferentialActionModelClosedLoopFwdDynamics
+from parawalk.ocp import ActuationModelJointSelection, action_model, compiled
 from parawalk.robots import DEFAULT_ROBOT, load
 
 H = 1e-5
+# the two implementations of the model: every test below runs on both
+IMPLEMENTATIONS = {
+    "compiled": compiled.DifferentialActionModelClosedLoopFwdDynamics,
+    "python": action_model.DifferentialActionModelClosedLoopFwdDynamics,
+}
 
 
 def force_costs(
@@ -103,8 +108,9 @@ def finite_differences(dam, data, x, u):
 # ----- equivalence with Crocoddyl on contacts only -----------------------------------------------
 
 
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
 @pytest.mark.parametrize("backend", BACKENDS)
-def test_matches_crocoddyl_contact_dynamics(backend: str) -> None:
+def test_matches_crocoddyl_contact_dynamics(backend: str, implementation: str) -> None:
     """Feet only (6D left, 3D right, Kp and Kd): same results as Crocoddyl's own DAM."""
     link = humanoid()
     feet = link.constraints[1:]
@@ -127,7 +133,7 @@ def test_matches_crocoddyl_contact_dynamics(backend: str) -> None:
     reference = crocoddyl.DifferentialActionModelContactFwdDynamics(
         state, actuation, contacts, force_costs(state, nu, x_ref), 0.0, True
     )
-    dam = DifferentialActionModelClosedLoopFwdDynamics(
+    dam = IMPLEMENTATIONS[implementation](
         state, actuation, feet, force_costs(state, nu, x_ref), backend=backend
     )
     x, u = random_point(state, link.q0, nu)
@@ -156,7 +162,7 @@ def test_matches_crocoddyl_contact_dynamics(backend: str) -> None:
 
 
 @cache
-def biped_model(support: str, backend: str):
+def biped_model(support: str, backend: str, implementation: str = "compiled"):
     robot = load(DEFAULT_ROBOT, variant="complete")
     model = robot.model
     state = crocoddyl.StateMultibody(model)
@@ -188,18 +194,18 @@ def biped_model(support: str, backend: str):
         ),
         1e-4,
     )
-    dam = DifferentialActionModelClosedLoopFwdDynamics(
+    dam = IMPLEMENTATIONS[implementation](
         state, actuation, feet + robot.closures, costs, backend=backend
     )
     return dam, robot.q0
 
 
-def humanoid_model(backend: str):
+def humanoid_model(backend: str, implementation: str = "compiled"):
     link = humanoid()
     state = crocoddyl.StateMultibody(link.model)
     actuation = ActuationModelJointSelection(state, link.actuated)
     x_ref = np.concatenate([link.q0, np.zeros(state.nv)])
-    dam = DifferentialActionModelClosedLoopFwdDynamics(
+    dam = IMPLEMENTATIONS[implementation](
         state, actuation, link.constraints, force_costs(state, actuation.nu, x_ref), backend=backend
     )
     return dam, link.q0
@@ -207,16 +213,19 @@ def humanoid_model(backend: str):
 
 MODELS = {
     "humanoid_loop_feet": humanoid_model,
-    "biped_double_support": lambda b: biped_model("double", b),
-    "biped_single_support": lambda b: biped_model("single", b),
+    "biped_double_support": lambda b, i="compiled": biped_model("double", b, i),
+    "biped_single_support": lambda b, i="compiled": biped_model("single", b, i),
 }
 
 
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("name", MODELS)
-def test_dam_derivatives_match_finite_differences(name: str, backend: str) -> None:
+def test_dam_derivatives_match_finite_differences(
+    name: str, backend: str, implementation: str
+) -> None:
     """Fx, Fu, Lx, Lu (force costs included) and the force derivatives against FD."""
-    dam, q0 = MODELS[name](backend)
+    dam, q0 = MODELS[name](backend, implementation)
     data = dam.createData()
     x, u = random_point(dam.state, q0, dam.nu)
     fd_x, fd_u = finite_differences(dam, data, x, u)
@@ -231,7 +240,8 @@ def test_dam_derivatives_match_finite_differences(name: str, backend: str) -> No
     assert rel_err(data.dlambda_du, fd_u[nv + 1 :]) <= 1e-6
 
 
-def test_contact_force_residual_on_closed_loop_model() -> None:
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
+def test_contact_force_residual_on_closed_loop_model(implementation: str) -> None:
     """Crocoddyl's ResidualModelContactForce reads the forces solved with the loop closed."""
     link = humanoid()
     state = crocoddyl.StateMultibody(link.model)
@@ -242,7 +252,7 @@ def test_contact_force_residual_on_closed_loop_model() -> None:
         state, link.model.getFrameId("left_sole"), fref, 6, actuation.nu
     )
     costs.addCost("f", crocoddyl.CostModelResidual(state, residual), 2.0)
-    dam = DifferentialActionModelClosedLoopFwdDynamics(state, actuation, link.constraints, costs)
+    dam = IMPLEMENTATIONS[implementation](state, actuation, link.constraints, costs)
     data = dam.createData()
     x, u = random_point(state, link.q0, actuation.nu)
     dam.calc(data, x, u)
@@ -255,8 +265,9 @@ def test_contact_force_residual_on_closed_loop_model() -> None:
     assert rel_err(data.Lu, fd_u[state.nv]) <= 1e-6
 
 
-def test_terminal_node_evaluates_costs_only() -> None:
-    dam, q0 = humanoid_model("analytical")
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
+def test_terminal_node_evaluates_costs_only(implementation: str) -> None:
+    dam, q0 = humanoid_model("analytical", implementation)
     data = dam.createData()
     x, u = random_point(dam.state, q0, dam.nu)
     dam.calc(data, x)
@@ -270,8 +281,9 @@ def test_terminal_node_evaluates_costs_only() -> None:
 # ----- a tiny optimal control problem ------------------------------------------------------------
 
 
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
 @pytest.mark.parametrize("backend", BACKENDS)
-def test_tiny_ocp_holds_the_four_bar(backend: str) -> None:
+def test_tiny_ocp_holds_the_four_bar(backend: str, implementation: str) -> None:
     """FDDP finds the crank torque that holds the spatial four-bar against gravity."""
     link = spatial_four_bar()
     model = link.model
@@ -282,7 +294,14 @@ def test_tiny_ocp_holds_the_four_bar(backend: str) -> None:
 
     def node(weight_u: float, dt: float) -> crocoddyl.IntegratedActionModelEuler:
         dam = regularised_model(
-            model, link.actuated, link.constraints, x_hold, 10.0, weight_u, backend
+            model,
+            link.actuated,
+            link.constraints,
+            x_hold,
+            10.0,
+            weight_u,
+            backend,
+            IMPLEMENTATIONS[implementation],
         )
         return crocoddyl.IntegratedActionModelEuler(dam, dt)
 
@@ -299,11 +318,11 @@ def test_tiny_ocp_holds_the_four_bar(backend: str) -> None:
     assert solver.us[0] == pytest.approx(np.array(quasi_static[0]), rel=0.1)
 
 
-def four_bar_model(backend: str):
+def four_bar_model(backend: str, implementation: str = "compiled"):
     link = spatial_four_bar()
     state = crocoddyl.StateMultibody(link.model)
     actuation = ActuationModelJointSelection(state, link.actuated)
-    dam = DifferentialActionModelClosedLoopFwdDynamics(
+    dam = IMPLEMENTATIONS[implementation](
         state,
         actuation,
         link.constraints,
@@ -313,12 +332,15 @@ def four_bar_model(backend: str):
     return dam, link.q0
 
 
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("name", ["four_bar", "biped_double_support"])
-def test_quasi_static_control_cancels_accelerations(name: str, backend: str) -> None:
+def test_quasi_static_control_cancels_accelerations(
+    name: str, backend: str, implementation: str
+) -> None:
     """Also on the over-actuated biped in double support (internal-force controls exist)."""
     builder = four_bar_model if name == "four_bar" else MODELS[name]
-    dam, q0 = builder(backend)
+    dam, q0 = builder(backend, implementation)
     data = dam.createData()
     x = np.concatenate([q0, np.zeros(dam.state.nv)])
     u = dam.quasiStatic(data, x)
@@ -330,8 +352,9 @@ def test_quasi_static_control_cancels_accelerations(name: str, backend: str) -> 
 # ----- bad input and actuation --------------------------------------------------------------------
 
 
-def test_bad_inputs_are_rejected() -> None:
-    dam, q0 = humanoid_model("analytical")
+@pytest.mark.parametrize("implementation", IMPLEMENTATIONS)
+def test_bad_inputs_are_rejected(implementation: str) -> None:
+    dam, q0 = humanoid_model("analytical", implementation)
     data = dam.createData()
     x, u = random_point(dam.state, q0, dam.nu)
     bad_x, bad_u = x.copy(), u.copy()
@@ -344,13 +367,9 @@ def test_bad_inputs_are_rejected() -> None:
         dam.calc(data, x, u[:-1])
     state, actuation = dam.state, dam.actuation
     with pytest.raises(ValueError, match="unknown derivative back-end"):
-        DifferentialActionModelClosedLoopFwdDynamics(
-            state, actuation, [], dam.costs, backend="numdiff"
-        )
+        IMPLEMENTATIONS[implementation](state, actuation, [], dam.costs, backend="numdiff")
     with pytest.raises(ValueError, match="costs are built for nu"):
-        DifferentialActionModelClosedLoopFwdDynamics(
-            state, actuation, [], crocoddyl.CostModelSum(state, 3)
-        )
+        IMPLEMENTATIONS[implementation](state, actuation, [], crocoddyl.CostModelSum(state, 3))
 
 
 def test_joint_selection_actuation() -> None:

@@ -78,6 +78,32 @@ from parawalk.dynamics.closed_loop_dynamics import (
 from parawalk.dynamics.derivatives import require_backend
 
 
+def check_state_control(nx: int, nu: int, x: np.ndarray, u: np.ndarray | None) -> None:
+    """Raise ValueError, naming the input, unless ``x`` (and ``u`` when given) have the sizes
+    ``nx`` (``nu``) and finite entries."""
+    require_size("state x", x, nx)
+    require_finite("state x", x)
+    if u is not None:
+        require_size("control u", u, nu)
+        require_finite("control u", u)
+
+
+def crocoddyl_contact(
+    state: crocoddyl.StateMultibody, c: KinematicConstraint, nu: int
+) -> crocoddyl.ContactModelAbstract:
+    """The Crocoddyl contact model equivalent to the world contact ``c`` (its data carries the
+    forces that the force-based residuals read)."""
+    fid = state.pinocchio.getFrameId(c.frame1)
+    gains = np.array([c.kp, c.kd])
+    if c.size == 6:
+        return crocoddyl.ContactModel6D(
+            state, fid, c.placement2, pin.ReferenceFrame.LOCAL, nu, gains
+        )
+    return crocoddyl.ContactModel3D(
+        state, fid, c.placement2.translation, pin.ReferenceFrame.LOCAL, nu, gains
+    )
+
+
 class ClosedLoopWorkspace:
     """The Pinocchio datas that the nodes of a problem share (see the module docstring).
 
@@ -162,23 +188,8 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
         self._exposed: list[tuple[str, slice]] = []
         for c in self.dynamics.constraints:
             if c.is_contact and c.frame1 is not None:
-                self.contacts.addContact(c.name, self._crocoddyl_contact(state, c, actuation.nu))
+                self.contacts.addContact(c.name, crocoddyl_contact(state, c, actuation.nu))
                 self._exposed.append((c.name, self.dynamics.slices[c.name]))
-
-    @staticmethod
-    def _crocoddyl_contact(
-        state: crocoddyl.StateMultibody, c: KinematicConstraint, nu: int
-    ) -> crocoddyl.ContactModelAbstract:
-        """The Crocoddyl contact model equivalent to the world contact ``c``."""
-        fid = state.pinocchio.getFrameId(c.frame1)
-        gains = np.array([c.kp, c.kd])
-        if c.size == 6:
-            return crocoddyl.ContactModel6D(
-                state, fid, c.placement2, pin.ReferenceFrame.LOCAL, nu, gains
-            )
-        return crocoddyl.ContactModel3D(
-            state, fid, c.placement2.translation, pin.ReferenceFrame.LOCAL, nu, gains
-        )
 
     @property
     def constraints(self) -> tuple[KinematicConstraint, ...]:
@@ -194,11 +205,7 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
         return DifferentialActionDataClosedLoopFwdDynamics(self)
 
     def _check(self, x: np.ndarray, u: np.ndarray | None) -> None:
-        require_size("state x", x, self.state.nx)
-        require_finite("state x", x)
-        if u is not None:
-            require_size("control u", u, self.nu)
-            require_finite("control u", u)
+        check_state_control(self.state.nx, self.nu, x, u)
 
     def calc(
         self,

@@ -28,9 +28,18 @@ from collections.abc import Sequence
 import crocoddyl
 import numpy as np
 
+from parawalk.ocp import _native
 
-class ActuationModelJointSelection(crocoddyl.ActuationModelAbstract):
-    """``tau = S^T u``: the control drives the listed velocity indices one to one."""
+
+class ActuationModelJointSelection(_native.ActuationModelJointSelection):
+    """``tau = S^T u``: the control drives the listed velocity indices one to one.
+
+    The model is C++ (``parawalk/ocp/native``): Crocoddyl calls it without going through
+    Python. Its data has the constant ``dtau_du = S^T``; ``dtau_dx = 0``.
+
+    Attributes:
+        v_indices: the actuated velocity indices, one per control.
+    """
 
     def __init__(self, state: crocoddyl.StateMultibody, v_indices: Sequence[int]) -> None:
         indices = np.asarray(v_indices, dtype=int)
@@ -41,10 +50,8 @@ class ActuationModelJointSelection(crocoddyl.ActuationModelAbstract):
             raise ValueError(f"v_indices must lie in [0, {nv}), got {indices.tolist()}")
         if np.unique(indices).size != indices.size:
             raise ValueError(f"v_indices has repeated entries: {indices.tolist()}")
-        crocoddyl.ActuationModelAbstract.__init__(self, state, int(indices.size))
+        super().__init__(state, [int(i) for i in indices])
         self.v_indices = indices
-        self._selection = np.zeros((nv, indices.size))
-        self._selection[indices, np.arange(indices.size)] = 1.0
 
     @classmethod
     def from_joints(
@@ -59,29 +66,3 @@ class ActuationModelJointSelection(crocoddyl.ActuationModelAbstract):
             joint = model.joints[jid]
             indices.extend(range(joint.idx_v, joint.idx_v + joint.nv))
         return cls(state, indices)
-
-    def calc(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray, u: np.ndarray) -> None:
-        """Generalised torques ``tau = S^T u``."""
-        data.tau[:] = 0.0
-        data.tau[self.v_indices] = u
-
-    def calcDiff(self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray, u: np.ndarray) -> None:
-        """Nothing to do: ``dtau_du = S^T`` is constant (set in createData), ``dtau_dx = 0``."""
-
-    def commands(
-        self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray, tau: np.ndarray
-    ) -> None:
-        """Controls that best produce ``tau``: its motor entries."""
-        data.u[:] = tau[self.v_indices]
-
-    def torqueTransform(
-        self, data: crocoddyl.ActuationDataAbstract, x: np.ndarray, u: np.ndarray
-    ) -> None:
-        """The matrix mapping ``tau`` to ``u`` (here ``S``)."""
-        data.Mtau = self._selection.T
-
-    def createData(self) -> crocoddyl.ActuationDataAbstract:
-        """Data with the constant ``dtau_du = S^T`` filled in."""
-        data = crocoddyl.ActuationDataAbstract(self)
-        data.dtau_du = self._selection
-        return data

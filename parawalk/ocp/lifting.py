@@ -315,8 +315,8 @@ class _OneStep:
         closure_gains: tuple[float, float],
     ) -> None:
         from parawalk.dynamics import KinematicConstraint
-        from parawalk.ocp.action_model import DifferentialActionModelClosedLoopFwdDynamics
         from parawalk.ocp.actuation import ActuationModelJointSelection
+        from parawalk.ocp.compiled import DifferentialActionModelClosedLoopFwdDynamics
 
         model = pin.Model(robot.model)
         model.armature[robot.actuated_v] = armature

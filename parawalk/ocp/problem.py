@@ -164,14 +164,17 @@ class WalkingProblem:
                 self.state, actuation, multiple, costs, 0.0, True
             )
         from parawalk.dynamics import KinematicConstraint
-        from parawalk.ocp.action_model import (
-            ClosedLoopWorkspace,
-            DifferentialActionModelClosedLoopFwdDynamics,
-        )
+        from parawalk.ocp import action_model, compiled
         from parawalk.ocp.actuation import ActuationModelJointSelection
 
-        if self._workspace is None:  # one set of Pinocchio datas for all the nodes
-            self._workspace = ClosedLoopWorkspace(self.model)
+        if self.options.compiled:  # each node owns its data (about 1 MB)
+            dam_class = compiled.DifferentialActionModelClosedLoopFwdDynamics
+            shared = {}
+        else:  # the Python model's nodes share one set of Pinocchio datas
+            dam_class = action_model.DifferentialActionModelClosedLoopFwdDynamics
+            if self._workspace is None:
+                self._workspace = action_model.ClosedLoopWorkspace(self.model)
+            shared = {"workspace": self._workspace}
 
         actuation = ActuationModelJointSelection(self.state, self.robot.actuated_v)
         constraints: list = [
@@ -189,13 +192,13 @@ class WalkingProblem:
             )
             for c in self.robot.closures
         ]
-        return DifferentialActionModelClosedLoopFwdDynamics(
+        return dam_class(
             self.state,
             actuation,
             constraints,
             costs,
             backend=self.options.backend,
-            workspace=self._workspace,
+            **shared,
         )
 
     # ----- costs ------------------------------------------------------------------------------
@@ -251,11 +254,10 @@ class WalkingProblem:
             crocoddyl.ActivationModelWeightedQuad(self.state_weights()),
         )
         self._add(costs, "control", crocoddyl.ResidualModelControl(st, nu), w.control)
-        from parawalk.ocp.residuals import (
-            ResidualModelCoMVelocity,
-            ResidualModelFlyHigh,
-            ResidualModelLoopClosure,
-        )
+        from parawalk.ocp import compiled, residuals
+        from parawalk.ocp.residuals import ResidualModelLoopClosure
+
+        walking = compiled if self.options.compiled else residuals  # the residuals' module
 
         if self.robot.closures:
             self._add(
@@ -265,7 +267,7 @@ class WalkingProblem:
         self._add(
             costs,
             "com_velocity",
-            ResidualModelCoMVelocity(st, np.array([self.gait.speed, 0.0, 0.0]), nu),
+            walking.ResidualModelCoMVelocity(st, np.array([self.gait.speed, 0.0, 0.0]), nu),
             w.com_velocity,
             crocoddyl.ActivationModelWeightedQuad(np.array([1.0, 0, 0])),
         )
@@ -319,7 +321,7 @@ class WalkingProblem:
                 self._add(
                     costs,
                     f"{foot}_fly_high",
-                    ResidualModelFlyHigh(st, fid, w.fly_high_slope, nu, swing_ground),
+                    walking.ResidualModelFlyHigh(st, fid, w.fly_high_slope, nu, swing_ground),
                     w.fly_high,
                 )
         if touchdown is not None:

@@ -85,6 +85,10 @@ class ModelOptions:
         contact_kd: Baumgarte velocity gain of the foot contacts (Kp is 0).
         armature: rotor inertia added on the actuated joints.
         backend: derivative back-end of the closed-loop model ("analytical" or "pinocchio").
+        compiled: the C++ closed-loop action model and walking residuals
+            (:mod:`parawalk.ocp.compiled`, the default); ``False`` runs the Python reference
+            implementations of the same model and residuals (the same solve, several times
+            slower: ``docs/ocp.md``).
         closure_kp: Baumgarte position gain of the loop closures (complete model).
         closure_kd: Baumgarte velocity gain of the loop closures. With (100, 20) the loops'
             drift stays below 6e-3 (log6 norm) over the 3.6 s reference walk and the 8-step
@@ -96,5 +100,6 @@ class ModelOptions:
     contact_kd: float = 100.0
     armature: float = 1e-3
     backend: str = "analytical"
+    compiled: bool = True
     closure_kp: float = 100.0
     closure_kd: float = 20.0
