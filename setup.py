@@ -68,7 +68,7 @@ native = Extension(
         ("PINOCCHIO_ENABLE_COMPATIBILITY_WITH_VERSION_2", None),
         ("EIGEN_NO_DEBUG", None),
     ],
-    extra_compile_args=["-std=c++17", "-O2", "-g0", "-Wno-deprecated-declarations"],
+    extra_compile_args=["-std=c++17", "-O3", "-g0", "-Wno-deprecated-declarations"],
     language="c++",
 )
 

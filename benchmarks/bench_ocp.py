@@ -14,11 +14,13 @@ Three tables:
    computeConstraintDynamicsDerivatives``; the ratio is to the floor;
 2. **per FDDP iteration** of the reference walk (0.5 m/s, ``--steps`` steps), both models (the
    complete one compiled and in Python), from the quasi-static guess, after one warm-up
-   iteration, on one thread (``ShootingProblem.nthreads = 1``) and, compiled, on all cores;
+   iteration, on one thread (``ShootingProblem.nthreads = 1``: a Python model, once built, turns
+   Crocoddyl's threads off in the whole process);
 3. with ``--full``, **the reference walk as a user solves it**: ``parawalk gait --variant V
-   --gait.speed 0.5`` in a fresh process per model (model building included), its CPU time
-   (user + system), peak resident memory, iterations, stop and cost, and the complete model's
-   CPU time over the simplified one's.
+   --gait.speed 0.5`` in a fresh process per model (model building included; the complete walk
+   from its default guess, the lifted simplified walk, and from the quasi-static guess), its CPU
+   time (user + system), peak resident memory, iterations, stop and cost, and the complete
+   model's CPU time over the simplified one's (default guesses).
 
 Each ratio is between numbers of the same run. The machine's other load shows in the times: run
 it on an otherwise idle machine.
@@ -27,7 +29,6 @@ it on an otherwise idle machine.
 from __future__ import annotations
 
 import argparse
-import os
 import resource
 import subprocess
 import sys
@@ -177,8 +178,7 @@ def main() -> None:
     print(f"\nper FDDP iteration, reference walk ({gait.n_nodes} nodes, 0.5 m/s)\n")
     print("| model | threads | build | per iteration | per node |")
     print("|---|---|---|---|---|")
-    runs = [(v, True, 1) for v in variants]
-    runs += [("complete", True, os.cpu_count() or 1), ("complete", False, 1)]
+    runs = [(v, True, 1) for v in variants] + [("complete", False, 1)]
     for variant, compiled, threads in runs:
         if variant not in variants:
             continue
@@ -205,9 +205,11 @@ def main() -> None:
     print("| model | CPU | wall | peak memory | iterations | converged, stop | cost |")
     print("|---|---|---|---|---|---|---|")
     cpu = {}
-    runs = [(v, v, ()) for v in variants]
-    if len(variants) == 2:  # and the complete walk started from the lifted simplified one
-        runs.append(("complete, lifted guess", "complete", ("--initial-guess", "lifted")))
+    runs = [(v, v, ()) for v in variants]  # the default guesses: the complete walk lifted
+    if len(variants) == 2:  # and the complete walk from the quasi-static guess
+        runs.append(
+            ("complete, quasi-static guess", "complete", ("--initial-guess", "quasi_static"))
+        )
     for label, variant, extra in runs:
         r = user_solve(args.robot, variant, args.steps, *extra)
         cpu.setdefault(variant, r["cpu"])

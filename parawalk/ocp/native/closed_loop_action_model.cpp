@@ -215,8 +215,10 @@ void DifferentialActionModelClosedLoopFwdDynamics::quasiStatic(
   for (std::size_t k = 0; k < maxiter; ++k) {
     calc(data, x_rest, u);
     calcDiff(data, x_rest, u);
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(data->Fu);
+    // the threshold decides the rank when the decomposition is computed: set it first
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(data->Fu.rows(), data->Fu.cols());
     cod.setThreshold(1e-8);
+    cod.compute(data->Fu);
     const Eigen::VectorXd du = cod.solve(-data->xout);
     u += du;
     if (du.norm() <= tol) break;

@@ -17,21 +17,19 @@ DynamicsWorkspace::DynamicsWorkspace(const pinocchio::Model& model, const RigidC
   pinocchio::initConstraintDynamics(model, data, models, constraint_datas);
 }
 
-// Solve G y = rhs (G symmetric positive semi-definite) by proximal iterations from y = 0:
-// y <- y + (G + mu I)^{-1} (rhs - G y), the iterations of parawalk's proximal_solve.
-void proximal_solve(const Eigen::MatrixXd& G, const Eigen::MatrixXd& rhs, double mu, double accuracy,
-                    int max_iter, AnalyticalScratch& s) {
+void proximal_operator(const Eigen::MatrixXd& G, double mu, double accuracy, int max_iter,
+                       AnalyticalScratch& s) {
   const Eigen::Index n = G.rows();
   Eigen::LLT<Eigen::MatrixXd> llt(G + mu * Eigen::MatrixXd::Identity(n, n));
   if (llt.info() != Eigen::Success) throw std::runtime_error("Cholesky factorisation of G + mu I failed");
   s.inverse = llt.solve(Eigen::MatrixXd::Identity(n, n));
-  s.y.noalias() = s.inverse * rhs;
+  s.operator_ = s.inverse;  // P_0 = (G + mu I)^{-1}
   for (int k = 0; k < max_iter; ++k) {
-    s.step = rhs;
-    s.step.noalias() -= G * s.y;
-    s.step = (s.inverse * s.step).eval();
-    s.y += s.step;
-    if (s.step.cwiseAbs().maxCoeff() <= accuracy * std::max(1.0, s.y.cwiseAbs().maxCoeff())) break;
+    s.residual.noalias() = -G * s.operator_;  // I - G P
+    s.residual.diagonal().array() += 1.0;
+    s.step.noalias() = s.inverse * s.residual;
+    s.operator_ += s.step;
+    if (s.step.cwiseAbs().maxCoeff() <= accuracy * std::max(1.0, s.operator_.cwiseAbs().maxCoeff())) break;
   }
 }
 
@@ -178,7 +176,8 @@ void analytical_derivatives(const pinocchio::Model& model, pinocchio::Data& kin,
   s.rhs.rightCols(nv) = s.x.transpose();
   s.delassus.noalias() = s.jac * s.x;
   const double mu = kDerivativeMuRelative * s.delassus.diagonal().maxCoeff();
-  proximal_solve(s.delassus, s.rhs, mu, accuracy, max_iter, s);
+  proximal_operator(s.delassus, mu, accuracy, max_iter, s);
+  s.y.noalias() = s.operator_ * s.rhs;
   // d lambda = -y; d ddq = [-M^{-1} dID, M^{-1}] + X d lambda
   out.dlambda_dq = -s.y.leftCols(nv);
   out.dlambda_dv = -s.y.middleCols(nv, nv);

@@ -104,7 +104,7 @@ struct AnalyticalScratch {
     for (Matrix6x* m : {&v1_dq, &a1_dq, &a1_dv, &j1, &v2_dq, &a2_dq, &a2_dv, &j2}) m->setZero(6, nv);
     fext.assign(njoints, pinocchio::Force::Zero());
   }
-  Eigen::MatrixXd minv, d_id, jac, da_dx, x, rhs, delassus, inverse, y, step;
+  Eigen::MatrixXd minv, d_id, jac, da_dx, x, rhs, delassus, inverse, operator_, residual, step, y;
   Eigen::VectorXd tau_zero;
   Matrix6x v1_dq, a1_dq, a1_dv, j1, v2_dq, a2_dq, a2_dv, j2;
   std::vector<pinocchio::Force> fext;  // the type of the instantiated RNEA derivatives
@@ -125,11 +125,13 @@ inline Eigen::Vector3d classical_acceleration(const pinocchio::Motion& nu, const
   return a.linear() + nu.angular().cross(nu.linear());
 }
 
-// Solve G y = rhs (G symmetric positive semi-definite) by proximal iterations from y = 0:
-// y <- y + (G + mu I)^{-1} (rhs - G y), the iterations of parawalk's proximal_solve; the
-// solution is left in s.y.
-void proximal_solve(const Eigen::MatrixXd& G, const Eigen::MatrixXd& rhs, double mu, double accuracy,
-                    int max_iter, AnalyticalScratch& s);
+// The proximal iterations of parawalk's proximal_solve (P <- P + (G + mu I)^{-1} (I - G P) from
+// P = (G + mu I)^{-1}), run on the identity: the n x n operator P such that y = P rhs solves
+// G y = rhs for every right-hand side (G's pseudo-inverse on consistent systems, as the
+// iterations on each column converge to). Left in s.operator_; iterating on n columns instead of
+// the 3 nv columns of the derivatives' right-hand side costs a third.
+void proximal_operator(const Eigen::MatrixXd& G, double mu, double accuracy, int max_iter,
+                       AnalyticalScratch& s);
 
 // The paper's analytical derivatives (parawalk.dynamics.derivatives.analytical_derivatives).
 // `kin` must hold the kinematics of (q, v) (it receives the RNEA derivatives: the first two
