@@ -125,24 +125,32 @@ def iteration_time(wp: WalkingProblem, iterations: int, threads: int) -> float:
     return (time.perf_counter() - start) / max(solver.iter, 1)
 
 
+def _peak_kb(stderr: str, fallback: int) -> int:
+    """The peak resident memory (KB) that /usr/bin/time printed last, else ``fallback``."""
+    lines = [line for line in stderr.splitlines() if line.startswith("peak_kb ")]
+    return int(lines[-1].split()[1]) if lines else fallback
+
+
 def user_solve(robot: str, variant: str, steps: int, *extra: str) -> dict:
     """``parawalk gait`` of the reference walk in a fresh process: CPU, peak memory, result."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "gait.npz"
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
-        cmd = [sys.executable, "-m", "parawalk", "gait", "--robot", robot, "--variant", variant]
+        # /usr/bin/time reports the child's own peak: ru_maxrss of RUSAGE_CHILDREN also counts
+        # this process's pages shared at the fork (1.2 GB here after the node timings)
+        timer = ["/usr/bin/time", "-f", "peak_kb %M"] if Path("/usr/bin/time").is_file() else []
+        cmd = [*timer, sys.executable, "-m", "parawalk", "gait", "--robot", robot]
+        cmd += ["--variant", variant]
         cmd += ["--gait.speed", "0.5", "--gait.n-steps", str(steps), *extra, "-o", str(out)]
-        subprocess.run(cmd, capture_output=True, text=True, check=False)
+        run = subprocess.run(cmd, capture_output=True, text=True, check=False)
         wall = time.perf_counter() - start
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         solver = ReferenceGait.load(out).metadata["solver"] if out.is_file() else {}
     return {
         "cpu": (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
         "wall": wall,
-        # ru_maxrss of the children is the largest of any child so far: one model per process,
-        # the simplified (smaller) one first
-        "peak_gb": after.ru_maxrss / 1e6,
+        "peak_gb": _peak_kb(run.stderr, after.ru_maxrss) / 1e6,
         **solver,
     }
 
