@@ -9,10 +9,12 @@
   position-level opening of the loops, which the closed-loop dynamics only hold at the
   acceleration level (Baumgarte gains), so that a cost can keep them shut.
 
-They compute on a private Pinocchio data: they need the kinematic derivatives
-(``computeForwardKinematicsDerivatives``), which neither Crocoddyl's contact dynamics nor the
-closed-loop action model leave in the shared data, and computing them privately keeps the
-shared data untouched for the other costs. That data is a scratch space, one per model and per
+The first two have compiled counterparts, which the OCP uses by default
+(:mod:`parawalk.ocp.compiled`, checked against these in ``tests/test_compiled.py``). These
+compute on a private Pinocchio data: they need the kinematic derivatives
+(``computeForwardKinematicsDerivatives``), which the Python closed-loop action model does not
+leave in its shared data, and computing them privately keeps that data untouched for the other
+costs. That data is a scratch space, one per model and per
 thread (Crocoddyl evaluates the nodes on several threads), not one per node: a Pinocchio data
 of the complete biped takes about 6 MB, and the reference walk has 242 nodes. Each ``calc`` /
 ``calcDiff`` recomputes what it reads from it. They work under any differential action model
