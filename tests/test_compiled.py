@@ -9,6 +9,9 @@ loops) and on Wallaby (3D loops), with both derivative back-ends, and on whole w
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import crocoddyl
 import numpy as np
 import pinocchio as pin
@@ -175,15 +178,25 @@ def test_nodes_own_their_data_and_run_on_threads() -> None:
     assert_same(
         {name: np.array(getattr(da, name)) for name in FIELDS}, {k: alone[k] for k in FIELDS}, 0.0
     )
-    robot = load("battobot", "complete")
-    costs = []
-    for threads in (1, 2):
-        wp = WalkingProblem(robot, Gait(speed=0.5, n_steps=2))
-        wp.problem.nthreads = threads
-        solver = crocoddyl.SolverFDDP(wp.problem)
-        solver.solve(*wp.initial_guess(), 2)
-        costs.append(solver.cost)
-    assert costs[1] == pytest.approx(costs[0], rel=1e-12)
+    # In a fresh process: once a Python-derived Crocoddyl model exists (this test session
+    # builds many), Crocoddyl keeps every problem on one thread.
+    script = """
+import crocoddyl
+from parawalk.ocp import Gait, WalkingProblem
+from parawalk.robots import load
+robot = load("battobot", "complete")
+for threads in (1, 2):
+    wp = WalkingProblem(robot, Gait(speed=0.5, n_steps=2))
+    wp.problem.nthreads = threads
+    assert wp.problem.nthreads == threads, wp.problem.nthreads
+    solver = crocoddyl.SolverFDDP(wp.problem)
+    solver.solve(*wp.initial_guess(), 2)
+    print(repr(solver.cost))
+"""
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    one, two = (float(line) for line in run.stdout.split())
+    assert two == pytest.approx(one, rel=1e-12)
 
 
 def test_bad_input_is_refused() -> None:

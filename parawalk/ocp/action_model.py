@@ -104,6 +104,34 @@ def crocoddyl_contact(
     )
 
 
+def closed_loop_parts(
+    state: crocoddyl.StateMultibody,
+    actuation: crocoddyl.ActuationModelAbstract,
+    constraints: Sequence[KinematicConstraint | pin.RigidConstraintModel],
+    costs: crocoddyl.CostModelSum,
+    backend: str,
+    accuracy: float,
+    mu: float,
+    max_iter: int,
+) -> tuple[ClosedLoopDynamics, crocoddyl.ContactModelMultiple, list[tuple[str, int]]]:
+    """What both implementations of the model build from their arguments, once checked (the
+    costs' controls, the back-end): the constrained dynamics, the Crocoddyl contacts of the world
+    contacts that name a frame, and those contacts' (name, constraint index)."""
+    if costs.nu != actuation.nu:
+        raise ValueError(
+            f"costs are built for nu = {costs.nu} but the actuation has nu = {actuation.nu}"
+        )
+    dynamics = ClosedLoopDynamics(state.pinocchio, constraints, accuracy, mu, max_iter)
+    require_backend(dynamics, backend)
+    contacts = crocoddyl.ContactModelMultiple(state, actuation.nu)
+    exposed = []
+    for k, c in enumerate(dynamics.constraints):
+        if c.is_contact and c.frame1 is not None:
+            contacts.addContact(c.name, crocoddyl_contact(state, c, actuation.nu))
+            exposed.append((c.name, k))
+    return dynamics, contacts, exposed
+
+
 class ClosedLoopWorkspace:
     """The Pinocchio datas that the nodes of a problem share (see the module docstring).
 
@@ -168,28 +196,20 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
         max_iter: int = DEFAULT_MAX_ITER,
         workspace: ClosedLoopWorkspace | None = None,
     ) -> None:
-        if costs.nu != actuation.nu:
-            raise ValueError(
-                f"costs are built for nu = {costs.nu} but the actuation has nu = {actuation.nu}"
-            )
+        self.dynamics, self.contacts, exposed = closed_loop_parts(
+            state, actuation, constraints, costs, backend, accuracy, mu, max_iter
+        )
         crocoddyl.DifferentialActionModelAbstract.__init__(self, state, actuation.nu, costs.nr)
         self.actuation = actuation
         self.costs = costs
         self.backend = backend
-        self.dynamics = ClosedLoopDynamics(state.pinocchio, constraints, accuracy, mu, max_iter)
-        require_backend(self.dynamics, backend)
+        self._exposed = [(name, self.dynamics.slices[name]) for name, _ in exposed]
         if workspace is not None and (
             workspace.model.nv != state.nv
             or list(workspace.model.names) != list(state.pinocchio.names)
         ):
             raise ValueError("the workspace belongs to another Pinocchio model")
         self.workspace = workspace or ClosedLoopWorkspace(state.pinocchio)
-        self.contacts = crocoddyl.ContactModelMultiple(state, actuation.nu)
-        self._exposed: list[tuple[str, slice]] = []
-        for c in self.dynamics.constraints:
-            if c.is_contact and c.frame1 is not None:
-                self.contacts.addContact(c.name, crocoddyl_contact(state, c, actuation.nu))
-                self._exposed.append((c.name, self.dynamics.slices[c.name]))
 
     @property
     def constraints(self) -> tuple[KinematicConstraint, ...]:

@@ -39,11 +39,10 @@ import crocoddyl  # noqa: F401  (loads libcrocoddyl and Crocoddyl's Python class
 import numpy as np
 import pinocchio as pin
 
-from parawalk.dynamics import ClosedLoopDynamics, KinematicConstraint
+from parawalk.dynamics import KinematicConstraint
 from parawalk.dynamics.closed_loop_dynamics import DEFAULT_ACCURACY, DEFAULT_MAX_ITER, DEFAULT_MU
-from parawalk.dynamics.derivatives import require_backend
 from parawalk.ocp import _native
-from parawalk.ocp.action_model import check_state_control, crocoddyl_contact
+from parawalk.ocp.action_model import check_state_control, closed_loop_parts
 
 DifferentialActionDataClosedLoopFwdDynamics = _native.DifferentialActionDataClosedLoopFwdDynamics
 
@@ -78,18 +77,9 @@ class DifferentialActionModelClosedLoopFwdDynamics(
         mu: float = DEFAULT_MU,
         max_iter: int = DEFAULT_MAX_ITER,
     ) -> None:
-        if costs.nu != actuation.nu:
-            raise ValueError(
-                f"costs are built for nu = {costs.nu} but the actuation has nu = {actuation.nu}"
-            )
-        dynamics = ClosedLoopDynamics(state.pinocchio, constraints, accuracy, mu, max_iter)
-        require_backend(dynamics, backend)
-        contacts = crocoddyl.ContactModelMultiple(state, actuation.nu)
-        exposed = []
-        for k, c in enumerate(dynamics.constraints):
-            if c.is_contact and c.frame1 is not None:
-                contacts.addContact(c.name, crocoddyl_contact(state, c, actuation.nu))
-                exposed.append((c.name, k))
+        dynamics, contacts, exposed = closed_loop_parts(
+            state, actuation, constraints, costs, backend, accuracy, mu, max_iter
+        )
         super().__init__(
             state,
             actuation,
