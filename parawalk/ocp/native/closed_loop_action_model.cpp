@@ -33,7 +33,8 @@ DifferentialActionModelClosedLoopFwdDynamics::DifferentialActionModelClosedLoopF
       accuracy_(accuracy),
       mu_(mu),
       max_iter_(max_iter),
-      pinocchio_(state->get_pinocchio()) {
+      pinocchio_(state->get_pinocchio()),
+      data_prototype_(first_order_data(*pinocchio_)) {
   if (costs->get_nu() != nu_)
     throw std::invalid_argument("costs are built for nu = " + std::to_string(costs->get_nu()) +
                                 " but the actuation has nu = " + std::to_string(nu_));
@@ -45,7 +46,7 @@ DifferentialActionModelClosedLoopFwdDynamics::DifferentialActionModelClosedLoopF
 
 DifferentialActionDataClosedLoopFwdDynamics::DifferentialActionDataClosedLoopFwdDynamics(Model* const model)
     : DifferentialActionDataAbstract(static_cast<DifferentialActionModelAbstract*>(model)),
-      pinocchio(first_order_data(*model->get_pinocchio())),
+      pinocchio(model->get_data_prototype()),
       settings(model->get_accuracy(), model->get_mu(), model->get_max_iter()),
       actuation(model->get_actuation()->createData()),
       joint(std::make_shared<crocoddyl::JointDataAbstract>(model->get_state(), model->get_actuation(),
@@ -63,8 +64,9 @@ DifferentialActionDataClosedLoopFwdDynamics::DifferentialActionDataClosedLoopFwd
   const pinocchio::Model& pin_model = *model->get_pinocchio();
   const RigidConstraintModelVector& models = model->get_constraint_models();
   if (model->get_backend() == Backend::Pinocchio) {
-    dynamics = std::make_unique<DynamicsWorkspace>(pin_model, models, model->get_accuracy(), model->get_mu(),
-                                                   model->get_max_iter());
+    dynamics =
+        std::make_unique<DynamicsWorkspace>(pin_model, model->get_data_prototype(), models,
+                                            model->get_accuracy(), model->get_mu(), model->get_max_iter());
   } else {
     for (const auto& m : models) constraint_datas.push_back(m.createData());
     pinocchio::initConstraintDynamics(pin_model, pinocchio, models, constraint_datas);
@@ -83,7 +85,6 @@ void DifferentialActionModelClosedLoopFwdDynamics::forward(Data* d,
   if (u) {
     actuation_->calc(d->actuation, x, *u);
     d->tau = d->actuation->tau;
-    // the forward solve first: computeAllTerms below leaves the costs' kinematics on top of it
     if (d->dynamics) {
       DynamicsWorkspace& w = *d->dynamics;
       d->xout = pinocchio::constraintDynamics(model, w.data, d->q, d->v, d->tau, models_, w.constraint_datas,
@@ -95,7 +96,10 @@ void DifferentialActionModelClosedLoopFwdDynamics::forward(Data* d,
       d->lambda_c = d->pinocchio.lambda_c;
     }
   }
-  pinocchio::computeAllTerms(model, d->pinocchio, ConstVectorRef(d->q), ConstVectorRef(d->v));
+  // What the costs' calc reads: placements and velocities of the joints, CoM position and
+  // velocity, centroidal momentum (the forward solve leaves neither the joint velocities nor, on
+  // the "pinocchio" back-end, anything in this data). The Jacobians follow in calcDiff.
+  pinocchio::centerOfMass(model, d->pinocchio, ConstVectorRef(d->q), ConstVectorRef(d->v));
   pinocchio::computeCentroidalMomentum(model, d->pinocchio);
 }
 
@@ -177,6 +181,7 @@ void DifferentialActionModelClosedLoopFwdDynamics::calcDiff(
   }
   d->joint->da_dx = d->Fx;
   d->joint->da_du = d->Fu;
+  pinocchio::jacobianCenterOfMass(model, d->pinocchio, true);  // the derivatives refilled the joints
   for (const auto& e : exposed_) {
     auto& contact = d->contacts->contacts.find(e.name)->second;
     contact->df_dx = d->dlambda_dx.middleRows(e.row, e.size);
@@ -192,6 +197,7 @@ void DifferentialActionModelClosedLoopFwdDynamics::calcDiff(
   d->scratch.tau_zero.setZero(state_->get_nv());
   pinocchio::computeForwardKinematicsDerivatives(*pinocchio_, d->pinocchio, ConstVectorRef(d->q),
                                                  ConstVectorRef(d->v), ConstVectorRef(d->scratch.tau_zero));
+  pinocchio::jacobianCenterOfMass(*pinocchio_, d->pinocchio, true);
   costs_->calcDiff(d->costs, x);
 }
 

@@ -129,6 +129,8 @@ class DifferentialActionModelClosedLoopFwdDynamics : public DifferentialActionMo
   const std::shared_ptr<crocoddyl::ContactModelMultiple>& get_contacts() const { return contacts_; }
   const RigidConstraintModelVector& get_constraint_models() const { return models_; }
   const std::shared_ptr<pinocchio::Model>& get_pinocchio() const { return pinocchio_; }
+  // What each node's data copies: a first_order_data of the model, built once.
+  const pinocchio::Data& get_data_prototype() const { return data_prototype_; }
   double get_accuracy() const { return accuracy_; }
   double get_mu() const { return mu_; }
   int get_max_iter() const { return max_iter_; }
@@ -155,6 +157,7 @@ class DifferentialActionModelClosedLoopFwdDynamics : public DifferentialActionMo
   double accuracy_, mu_;
   int max_iter_;
   std::shared_ptr<pinocchio::Model> pinocchio_;
+  pinocchio::Data data_prototype_;
   Eigen::Index nc_;
 };
 
@@ -164,8 +167,9 @@ struct DifferentialActionDataClosedLoopFwdDynamics : public DifferentialActionDa
 
   explicit DifferentialActionDataClosedLoopFwdDynamics(Model* const model);
 
-  // Filled by constraintDynamics (the analytical back-end), then by computeAllTerms at the same
-  // state: the kinematics that the costs read.
+  // Filled by constraintDynamics (the analytical back-end), then by centerOfMass at the same
+  // state in calc, and by the derivatives and jacobianCenterOfMass in calcDiff: the kinematics
+  // that the costs read.
   pinocchio::Data pinocchio;
   // The forward solve's own data with the "pinocchio" back-end (its derivatives read it), else null.
   std::unique_ptr<DynamicsWorkspace> dynamics;

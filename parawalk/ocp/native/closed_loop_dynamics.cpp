@@ -10,9 +10,10 @@ pinocchio::Data first_order_data(const pinocchio::Model& model) {
   return data;
 }
 
-DynamicsWorkspace::DynamicsWorkspace(const pinocchio::Model& model, const RigidConstraintModelVector& models,
-                                     double accuracy, double mu, int max_iter)
-    : data(first_order_data(model)), settings(accuracy, mu, max_iter) {
+DynamicsWorkspace::DynamicsWorkspace(const pinocchio::Model& model, const pinocchio::Data& prototype,
+                                     const RigidConstraintModelVector& models, double accuracy, double mu,
+                                     int max_iter)
+    : data(prototype), settings(accuracy, mu, max_iter) {
   for (const auto& m : models) constraint_datas.push_back(m.createData());
   pinocchio::initConstraintDynamics(model, data, models, constraint_datas);
 }

@@ -68,14 +68,16 @@ struct Constraint {
 };
 
 // A Pinocchio data of `model` without the nv^3 tensors of the second-order derivatives, which
-// none of the algorithms used here fills (5 MB of a complete BattoBot's 6 MB data).
+// none of the algorithms used here fills (5 MB of a complete BattoBot's 6 MB data). Pinocchio
+// allocates and zeroes them first: copy one such data rather than calling this per node.
 pinocchio::Data first_order_data(const pinocchio::Model& model);
 
-// The forward solve's workspace for one set of constraints: a Pinocchio data initialised for
-// them, their constraint datas and the proximal settings.
+// The forward solve's workspace for one set of constraints: a copy of `prototype` (a
+// first_order_data of `model`) initialised for them, their constraint datas and the proximal
+// settings.
 struct DynamicsWorkspace {
-  DynamicsWorkspace(const pinocchio::Model& model, const RigidConstraintModelVector& models, double accuracy,
-                    double mu, int max_iter);
+  DynamicsWorkspace(const pinocchio::Model& model, const pinocchio::Data& prototype,
+                    const RigidConstraintModelVector& models, double accuracy, double mu, int max_iter);
   pinocchio::Data data;
   RigidConstraintDataVector constraint_datas;
   pinocchio::ProximalSettings settings;
