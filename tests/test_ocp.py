@@ -15,7 +15,7 @@ from parawalk.gaits import Gait, ReferenceGait, default_gait_path
 from parawalk.gaits.feasibility import gait_feasibility
 from parawalk.gaits.reference_gait import MOTIONS, SHIPPED_STAIR_HEIGHTS
 from parawalk.ocp import CostWeights, OcpCfg, WalkingProblem, lift, solution_gait
-from parawalk.ocp.fddp import solve
+from parawalk.ocp.fddp import openmp_threads, solve
 from parawalk.ocp.solve import gait_metrics, solve_gait
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS, load
 from parawalk.utils.config import from_dict, to_dict
@@ -149,6 +149,22 @@ def test_complete_walk_from_the_lifted_simplified_solution(robots, tiny_gait: Ga
         OcpCfg(robot="wallaby", initial_guess="lifted")
     with pytest.raises(ValueError, match="needs variant 'complete'"):
         OcpCfg(variant="simplified", initial_guess="lifted")
+
+
+def test_openmp_threads_sets_the_team_of_eigens_products_and_restores_it() -> None:
+    """Inside ``openmp_threads(1)`` the OpenMP runtime that Crocoddyl loads gives one thread to
+    regions that name no team size (Eigen's products); after the block, the previous setting."""
+    import ctypes
+
+    with open("/proc/self/maps") as maps:
+        paths = sorted({line.split()[-1] for line in maps if "libgomp" in line})
+    if not paths:
+        pytest.skip("no OpenMP runtime loaded")
+    runtime = ctypes.CDLL(paths[0])
+    runtime.omp_set_num_threads(2)
+    with openmp_threads(1):
+        assert runtime.omp_get_max_threads() == 1
+    assert runtime.omp_get_max_threads() == 2
 
 
 def test_a_failed_backward_pass_is_not_converged(robots, tiny_gait: Gait) -> None:

@@ -4,14 +4,16 @@
 solution (warm start), with the reference stopping threshold 1e-3, at most 200 iterations and
 ``reg_min = 1e-6``, and returns a :class:`SolveResult` with the trajectory and the solver's
 figures. :class:`ProgressCallback` prints one line per iteration; :func:`limit_blas_threads`
-keeps the linear algebra on one thread per solve (parallel solves run in processes).
+keeps the linear algebra on one thread per solve (parallel solves run in processes), and
+:func:`openmp_threads` sets the threads of Eigen's products inside Crocoddyl.
 """
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import TextIO
 
@@ -28,6 +30,16 @@ _BLAS_SETTERS = (
 )
 
 
+def _loaded_libraries(fragment: str) -> list[str]:
+    """Paths of the shared libraries loaded in this process whose path contains ``fragment``
+    (case-insensitive); none where ``/proc/self/maps`` does not exist."""
+    try:
+        with open("/proc/self/maps") as maps:
+            return sorted({line.split()[-1] for line in maps if fragment in line.lower()})
+    except OSError:
+        return []
+
+
 def limit_blas_threads(n: int = 1) -> int:
     """Limit every OpenBLAS loaded in this process (NumPy's and SciPy's) to ``n`` threads.
 
@@ -38,13 +50,8 @@ def limit_blas_threads(n: int = 1) -> int:
     """
     import ctypes
 
-    try:
-        with open("/proc/self/maps") as maps:
-            libraries = {line.split()[-1] for line in maps if "openblas" in line.lower()}
-    except OSError:
-        return 0
     changed = 0
-    for path in sorted(libraries):
+    for path in _loaded_libraries("openblas"):
         try:
             lib = ctypes.CDLL(path)
         except OSError:
@@ -54,6 +61,30 @@ def limit_blas_threads(n: int = 1) -> int:
             setter(int(n))
             changed += 1
     return changed
+
+
+@contextlib.contextmanager
+def openmp_threads(n: int) -> Iterator[None]:
+    """Within the block, OpenMP parallel regions that name no team size run ``n`` threads.
+
+    Those are Eigen's matrix products inside Crocoddyl (its wheel is built with OpenMP);
+    Crocoddyl's loops over the nodes name their own (``ShootingProblem.nthreads``) and are not
+    affected. Two threads make the complete walk's backward pass 1.6 times faster in wall time
+    at 1.25 times the CPU, but for small problems, such as the lifting's one-node OCPs, the second
+    thread only spins between products (the lifting took 1.5 times its wall time in CPU). Does
+    nothing where no OpenMP runtime is loaded.
+    """
+    import ctypes
+
+    runtimes = [ctypes.CDLL(path) for path in _loaded_libraries("libgomp")]
+    previous = [lib.omp_get_max_threads() for lib in runtimes]
+    for lib in runtimes:
+        lib.omp_set_num_threads(int(n))
+    try:
+        yield
+    finally:
+        for lib, k in zip(runtimes, previous, strict=True):
+            lib.omp_set_num_threads(k)
 
 
 class ProgressCallback(crocoddyl.CallbackAbstract):

@@ -91,18 +91,20 @@ def project(
     tol: float = 1e-12,
     max_iter: int = 50,
     max_step: float = 0.5,
+    data: pin.Data | None = None,
 ) -> tuple[np.ndarray, int]:
     """Project ``q`` onto the closure manifold, holding the velocity indices ``fixed_dofs``.
 
     Gauss-Newton with a least-norm step on the free dofs (so the free joints move as little as
     possible), each step shortened to at most ``max_step`` (rad or m) on any dof. Returns the
-    closed configuration and the number of iterations.
+    closed configuration and the number of iterations. ``data``: a data of ``model`` to work
+    in (default a new one; a data of a 54-dof model costs half a millisecond to create).
 
     Raises:
         ClosureError: if the residual does not fall below ``tol`` (the fixed joints ask for a
             configuration outside the linkage's range, or the linkage is singular there).
     """
-    data = model.createData()
+    data = model.createData() if data is None else data
     free = np.setdiff1d(np.arange(model.nv), np.asarray(fixed_dofs, dtype=int))
     q = np.array(q, dtype=float)
     err = np.inf
@@ -140,14 +142,16 @@ def transmission_jacobian(
     input_dofs: Sequence[int],
     output_dofs: Sequence[int],
     held_dofs: Sequence[int] = (),
+    data: pin.Data | None = None,
 ) -> np.ndarray:
     """d(output velocities)/d(input velocities) on the closure manifold at ``q``.
 
     Every dof that is neither an input nor held fixed (``held_dofs``, e.g. the floating base)
     adjusts to keep the closures satisfied. Inputs are typically the motors and outputs the serial
-    joints (or the reverse). Raises :class:`ClosureError` at a singularity of the linkage.
+    joints (or the reverse). ``data``: a data of ``model`` to work in (default a new one).
+    Raises :class:`ClosureError` at a singularity of the linkage.
     """
-    data = model.createData()
+    data = model.createData() if data is None else data
     _, jac = closure_jacobian(model, data, closures, q)
     inputs = np.asarray(input_dofs, dtype=int)
     dependent = np.setdiff1d(

@@ -108,6 +108,13 @@ class Robot:
         return np.arange(6)
 
     @cached_property
+    def scratch_data(self) -> pin.Data:
+        """A Pinocchio data of :attr:`model` that the kinematic methods below work in, one
+        call at a time (creating one per call cost half a millisecond for BattoBot's 54 dofs,
+        the largest part of lifting a walk's states)."""
+        return self.model.createData()
+
+    @cached_property
     def mass(self) -> float:
         """Total mass (kg)."""
         return float(sum(inertia.mass for inertia in self.model.inertias))
@@ -129,7 +136,7 @@ class Robot:
     def closure_residual(self, q: np.ndarray) -> np.ndarray:
         """Stacked residuals of all closures: ``Log(1M2)`` of a 6D one, ``1p2`` of a 3D one
         (empty for the simplified variant)."""
-        return clk.closure_residual(self.model, self.model.createData(), self.closures, q)
+        return clk.closure_residual(self.model, self.scratch_data, self.closures, q)
 
     def project(self, q: np.ndarray, hold: str = "motors", **kwargs) -> np.ndarray:
         """Closest closed configuration to ``q`` holding the base and the ``"motors"`` or the
@@ -140,7 +147,12 @@ class Robot:
         if hold not in fixed:
             raise ValueError(f"hold must be 'motors', 'serial' or 'base', not {hold!r}")
         return clk.project(
-            self.model, self.closures, q, np.concatenate([self.base_v, fixed[hold]]), **kwargs
+            self.model,
+            self.closures,
+            q,
+            np.concatenate([self.base_v, fixed[hold]]),
+            data=self.scratch_data,
+            **kwargs,
         )[0]
 
     def project_velocity(self, q: np.ndarray, v: np.ndarray, hold: str = "motors") -> np.ndarray:
@@ -152,7 +164,7 @@ class Robot:
         v = np.array(v, dtype=float)
         if not self.closures:
             return v
-        _, J = clk.closure_jacobian(self.model, self.model.createData(), self.closures, q)
+        _, J = clk.closure_jacobian(self.model, self.scratch_data, self.closures, q)
         held = np.concatenate([self.base_v, fixed[hold]])
         free = np.setdiff1d(np.arange(self.model.nv), held)
         v[free] = -np.linalg.lstsq(J[:, free], J[:, held] @ v[held], rcond=None)[0]
@@ -189,7 +201,13 @@ class Robot:
     def transmission_jacobian(self, q: np.ndarray) -> np.ndarray:
         """d(serial-joint velocities)/d(motor velocities) at a closed configuration (12 x 12)."""
         return clk.transmission_jacobian(
-            self.model, self.closures, q, self.motor_v, self.serial_v, held_dofs=self.base_v
+            self.model,
+            self.closures,
+            q,
+            self.motor_v,
+            self.serial_v,
+            held_dofs=self.base_v,
+            data=self.scratch_data,
         )
 
     def reduction_ratios(
