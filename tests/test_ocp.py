@@ -136,6 +136,12 @@ def test_complete_walk_from_the_lifted_simplified_solution(robots, tiny_gait: Ga
     assert warm.iterations < cold.iterations
     assert warm.cost == pytest.approx(cold.cost, rel=0.05)
     assert OcpCfg.from_gait(warm_gait) == lifted_cfg
+    # FDDP starts at lifted_reg_init from the lifted guess only; a file written before the field
+    # existed started at reg_min
+    assert warm_gait.metadata["solver"]["reg_init"] == lifted_cfg.lifted_reg_init
+    assert cold_gait.metadata["solver"]["reg_init"] == base.reg_min
+    del warm_gait.metadata["ocp_cfg"]["lifted_reg_init"]
+    assert OcpCfg.from_gait(warm_gait).lifted_reg_init == base.reg_min
     assert (cold_gait.metadata["initial_guess_used"], warm_gait.metadata["initial_guess_used"]) == (
         "quasi_static",
         "lifted",

@@ -27,6 +27,8 @@ from parawalk.utils.config import from_dict
 TH_STOP = 1e-3
 MAX_ITER = 200
 REG_MIN = 1e-6
+#: FDDP's first regularisation from the lifted guess (see OcpCfg.lifted_reg_init)
+LIFTED_REG_INIT = 1e-2
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,13 @@ class OcpCfg:
             73.87 instead of 73.08 (a neighbouring optimum, 1.1 % costlier), in 61 s of CPU
             instead of 193 s with the simplified solve and the lifting
             (``benchmarks/bench_ocp.py --full``, docs/ocp.md).
+        lifted_reg_init: FDDP's first regularisation when it starts from the lifted guess
+            (from the other guesses it starts at ``reg_min``). From ``reg_min`` FDDP rejected
+            every step of its first iterations from the lifted guess, raising the
+            regularisation tenfold each time, until 1e-2 (the 0.1 to 0.5 m/s walks); starting
+            there, the 0.4 and 0.5 m/s walks converged to the same cost in 13 and 21 iterations
+            instead of 17 and 25, the 0.1 and 0.3 m/s walks to neighbouring optima (-0.04 % and
+            +0.08 %) in 105 and 52 instead of 109 and 63 (docs/ocp.md).
     """
 
     robot: str = DEFAULT_ROBOT
@@ -63,6 +72,7 @@ class OcpCfg:
     th_stop: float = TH_STOP
     reg_min: float = REG_MIN
     initial_guess: Literal["auto", "quasi_static", "lifted"] = "auto"
+    lifted_reg_init: float = LIFTED_REG_INIT
 
     def __post_init__(self) -> None:
         robot_cfg(self.robot)  # an unknown robot is an error that lists the robots
@@ -70,6 +80,8 @@ class OcpCfg:
             raise ValueError(
                 f"unknown variant {self.variant!r}; available variants: {', '.join(VARIANTS)}"
             )
+        if not self.lifted_reg_init > 0.0:
+            raise ValueError(f"lifted_reg_init must be > 0, got {self.lifted_reg_init}")
         if self.max_iter < 0:
             raise ValueError(f"max_iter must be >= 0, got {self.max_iter}")
         if self.initial_guess not in ("auto", "quasi_static", "lifted"):
@@ -92,10 +104,14 @@ class OcpCfg:
         """The configuration a gait was solved from (``metadata["ocp_cfg"]``; an extended walk
         keeps its source's); ``None`` for a gait that records none (files written before the
         configuration was stored, lifted motions). A configuration without ``initial_guess``
-        (written before it existed) was solved from the quasi-static guess."""
+        (written before it existed) was solved from the quasi-static guess, and one without
+        ``lifted_reg_init`` started FDDP at its ``reg_min`` from the lifted guess too."""
         data = gait.metadata.get("ocp_cfg")
         if data is None:
             return None
         # files written before the field existed were solved from the quasi-static guess (the
         # default then), not from today's default
-        return from_dict(cls, {"initial_guess": "quasi_static", **data})
+        cfg = {"initial_guess": "quasi_static", **data}
+        if "lifted_reg_init" not in data and cfg["initial_guess"] != "quasi_static":
+            cfg["lifted_reg_init"] = data.get("reg_min", REG_MIN)
+        return from_dict(cls, cfg)

@@ -171,6 +171,7 @@ def solve(
     max_iter: int = MAX_ITER,
     th_stop: float = TH_STOP,
     reg_min: float = REG_MIN,
+    reg_init: float | None = None,
     verbose: bool = False,
     label: str = "",
     stream: TextIO | None = None,
@@ -183,6 +184,7 @@ def solve(
             :meth:`WalkingProblem.initial_guess`); default Crocoddyl's quasi-static guess
             (x0 everywhere and the controls that hold it).
         max_iter, th_stop, reg_min: solver settings (reference values by default).
+        reg_init: the first iteration's regularisation (default ``reg_min``, as Crocoddyl).
         verbose: print one line per iteration (to ``stream``, default stdout).
         label: prefix of the printed lines.
 
@@ -205,7 +207,9 @@ def solve(
     start = time.perf_counter()
     # FDDP says whether it converged: a backward pass that fails at the largest regularisation
     # returns False with the stopping criterion never computed (left at 0).
-    converged = bool(solver.solve(xs, us, max_iter, False))
+    converged = bool(
+        solver.solve(xs, us, max_iter, False, reg_min if reg_init is None else reg_init)
+    )
     elapsed = time.perf_counter() - start
     return SolveResult(
         xs=np.array(solver.xs),

@@ -203,6 +203,7 @@ def solve_gait(
         max_iter=cfg.max_iter,
         th_stop=cfg.th_stop,
         reg_min=cfg.reg_min,
+        reg_init=cfg.lifted_reg_init if used == "lifted" else None,
         verbose=verbose,
         label=robot.variant,
     )
@@ -219,6 +220,7 @@ def solve_gait(
                 **result.status(),
                 "th_stop": cfg.th_stop,
                 "reg_min": cfg.reg_min,
+                "reg_init": cfg.lifted_reg_init if used == "lifted" else cfg.reg_min,
                 "max_iter": cfg.max_iter,
             },
             "iterations": result.iterations,
