@@ -4,8 +4,9 @@
 solution (warm start), with the reference stopping threshold 1e-3, at most 200 iterations and
 ``reg_min = 1e-6``, and returns a :class:`SolveResult` with the trajectory and the solver's
 figures. :class:`ProgressCallback` prints one line per iteration; :func:`limit_blas_threads`
-keeps the linear algebra on one thread per solve (parallel solves run in processes), and
-:func:`openmp_threads` sets the threads of Eigen's products inside Crocoddyl.
+and :func:`openmp_threads` keep the linear algebra (NumPy's and SciPy's BLAS, Eigen's products
+inside Crocoddyl) on one thread per solve: Crocoddyl's threads evaluate the nodes, and
+parallel solves run in processes.
 """
 
 from __future__ import annotations
@@ -69,10 +70,13 @@ def openmp_threads(n: int) -> Iterator[None]:
 
     Those are Eigen's matrix products inside Crocoddyl (its wheel is built with OpenMP);
     Crocoddyl's loops over the nodes name their own (``ShootingProblem.nthreads``) and are not
-    affected. Two threads make the complete walk's backward pass 1.6 times faster in wall time
-    at 1.25 times the CPU, but for small problems, such as the lifting's one-node OCPs, the second
-    thread only spins between products (the lifting took 1.5 times its wall time in CPU). Does
-    nothing where no OpenMP runtime is loaded.
+    affected. On an idle machine two threads make the complete walk's backward pass 1.6 times
+    faster in wall time at 1.25 times the CPU; but their threads spin between products, for
+    small problems (the lifting's one-node OCPs: 1.5 times the wall time in CPU) and whenever
+    another process wants the cores: two complete walks solved at once on the 2 cores took
+    126 s each, against 13 to 17 s with one thread for the products (about 15 s alone).
+    :func:`solve` and the lifting run with one. Does nothing where no OpenMP runtime is
+    loaded.
     """
     import ctypes
 
@@ -188,7 +192,9 @@ def solve(
         verbose: print one line per iteration (to ``stream``, default stdout).
         label: prefix of the printed lines.
 
-    OpenBLAS is limited to one thread first (see :func:`limit_blas_threads`).
+    OpenBLAS is limited to one thread first (see :func:`limit_blas_threads`), and so are
+    Eigen's products inside Crocoddyl during the solve (:func:`openmp_threads`); Crocoddyl
+    still evaluates the nodes on ``problem.nthreads`` threads.
     """
     limit_blas_threads(1)
     if init is None:
@@ -207,9 +213,10 @@ def solve(
     start = time.perf_counter()
     # FDDP says whether it converged: a backward pass that fails at the largest regularisation
     # returns False with the stopping criterion never computed (left at 0).
-    converged = bool(
-        solver.solve(xs, us, max_iter, False, reg_min if reg_init is None else reg_init)
-    )
+    with openmp_threads(1):
+        converged = bool(
+            solver.solve(xs, us, max_iter, False, reg_min if reg_init is None else reg_init)
+        )
     elapsed = time.perf_counter() - start
     return SolveResult(
         xs=np.array(solver.xs),
