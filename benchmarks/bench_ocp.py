@@ -20,7 +20,9 @@ Three tables:
    --gait.speed 0.5`` in a fresh process per model (model building included; the complete walk
    from its default guess, the lifted simplified walk, and from the quasi-static guess), its CPU
    time (user + system), peak resident memory, iterations, stop and cost, and the complete
-   model's CPU time over the simplified one's (default guesses).
+   model's CPU time over the simplified one's (default guesses); then the wall time of two
+   complete walks solved at once, each in its own process, as ``parawalk compare --jobs 2``
+   runs two cases.
 
 Each ratio is between numbers of the same run. The machine's other load shows in the times: run
 it on an otherwise idle machine.
@@ -131,6 +133,30 @@ def _peak_kb(stderr: str, fallback: int) -> int:
     return int(lines[-1].split()[1]) if lines else fallback
 
 
+def concurrent_walls(robot: str, steps: int, count: int) -> list[float]:
+    """Wall seconds of ``count`` complete reference walks solved at once, each by ``parawalk
+    gait`` in its own process (as ``parawalk compare --jobs COUNT`` runs its cases)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.perf_counter()
+        runs = [
+            subprocess.Popen(
+                [sys.executable, "-m", "parawalk", "gait", "--robot", robot, "--variant"]
+                + ["complete", "--gait.speed", "0.5", "--gait.n-steps", str(steps), "--quiet"]
+                + ["-o", str(Path(tmp) / f"gait{k}.npz")],
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+            for k in range(count)
+        ]
+        walls = [0.0] * count
+        while any(w == 0.0 for w in walls):
+            for k, run in enumerate(runs):
+                if walls[k] == 0.0 and run.poll() is not None:
+                    walls[k] = time.perf_counter() - start
+            time.sleep(0.05)
+    return walls
+
+
 def user_solve(robot: str, variant: str, steps: int, *extra: str) -> dict:
     """``parawalk gait`` of the reference walk in a fresh process: CPU, peak memory, result."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -229,6 +255,11 @@ def main() -> None:
         )
     if len(cpu) == 2:
         print(f"\ncomplete / simplified CPU: {cpu['complete'] / cpu['simplified']:.1f}x")
+    walls = concurrent_walls(args.robot, args.steps, 2)
+    print(
+        "\ntwo complete walks at once, one process each (as `parawalk compare --jobs 2`): "
+        + ", ".join(f"{w:.1f} s" for w in walls)
+    )
 
 
 if __name__ == "__main__":

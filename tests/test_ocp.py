@@ -173,6 +173,28 @@ def test_openmp_threads_sets_the_team_of_eigens_products_and_restores_it() -> No
     assert runtime.omp_get_max_threads() == 2
 
 
+def test_solve_starts_fddp_at_reg_init(robots, tiny_gait: Gait) -> None:
+    """``reg_init`` is the regularisation of FDDP's first iteration (default ``reg_min``): after
+    it FDDP has moved it by one factor of 10 at most, so the first printed value tells them
+    apart."""
+    import io
+
+    wp = WalkingProblem(robots("simplified"), tiny_gait)
+    first = {}
+    for reg_init in (None, 1e-2):
+        stream = io.StringIO()
+        solve(
+            wp.problem,
+            wp.initial_guess(),
+            max_iter=1,
+            reg_init=reg_init,
+            verbose=True,
+            stream=stream,
+        )
+        first[reg_init] = float(stream.getvalue().splitlines()[1].split()[5])
+    assert first[None] <= 1e-5 and 1e-3 <= first[1e-2] <= 1e-1
+
+
 def test_a_failed_backward_pass_is_not_converged(robots, tiny_gait: Gait) -> None:
     """FDDP leaves its stopping criterion at 0 when the backward pass fails from the start (seen
     on the complete stairs walks from the quasi-static guess): not a converged solution."""

@@ -70,13 +70,11 @@ def openmp_threads(n: int) -> Iterator[None]:
 
     Those are Eigen's matrix products inside Crocoddyl (its wheel is built with OpenMP);
     Crocoddyl's loops over the nodes name their own (``ShootingProblem.nthreads``) and are not
-    affected. On an idle machine two threads make the complete walk's backward pass 1.6 times
-    faster in wall time at 1.25 times the CPU; but their threads spin between products, for
-    small problems (the lifting's one-node OCPs: 1.5 times the wall time in CPU) and whenever
-    another process wants the cores: two complete walks solved at once on the 2 cores took
-    126 s each, against 13 to 17 s with one thread for the products (about 15 s alone).
-    :func:`solve` and the lifting run with one. Does nothing where no OpenMP runtime is
-    loaded.
+    affected. Two threads for the products spin between them, for small problems (the lifting's
+    one-node OCPs) and whenever another process wants the cores: two complete walks solved at
+    once on 2 cores took 126 s each, against 19 and 20 s with one thread for the products
+    (``benchmarks/bench_ocp.py --full``). :func:`solve` and the lifting run with one. Usable as
+    a decorator; does nothing where no OpenMP runtime is loaded.
     """
     import ctypes
 

@@ -38,6 +38,7 @@ import pinocchio as pin
 
 from parawalk.gaits import ReferenceGait
 from parawalk.gaits.feasibility import Feasibility
+from parawalk.ocp.fddp import limit_blas_threads, openmp_threads
 from parawalk.robots import ClosureError, Robot
 
 FORCE_WEIGHT = 1e-3
@@ -398,6 +399,7 @@ class _OneStep:
         return out
 
 
+@openmp_threads(1)  # one-node OCPs: a second thread in Eigen's products would only spin
 def lift(
     robot: Robot,
     trajectory: ReferenceGait,
@@ -428,8 +430,6 @@ def lift(
     or whose step diverges (non-finite state); the result says where.
     """
     import time
-
-    from parawalk.ocp.fddp import limit_blas_threads, openmp_threads
 
     if robot.variant != "complete" or not robot.closures:
         raise ValueError(f"lifting needs the complete model, got {robot.name}/{robot.variant}")
@@ -468,42 +468,40 @@ def lift(
     failures: list[int] = []
     lifted = 0
     first_bad = unreachable[0][0] if unreachable else n + 1
-    # one-node OCPs: a second thread in Eigen's products would only spin (openmp_threads)
-    with openmp_threads(1):
-        if first_bad > 0:
-            xs[0] = complete_state(robot, sq[0], sv[0], qs[0, :7], vs[0, :6])
-            u_prev = None
-            for k in range(min(n, first_bad - 1)):
-                key = tuple(bool(c) for c in contacts[k])
-                if key not in steps:
-                    steps[key] = _OneStep(robot, key, dt, weights, kd, armature, closure_gains)
-                step = steps[key]
-                for i, res in step.force_residuals.items():
-                    res.reference = pin.Force(forces[k, i])
-                target = xs[k].copy()
-                target[:7] = qs[k + 1, :7]
-                target[robot.q_index(robot.serial_joints)] = sq[k + 1]
-                target[nq : nq + 6] = vs[k + 1, :6]
-                target[nq + robot.serial_v] = sv[k + 1]
-                step.target.reference = target
-                step.problem.x0 = xs[k]
-                # First guess: the simplified torques seen through the transmission (virtual work:
-                # tau_motor = T^T tau_serial).
-                u0 = (
-                    u_prev
-                    if u_prev is not None
-                    else robot.transmission_jacobian(xs[k, :nq]).T @ tau_s[k]
-                )
-                step.solver.solve([xs[k], xs[k]], [u0], max_iter, False)
-                x_next, u = np.array(step.solver.xs[1]), np.array(step.solver.us[0])
-                if not np.all(np.isfinite(x_next)):
-                    failures.append(k)
-                    break
-                if step.solver.stop > 1e-6 and step.solver.iter >= max_iter:
-                    failures.append(k)
-                xs[k + 1], us[k], u_prev = x_next, u, u
-                wrenches[k] = step.wrenches(robot.feet_frames)
-                lifted = k + 1
+    if first_bad > 0:
+        xs[0] = complete_state(robot, sq[0], sv[0], qs[0, :7], vs[0, :6])
+        u_prev = None
+        for k in range(min(n, first_bad - 1)):
+            key = tuple(bool(c) for c in contacts[k])
+            if key not in steps:
+                steps[key] = _OneStep(robot, key, dt, weights, kd, armature, closure_gains)
+            step = steps[key]
+            for i, res in step.force_residuals.items():
+                res.reference = pin.Force(forces[k, i])
+            target = xs[k].copy()
+            target[:7] = qs[k + 1, :7]
+            target[robot.q_index(robot.serial_joints)] = sq[k + 1]
+            target[nq : nq + 6] = vs[k + 1, :6]
+            target[nq + robot.serial_v] = sv[k + 1]
+            step.target.reference = target
+            step.problem.x0 = xs[k]
+            # First guess: the simplified torques seen through the transmission (virtual work:
+            # tau_motor = T^T tau_serial).
+            u0 = (
+                u_prev
+                if u_prev is not None
+                else robot.transmission_jacobian(xs[k, :nq]).T @ tau_s[k]
+            )
+            step.solver.solve([xs[k], xs[k]], [u0], max_iter, False)
+            x_next, u = np.array(step.solver.xs[1]), np.array(step.solver.us[0])
+            if not np.all(np.isfinite(x_next)):
+                failures.append(k)
+                break
+            if step.solver.stop > 1e-6 and step.solver.iter >= max_iter:
+                failures.append(k)
+            xs[k + 1], us[k], u_prev = x_next, u, u
+            wrenches[k] = step.wrenches(robot.feet_frames)
+            lifted = k + 1
 
     iq = robot.q_index(robot.serial_joints)
     q_err = np.full(n + 1, np.nan)

@@ -197,13 +197,14 @@ def solve_gait(
             init, used = lifted_guess(cfg, robot), "lifted"
         except ValueError as error:  # the simplified walk did not converge or lift
             why = str(error)
+    reg_init = cfg.lifted_reg_init if used == "lifted" else cfg.reg_min
     result = solve(
         wp.problem,
         init or wp.initial_guess(),
         max_iter=cfg.max_iter,
         th_stop=cfg.th_stop,
         reg_min=cfg.reg_min,
-        reg_init=cfg.lifted_reg_init if used == "lifted" else None,
+        reg_init=reg_init,
         verbose=verbose,
         label=robot.variant,
     )
@@ -220,7 +221,7 @@ def solve_gait(
                 **result.status(),
                 "th_stop": cfg.th_stop,
                 "reg_min": cfg.reg_min,
-                "reg_init": cfg.lifted_reg_init if used == "lifted" else cfg.reg_min,
+                "reg_init": reg_init,
                 "max_iter": cfg.max_iter,
             },
             "iterations": result.iterations,

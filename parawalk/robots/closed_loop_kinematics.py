@@ -98,7 +98,7 @@ def project(
     Gauss-Newton with a least-norm step on the free dofs (so the free joints move as little as
     possible), each step shortened to at most ``max_step`` (rad or m) on any dof. Returns the
     closed configuration and the number of iterations. ``data``: a data of ``model`` to work
-    in (default a new one; a data of a 54-dof model costs half a millisecond to create).
+    in (default a new one).
 
     Raises:
         ClosureError: if the residual does not fall below ``tol`` (the fixed joints ask for a

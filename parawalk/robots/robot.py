@@ -110,8 +110,8 @@ class Robot:
     @cached_property
     def scratch_data(self) -> pin.Data:
         """A Pinocchio data of :attr:`model` that the kinematic methods below work in, one
-        call at a time (creating one per call cost half a millisecond for BattoBot's 54 dofs,
-        the largest part of lifting a walk's states)."""
+        call at a time (creating one per call was the largest part of lifting a walk's
+        states)."""
         return self.model.createData()
 
     @cached_property
