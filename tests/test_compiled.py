@@ -92,6 +92,45 @@ def test_humanoid_matches_python(backend: str) -> None:
     assert_same(evaluate(ours, x, u), evaluate(python, x, u))
 
 
+class ResidualJointsAndControl(crocoddyl.ResidualModelAbstract):
+    """r = (q of three revolute joints, the first two controls): a residual written in Python,
+    on the configuration and the control only."""
+
+    def __init__(self, state: crocoddyl.StateMultibody, nu: int) -> None:
+        crocoddyl.ResidualModelAbstract.__init__(self, state, 5, nu, True, False, True)
+
+    def calc(self, data, x, u=None) -> None:
+        data.r[:3] = x[7:10]
+        data.r[3:] = u[:2]
+
+    def calcDiff(self, data, x, u=None) -> None:
+        data.Rx[:3, 6:9] = np.eye(3)
+        data.Ru[3:, :2] = np.eye(2)
+
+
+def test_cost_derivatives_equal_crocoddyl_cost_sum() -> None:
+    """The compiled model sums its costs' Gauss-Newton terms in one product: the same Lx, Lu,
+    Lxx, Lxu, Luu as Crocoddyl's CostModelSum (the Python model's), with an inactive cost, a
+    residual written in Python and residuals on the configuration or the control only."""
+    link = humanoid()
+    state = crocoddyl.StateMultibody(link.model)
+    actuation = ActuationModelJointSelection(state, link.actuated)
+    x_ref = np.concatenate([link.q0, np.zeros(state.nv)])
+
+    def costs() -> crocoddyl.CostModelSum:
+        sum_ = force_costs(state, actuation.nu, x_ref)
+        residual = ResidualJointsAndControl(state, actuation.nu)
+        sum_.addCost("python", crocoddyl.CostModelResidual(state, residual), 0.3)
+        sum_.changeCostStatus("com", False)
+        return sum_
+
+    python, ours = twins(state, actuation, link.constraints, costs, "analytical")
+    x, u = random_point(state, link.q0, actuation.nu)
+    out, ref = evaluate(ours, x, u), evaluate(python, x, u)
+    assert np.abs(ref["Luu"]).max() > 0.0 and np.abs(ref["Lxu"]).max() > 0.0
+    assert_same(out, ref)
+
+
 @pytest.mark.parametrize("backend", ["analytical", "pinocchio"])
 @pytest.mark.parametrize("node", [0, 20, 39, 66])
 def test_battobot_ocp_nodes_match_python(node: int, backend: str) -> None:

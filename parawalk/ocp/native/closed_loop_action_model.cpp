@@ -34,7 +34,8 @@ DifferentialActionModelClosedLoopFwdDynamics::DifferentialActionModelClosedLoopF
       mu_(mu),
       max_iter_(max_iter),
       pinocchio_(state->get_pinocchio()),
-      data_prototype_(first_order_data(*pinocchio_)) {
+      data_prototype_(first_order_data(*pinocchio_)),
+      tau_identity_(Eigen::MatrixXd::Identity(state->get_nv(), state->get_nv())) {
   if (costs->get_nu() != nu_)
     throw std::invalid_argument("costs are built for nu = " + std::to_string(costs->get_nu()) +
                                 " but the actuation has nu = " + std::to_string(nu_));
@@ -72,7 +73,9 @@ DifferentialActionDataClosedLoopFwdDynamics::DifferentialActionDataClosedLoopFwd
     pinocchio::initConstraintDynamics(pin_model, pinocchio, models, constraint_datas);
   }
   joint->dtau_du.setIdentity();
-  derivatives.resize(pin_model.nv, model->get_nc());
+  // the analytical derivatives are taken along the controls (see calcDiff), Pinocchio's in full
+  derivatives.resize(pin_model.nv, model->get_nc(),
+                     model->get_backend() == Backend::Analytical ? model->get_nu() : pin_model.nv);
   scratch.resize(pin_model.nv, model->get_nc(), static_cast<std::size_t>(pin_model.njoints));
 }
 
@@ -154,10 +157,18 @@ void DifferentialActionModelClosedLoopFwdDynamics::calcDiff(
   const pinocchio::Model& model = *pinocchio_;
   const Eigen::Index nv = state_->get_nv();
   Derivatives& der = d->derivatives;
+  actuation_->calcDiff(d->actuation, x, u);
+  const Eigen::MatrixXd& dtau_dx = d->actuation->dtau_dx;
+  const Eigen::MatrixXd& dtau_du = d->actuation->dtau_du;
+  const bool state_dependent = !dtau_dx.isZero(0.0);  // zero for the selection models
+  // The analytical torque derivatives along dtau/du are the control derivatives themselves
+  // (nu columns instead of nv); a state-dependent actuation needs them in full.
+  const bool along_controls = backend_ == Backend::Analytical && !state_dependent;
   if (backend_ == Backend::Analytical) {
     // on the costs' data: it leaves there the kinematic derivatives that the costs read
     analytical_derivatives(model, d->pinocchio, constraints_, d->constraint_datas, d->q, d->v, d->xout,
-                           d->lambda_c, accuracy_, max_iter_, d->scratch, der);
+                           d->lambda_c, along_controls ? dtau_du : tau_identity_, accuracy_, max_iter_,
+                           d->scratch, der);
   } else {
     DynamicsWorkspace& w = *d->dynamics;
     pinocchio::computeConstraintDynamicsDerivatives(model, w.data, models_, w.constraint_datas, w.settings,
@@ -166,16 +177,18 @@ void DifferentialActionModelClosedLoopFwdDynamics::calcDiff(
     pinocchio::computeForwardKinematicsDerivatives(model, d->pinocchio, ConstVectorRef(d->q),
                                                    ConstVectorRef(d->v), ConstVectorRef(d->xout));
   }
-  actuation_->calcDiff(d->actuation, x, u);
-  const Eigen::MatrixXd& dtau_dx = d->actuation->dtau_dx;
-  const Eigen::MatrixXd& dtau_du = d->actuation->dtau_du;
   d->Fx.leftCols(nv) = der.ddq_dq;
   d->Fx.rightCols(nv) = der.ddq_dv;
-  d->Fu.noalias() = der.ddq_dtau * dtau_du;
   d->dlambda_dx.leftCols(nv) = der.dlambda_dq;
   d->dlambda_dx.rightCols(nv) = der.dlambda_dv;
-  d->dlambda_du.noalias() = der.dlambda_dtau * dtau_du;
-  if (!dtau_dx.isZero(0.0)) {  // state-dependent actuation; zero for the selection models
+  if (along_controls) {
+    d->Fu = der.ddq_dtau;
+    d->dlambda_du = der.dlambda_dtau;
+  } else {
+    d->Fu.noalias() = der.ddq_dtau * dtau_du;
+    d->dlambda_du.noalias() = der.dlambda_dtau * dtau_du;
+  }
+  if (state_dependent) {
     d->Fx.noalias() += der.ddq_dtau * dtau_dx;
     d->dlambda_dx.noalias() += der.dlambda_dtau * dtau_dx;
   }
@@ -187,7 +200,7 @@ void DifferentialActionModelClosedLoopFwdDynamics::calcDiff(
     contact->df_dx = d->dlambda_dx.middleRows(e.row, e.size);
     contact->df_du = d->dlambda_du.middleRows(e.row, e.size);
   }
-  costs_->calcDiff(d->costs, x, u);
+  cost_sum_derivatives(*costs_, d->costs, x, u, d->gauss_newton);
 }
 
 void DifferentialActionModelClosedLoopFwdDynamics::calcDiff(

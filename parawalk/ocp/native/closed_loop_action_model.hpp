@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "closed_loop_dynamics.hpp"  // first: it includes Pinocchio's constraint headers
+#include "cost_derivatives.hpp"
 
 #include <Eigen/QR>
 #include <crocoddyl/core/actuation-base.hpp>
@@ -158,6 +159,7 @@ class DifferentialActionModelClosedLoopFwdDynamics : public DifferentialActionMo
   int max_iter_;
   std::shared_ptr<pinocchio::Model> pinocchio_;
   pinocchio::Data data_prototype_;
+  Eigen::MatrixXd tau_identity_;  // the torque directions of a state-dependent actuation
   Eigen::Index nc_;
 };
 
@@ -184,7 +186,8 @@ struct DifferentialActionDataClosedLoopFwdDynamics : public DifferentialActionDa
   Eigen::MatrixXd dlambda_dx, dlambda_du;
   Derivatives derivatives;
   AnalyticalScratch scratch;
-  Eigen::VectorXd q, v, tau;  // of the last calc, as the vectors that Pinocchio instantiates
+  GaussNewtonScratch gauss_newton;  // of the costs' derivatives (cost_sum_derivatives)
+  Eigen::VectorXd q, v, tau;        // of the last calc, as the vectors that Pinocchio instantiates
 };
 
 }  // namespace parawalk

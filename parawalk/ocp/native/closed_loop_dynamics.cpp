@@ -42,8 +42,8 @@ void analytical_derivatives(const pinocchio::Model& model, pinocchio::Data& kin,
                             const std::vector<Constraint>& constraints,
                             const RigidConstraintDataVector& cdatas, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& v, const Eigen::VectorXd& ddq,
-                            const Eigen::VectorXd& lambda, double accuracy, int max_iter,
-                            AnalyticalScratch& s, Derivatives& out) {
+                            const Eigen::VectorXd& lambda, const Eigen::MatrixXd& tau_directions,
+                            double accuracy, int max_iter, AnalyticalScratch& s, Derivatives& out) {
   using pinocchio::Force;
   using pinocchio::Motion;
   using pinocchio::SE3;
@@ -164,30 +164,32 @@ void analytical_derivatives(const pinocchio::Model& model, pinocchio::Data& kin,
     }
   }
   // K^{-1} of eq. 5 by elimination through the Delassus matrix G = J M^{-1} J^T.
+  const Eigen::Index m = tau_directions.cols();
+  out.ddq_dtau.resize(nv, m);
+  out.ddq_dtau.noalias() = s.minv * tau_directions;
   if (nc == 0) {
     out.ddq_dq.noalias() = -s.minv * s.d_id.leftCols(nv);
     out.ddq_dv.noalias() = -s.minv * s.d_id.rightCols(nv);
-    out.ddq_dtau = s.minv;
+    out.dlambda_dtau.resize(0, m);
     return;
   }
   s.x.noalias() = s.minv * s.jac.transpose();
-  s.rhs.resize(nc, 3 * nv);
+  s.rhs.resize(nc, 2 * nv + m);
   s.rhs.leftCols(2 * nv) = s.da_dx;
   s.rhs.leftCols(2 * nv).noalias() -= s.x.transpose() * s.d_id;
-  s.rhs.rightCols(nv) = s.x.transpose();
+  s.rhs.rightCols(m).noalias() = s.x.transpose() * tau_directions;
   s.delassus.noalias() = s.jac * s.x;
   const double mu = kDerivativeMuRelative * s.delassus.diagonal().maxCoeff();
   proximal_operator(s.delassus, mu, accuracy, max_iter, s);
   s.y.noalias() = s.operator_ * s.rhs;
-  // d lambda = -y; d ddq = [-M^{-1} dID, M^{-1}] + X d lambda
+  // d lambda = -y; d ddq = [-M^{-1} dID, M^{-1} T] + X d lambda
   out.dlambda_dq = -s.y.leftCols(nv);
   out.dlambda_dv = -s.y.middleCols(nv, nv);
-  out.dlambda_dtau = -s.y.rightCols(nv);
+  out.dlambda_dtau = -s.y.rightCols(m);
   out.ddq_dq.noalias() = -s.minv * s.d_id.leftCols(nv);
   out.ddq_dq.noalias() += s.x * out.dlambda_dq;
   out.ddq_dv.noalias() = -s.minv * s.d_id.rightCols(nv);
   out.ddq_dv.noalias() += s.x * out.dlambda_dv;
-  out.ddq_dtau = s.minv;
   out.ddq_dtau.noalias() += s.x * out.dlambda_dtau;
 }
 

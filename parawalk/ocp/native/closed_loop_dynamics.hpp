@@ -83,15 +83,18 @@ struct DynamicsWorkspace {
   pinocchio::ProximalSettings settings;
 };
 
-// Partial derivatives of the accelerations and the stacked constraint forces.
+// Partial derivatives of the accelerations and the stacked constraint forces. ddq_dtau and
+// dlambda_dtau are taken along the columns of the analytical derivatives' `tau_directions`
+// (nv x m): the identity gives the full derivatives, the actuation's dtau/du the derivatives
+// with respect to the controls, m = nu columns instead of nv.
 struct Derivatives {
-  void resize(Eigen::Index nv, Eigen::Index nc) {
+  void resize(Eigen::Index nv, Eigen::Index nc, Eigen::Index m) {
     ddq_dq.setZero(nv, nv);
     ddq_dv.setZero(nv, nv);
-    ddq_dtau.setZero(nv, nv);
+    ddq_dtau.setZero(nv, m);
     dlambda_dq.setZero(nc, nv);
     dlambda_dv.setZero(nc, nv);
-    dlambda_dtau.setZero(nc, nv);
+    dlambda_dtau.setZero(nc, m);
   }
   Eigen::MatrixXd ddq_dq, ddq_dv, ddq_dtau, dlambda_dq, dlambda_dv, dlambda_dtau;
 };
@@ -138,12 +141,14 @@ void proximal_operator(const Eigen::MatrixXd& G, double mu, double accuracy, int
 // The paper's analytical derivatives (parawalk.dynamics.derivatives.analytical_derivatives).
 // `kin` must hold the kinematics of (q, v) (it receives the RNEA derivatives: the first two
 // terms of eq. 17, and the kinematic derivatives that the costs read afterwards); `cdatas` the
-// relative placements 1M2 of the forward solve; `ddq`, `lambda` its solution.
+// relative placements 1M2 of the forward solve; `ddq`, `lambda` its solution. The torque
+// derivatives are taken along `tau_directions` (see Derivatives): with the actuation's dtau/du
+// (12 motors of a complete BattoBot's 54 joints) the last products shrink to its columns.
 void analytical_derivatives(const pinocchio::Model& model, pinocchio::Data& kin,
                             const std::vector<Constraint>& constraints,
                             const RigidConstraintDataVector& cdatas, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& v, const Eigen::VectorXd& ddq,
-                            const Eigen::VectorXd& lambda, double accuracy, int max_iter,
-                            AnalyticalScratch& s, Derivatives& out);
+                            const Eigen::VectorXd& lambda, const Eigen::MatrixXd& tau_directions,
+                            double accuracy, int max_iter, AnalyticalScratch& s, Derivatives& out);
 
 }  // namespace parawalk
