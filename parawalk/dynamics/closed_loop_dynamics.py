@@ -35,7 +35,6 @@ from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg import lapack
 
 from parawalk.dynamics.constraints import KinematicConstraint, as_constraint
 
@@ -68,6 +67,8 @@ def proximal_solve(
     Pinocchio's proximal resolution does for the forward problem. ``(G + mu I)^{-1}`` is formed
     once from its Cholesky factor, so that each iteration is two small matrix products.
     """
+    from scipy.linalg import lapack  # here, not at the top: the compiled OCP never imports SciPy
+
     n = G.shape[0]
     factor, info = lapack.dpotrf(G + mu * np.eye(n))
     if info:
@@ -264,6 +265,8 @@ class ClosedLoopDynamics:
         placements ``1M2`` are left in ``data.constraint_datas[k].c1Mc2`` for the analytical
         derivatives.
         """
+        from scipy.linalg import lapack  # see proximal_solve
+
         model, kin = self.model, data.pinocchio
         pin.computeAllTerms(model, kin, q, v)
         jac = np.empty((self.nc, model.nv))
