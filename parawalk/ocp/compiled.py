@@ -61,7 +61,13 @@ class DifferentialActionModelClosedLoopFwdDynamics(
         constraints: foot contacts and loop closures (:class:`KinematicConstraint` or Pinocchio
             ``RigidConstraintModel``); contacts whose ``frame1`` names a model frame are exposed
             to Crocoddyl's force residuals as contact data named after the constraint.
-        costs: the cost sum, built for ``actuation.nu`` controls.
+        costs: the cost sum, built for ``actuation.nu`` controls. ``calcDiff`` gives the
+            model's ``Lx``, ``Lu``, ``Lxx``, ``Lxu``, ``Luu`` as Crocoddyl's ``CostModelSum``
+            does, with the residuals' Gauss-Newton Hessians summed in one product: the cost
+            terms' residual and activation data are set, not their own gradients and Hessians
+            (the state and control terms', and those of costs that are not a plain
+            ``CostModelResidual``, are). A residual written in Python must not override
+            ``calcCostDiff``.
         backend: "analytical" (default) or "pinocchio", the derivative back-end.
         accuracy, mu, max_iter: proximal settings of the constrained solve.
     """

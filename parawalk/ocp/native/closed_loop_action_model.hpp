@@ -3,7 +3,9 @@
 // The compiled counterpart of parawalk.ocp.action_model.DifferentialActionModelClosedLoopFwdDynamics
 // (that module's docstring describes the model): the same dynamics, forces and contact data,
 // without a Python call per node, so that Crocoddyl's FDDP runs it at C++ speed and on several
-// threads. It also holds the actuation on a selection of joints (the motors).
+// threads. It also holds the actuation on a selection of joints (the motors). Its running
+// calcDiff sums the costs' derivatives with cost_sum_derivatives (one Gauss-Newton product for
+// the residuals' Hessians, cost_derivatives.hpp), not with CostModelSum::calcDiff.
 //
 // Memory: each node's data owns one Pinocchio data (two with the "pinocchio" back-end, which
 // differentiates the forward solve's own data), without the nv^3 second-order tensors that
