@@ -42,6 +42,7 @@ void cost_sum_derivatives(const crocoddyl::CostModelSum& model,
     if (item.second->active && stackable(*item.second->cost))
       n_rows += item.second->cost->get_residual()->get_nr();
   s.rows.setZero(n_rows, ndx + nu);
+  s.gradient.resize(n_rows);
   s.weights.resize(n_rows);
   data->Lx.setZero();
   data->Lu.setZero();
@@ -65,33 +66,26 @@ void cost_sum_derivatives(const crocoddyl::CostModelSum& model,
       data->Luu += w * d->Luu;
       continue;
     }
-    // CostModelResidual::calcDiff up to its Gauss-Newton step (ResidualModelAbstract::calcCostDiff)
+    // CostModelResidual::calcDiff up to its Gauss-Newton step (ResidualModelAbstract::calcCostDiff),
+    // which reads only the columns of Rx and Ru that the residual depends on
     item.cost->get_residual()->calcDiff(d->residual, x, u);
     item.cost->get_activation()->calcDiff(d->activation, d->residual->r);
     const Eigen::Index nr = static_cast<Eigen::Index>(residual->get_nr());
-    const Eigen::VectorXd& ar = d->activation->Ar;
     const Eigen::MatrixXd& rx = d->residual->Rx;
-    const bool q = residual->get_q_dependent(), v = residual->get_v_dependent();
-    if (q) {
-      data->Lx.head(nv).noalias() += w * (rx.leftCols(nv).transpose() * ar);
-      s.rows.block(row, 0, nr, nv) = rx.leftCols(nv);
-    }
-    if (v) {
-      data->Lx.tail(nv).noalias() += w * (rx.rightCols(nv).transpose() * ar);
-      s.rows.block(row, nv, nr, nv) = rx.rightCols(nv);
-    }
-    if (residual->get_u_dependent() && nu != 0) {
-      data->Lu.noalias() += w * (d->residual->Ru.transpose() * ar);
-      s.rows.block(row, ndx, nr, nu) = d->residual->Ru;
-    }
+    if (residual->get_q_dependent()) s.rows.block(row, 0, nr, nv) = rx.leftCols(nv);
+    if (residual->get_v_dependent()) s.rows.block(row, nv, nr, nv) = rx.rightCols(nv);
+    if (residual->get_u_dependent() && nu != 0) s.rows.block(row, ndx, nr, nu) = d->residual->Ru;
+    s.gradient.segment(row, nr) = w * d->activation->Ar;
     s.weights.segment(row, nr) = w * d->activation->Arr.diagonal();
     row += nr;
   }
   if (n_rows == 0) return;
   s.weighted_rows.noalias() = s.weights.asDiagonal() * s.rows;
   const auto rows_x = s.rows.leftCols(ndx), rows_u = s.rows.rightCols(nu);
+  data->Lx.noalias() += rows_x.transpose() * s.gradient;
   data->Lxx.noalias() += rows_x.transpose() * s.weighted_rows.leftCols(ndx);
   if (nu == 0) return;
+  data->Lu.noalias() += rows_u.transpose() * s.gradient;
   data->Lxu.noalias() += rows_x.transpose() * s.weighted_rows.rightCols(nu);
   data->Luu.noalias() += rows_u.transpose() * s.weighted_rows.rightCols(nu);
 }

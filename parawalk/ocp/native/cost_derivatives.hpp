@@ -6,9 +6,10 @@
 // BattoBot (nx = 108, 2 to 6 rows per residual) that is memory traffic more than arithmetic:
 // about 7 zeroed and 8 added 108 x 108 matrices per node. Here the rows of the residuals that
 // take Crocoddyl's generic Gauss-Newton approximation are stacked, and the sum's Hessian gets
-// them in one product, straight into its matrices:
+// them in one product, straight into its matrices, as the gradient:
 //
-//   [Lxx Lxu; . Luu] += S^T diag(w Arr) S,   S = [Rx Ru] of those residuals, stacked.
+//   [Lxx Lxu; . Luu] += S^T diag(w Arr) S,   [Lx; Lu] += S^T (w Ar),
+//   S = [Rx Ru] of those residuals, stacked.
 //
 // The same sum as CostModelSum's, to rounding (tests/test_compiled.py checks the model's
 // derivatives against the Python model, which uses CostModelSum). What stays Crocoddyl's:
@@ -28,10 +29,10 @@
 
 namespace parawalk {
 
-// The stacked residual rows and their weights, sized at the first call.
+// The stacked residual rows, their weighted activation gradients w Ar and Hessians w Arr.
 struct GaussNewtonScratch {
   Eigen::MatrixXd rows, weighted_rows;
-  Eigen::VectorXd weights;
+  Eigen::VectorXd gradient, weights;
 };
 
 // What crocoddyl::CostModelSum::calcDiff(data, x, u) computes: Lx, Lu, Lxx, Lxu, Luu of `data`.
