@@ -543,9 +543,10 @@ def test_straying_from_the_reference_path_ends_the_episode() -> None:
 
 
 def test_a_fall_is_named_in_info() -> None:
-    env = WalkEnv(actuation="simplified")
+    # the walking base (about 0.57 m) is below a 1 m limit
+    high = TaskCfg(termination=TerminationCfg(min_base_height=1.0))
+    env = WalkEnv(actuation="simplified", config=high)
     env.reset(seed=0, options={"time": 1.0})
-    env.data.qpos[2] = env.cfg.termination.min_base_height - 0.1  # the base below the limit
     *_, terminated, _, info = env.step(_zero(env))
     assert terminated and info["termination"] == "base_height"
 

@@ -93,8 +93,8 @@ def test_a_serial_walk_out_of_the_linkages_range_converts_to_the_nearest_closed_
     configuration and the metadata names it; every other node moves the serial joints as the
     simplified walk does."""
     from parawalk.gaits import default_gait_path
+    from parawalk.gaits.conversion import complete_gait_from_serial
     from parawalk.robots import load
-    from parawalk.training.transfer import complete_gait_from_serial
 
     robot = load("battobot", "complete")
     serial = ReferenceGait.load(default_gait_path("simplified", motion="walk_fast"))

@@ -80,7 +80,8 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         self.num_envs = num_envs
         self.max_episode_steps = max_episode_steps
         nu = self.task.model.nu
-        self.single_action_space = gym.spaces.Box(-1.0, 1.0, (nu,), np.float32)
+        bound = self.task.cfg.action_bound
+        self.single_action_space = gym.spaces.Box(-bound, bound, (nu,), np.float32)
         self.single_observation_space = gym.spaces.Box(
             -np.inf, np.inf, (self.task.n_obs,), np.float32
         )
@@ -165,6 +166,7 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
             "phase": r.phase.copy(),
             "closure_pos": r.closure_pos,
             "closure_rot": r.closure_rot,
+            "envelope_excess": r.envelope_excess,
             "base_height": qpos[:, 2].copy(),
             "unstable": r.unstable,
             "termination": r.termination,
@@ -175,6 +177,7 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
             "phase",
             "closure_pos",
             "closure_rot",
+            "envelope_excess",
             "base_height",
             "unstable",
             "termination",
@@ -223,7 +226,7 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         # the reset worlds' info has no step entries
         stepped = np.ones(n, bool)
         stepped[ids] = False
-        for key in ("unstable", "termination"):
+        for key in ("envelope_excess", "unstable", "termination"):
             if key in info:
                 info[f"_{key}"] = info[f"_{key}"] & stepped
         terms = info["reward_terms"]

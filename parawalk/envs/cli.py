@@ -118,6 +118,11 @@ class Play:
                 plays on its own model, and a simplified one also on the complete robot (through
                 closed-loop inverse kinematics, on the complete version of its reference).
         """
+        from parawalk.envs.deployment import (
+            SerialPolicyOnComplete,
+            deployment_task,
+            deploys_through_ik,
+        )
         from parawalk.envs.rendering import check_video_path, view, write_frame_strip, write_mp4
         from parawalk.envs.replay import replay_gait
         from parawalk.envs.walk_env import WalkEnv
@@ -136,18 +141,17 @@ class Play:
             policy = load_policy(policy_path)
             trained = policy.metadata.get("actuation")
             actuation = actuation or trained
-            if trained is not None and actuation != trained:
-                if (trained, actuation) != ("simplified", "complete"):
-                    raise ValueError(
-                        f"--policy {policy_path}: a {trained} policy cannot play on the "
-                        f"{actuation} robot (a simplified policy plays on the complete one, "
-                        "through closed-loop inverse kinematics)"
-                    )
-                gait = _complete_reference(self.gait, self.cfg, policy.metadata)
-                from parawalk.training.transfer import SerialPolicyOnComplete
-
-                wrap = SerialPolicyOnComplete
+            if trained is not None:
+                try:
+                    through_ik = deploys_through_ik(trained, actuation)
+                except ValueError as exc:
+                    raise ValueError(f"--policy {policy_path}: {exc}") from None
+                if through_ik:
+                    gait = _complete_reference(self.gait, self.cfg, policy.metadata)
+                    wrap = SerialPolicyOnComplete
         task = _actuation(self.cfg, actuation, self.gait if gait is None else None)
+        if wrap is not None:
+            task = deployment_task(task)
         if self.human:
             env = WalkEnv(config=task, gait=gait, render_mode="human")
             try:
@@ -176,9 +180,9 @@ def _complete_reference(gait: Path | None, task: TaskCfg, policy: dict) -> Refer
     """The complete robot's version of a simplified policy's reference (the given gait, else
     the task's, else the policy's own, else the robot's shipped simplified walk): the serial
     motion by closed-loop inverse kinematics, as ``parawalk eval`` runs it."""
+    from parawalk.gaits.conversion import complete_gait_from_serial
     from parawalk.gaits.reference_gait import ReferenceGait
     from parawalk.robots import load
-    from parawalk.training.transfer import complete_gait_from_serial
 
     source = gait or task.gait or policy.get("reference")
     path = Path(source) if source else Path(task.gait_files("simplified")[0])

@@ -213,6 +213,10 @@ class TaskCfg:
     allow_infeasible_reference: bool = False
     #: target = reference + action_scale * action (rad), per actuated joint
     action_scale: float = 0.25
+    #: actions are clipped to +-action_bound (the action space's box); ``inf`` for a serial
+    #: policy deployed on the complete robot, whose motor targets only the motors' range and
+    #: envelope limit (:func:`parawalk.envs.deployment.deployment_task`)
+    action_bound: float = 1.0
     #: add the reference's feed-forward torque to the PD (within the torque limits)
     feedforward: bool = True
     #: use the reference joint velocities as the PD velocity targets (else zero)

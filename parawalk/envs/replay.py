@@ -85,7 +85,7 @@ def replay_gait(
     """Play ``gait`` (path, ``ReferenceGait`` or ``None`` for the default) from its start until
     it ends or the robot falls; ``policy`` maps observations to actions (zero action if ``None``).
     ``wrap`` puts the environment behind the interface the policy acts through (a simplified
-    policy on the complete robot: ``parawalk.training.transfer.SerialPolicyOnComplete``); the
+    policy on the complete robot: ``parawalk.envs.deployment.SerialPolicyOnComplete``); the
     measures are the simulated robot's. With ``render`` the frames are kept in the report."""
     cfg = config or TaskCfg()
     cfg = dataclasses.replace(

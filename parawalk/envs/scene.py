@@ -18,7 +18,9 @@ on the CPU or on MuJoCo Warp:
 - ``com`` (``subtreecom``): the robot's centre of mass;
 - ``base_axis:x``, ``:y``, ``:z`` (``framexaxis``...): the base frame's axes in the world, the
   columns of its rotation matrix;
-- ``actuator_force:<actuator>`` (``actuatorfrc``).
+- ``actuator_force:<actuator>`` (``actuatorfrc``): the servo's force, before the motor's
+  back-EMF (the actuator's ``damping``, a passive force);
+- ``actuator_vel:<actuator>`` (``actuatorvel``): the motor's speed.
 """
 
 from __future__ import annotations
@@ -66,7 +68,9 @@ class Sensors:
         com: ``(3,)``: centre of mass.
         base_axes: ``(3, 3)``: the base frame's x, y and z axes, world frame (the rows of the
             transposed rotation matrix).
-        actuator_force: ``(nu,)``: actuator forces, actuator order.
+        actuator_force: ``(nu,)``: actuator forces, actuator order (the drive's command, before
+            the back-EMF).
+        actuator_vel: ``(nu,)``: actuator speeds, actuator order.
     """
 
     closure_gap: np.ndarray
@@ -76,6 +80,7 @@ class Sensors:
     com: np.ndarray
     base_axes: np.ndarray
     actuator_force: np.ndarray
+    actuator_vel: np.ndarray
 
     @classmethod
     def of(cls, model: mujoco.MjModel, robot: Robot) -> Sensors:
@@ -98,6 +103,7 @@ class Sensors:
             com=at(["com"], 3)[0],
             base_axes=at([f"base_axis:{axis}" for axis in "xyz"], 3),
             actuator_force=at([f"actuator_force:{a}" for a in actuators], 1)[:, 0],
+            actuator_vel=at([f"actuator_vel:{a}" for a in actuators], 1)[:, 0],
         )
 
     def closure(self, sensordata: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -320,6 +326,12 @@ def _add_sensors(spec: mujoco.MjSpec, model: mujoco.MjModel, robot: Robot) -> No
         spec.add_sensor(
             name=f"actuator_force:{name}",
             type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
+            objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
+            objname=name,
+        )
+        spec.add_sensor(
+            name=f"actuator_vel:{name}",
+            type=mujoco.mjtSensor.mjSENS_ACTUATORVEL,
             objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
             objname=name,
         )

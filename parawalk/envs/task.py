@@ -25,6 +25,7 @@ import numpy as np
 
 from parawalk.envs import observations, rewards
 from parawalk.envs.config import TaskCfg
+from parawalk.envs.motors import MotorEnvelope
 from parawalk.envs.physics import BatchPhysics
 from parawalk.envs.randomization import ModelRandomizer, observation_noise
 from parawalk.envs.reference import (
@@ -61,6 +62,8 @@ class StepResult:
         unstable: the physics diverged in this step.
         closure_pos, closure_rot: largest opening (m) and rotation error (rad) of the loop
             closures over the substeps of the step.
+        envelope_excess: largest excess of a motor's torque over its torque-speed envelope
+            over the substeps of the step (N m, :class:`~parawalk.envs.motors.MotorEnvelope`).
     """
 
     observations: dict[str, np.ndarray]
@@ -73,6 +76,7 @@ class StepResult:
     unstable: np.ndarray
     closure_pos: np.ndarray
     closure_rot: np.ndarray
+    envelope_excess: np.ndarray
 
 
 def _rows(ref: ReferenceState, rows: slice) -> ReferenceState:
@@ -154,6 +158,8 @@ class WalkTask:
             )
         if nworld < 1:
             raise ValueError(f"a task needs at least one world, not {nworld}")
+        if not cfg.action_bound > 0.0:
+            raise ValueError(f"action_bound must be positive, not {cfg.action_bound}")
         if not 0 <= cfg.randomization.max_latency_steps < cfg.sim.frame_skip:
             raise ValueError(
                 f"max_latency_steps must be in [0, frame_skip={cfg.sim.frame_skip}), not "
@@ -193,10 +199,12 @@ class WalkTask:
         ).astype(int)
         self.nominal_qpos = m.key_qpos[m.key("home").id].copy()
         self._kp = m.actuator_gainprm[:, 0].copy()
-        self._kv = -m.actuator_biasprm[:, 2].copy()
+        # the motor's damping gain: the servo's velocity gain and the back-EMF together
+        self._kv = -m.actuator_biasprm[:, 2] + m.actuator_damping
         self.torque_limits = m.actuator_forcerange[:, 1].copy()
         self.base_body = m.body(self.robot.cfg.base_body).id
         self.sensors = Sensors.of(m, self.robot)
+        self.envelope = MotorEnvelope.of(m, self.robot.torque_limits, self.robot.velocity_limits)
         self._rewards = rewards.reward_table(cfg.rewards)
 
         sizes = observations.counts(self.robot.cfg, self.robot.variant)
@@ -348,7 +356,7 @@ class WalkTask:
     def step(self, actions: np.ndarray, rngs: list[np.random.Generator]) -> StepResult:
         """One policy step of every world (``frame_skip`` physics substeps): ``actions``
         ``(nworld, nu)``, finite; ``rngs`` the worlds' generators (observation noise)."""
-        actions = np.clip(actions, -1.0, 1.0)
+        actions = np.clip(actions, -self.cfg.action_bound, self.cfg.action_bound)
         n = self.nworld
         # the reference mid-step (the targets) and at the end of the step, in one lookup
         both = self.reference.states(
@@ -364,6 +372,8 @@ class WalkTask:
         self.ctrl = target
         substeps, unstable = self.physics.step(ctrl)
         self.sensordata = self.physics.sensordata.copy()
+        # (each record's forces and speeds are of one state, before row 0 is replaced)
+        envelope_excess = self.envelope.excess(substeps, self.sensors)
         # the records describe the states the substeps started from: the step's own states are
         # records 1.. and the new state
         substeps[:, 0] = self.sensordata
@@ -387,6 +397,7 @@ class WalkTask:
             unstable=unstable,
             closure_pos=closure_pos,
             closure_rot=closure_rot,
+            envelope_excess=envelope_excess,
         )
 
     # ----- internals ---------------------------------------------------------------------------

@@ -70,9 +70,13 @@ class WalkEnv(gym.Env):
 
     The robot (``TaskCfg.robot``, a name of :data:`parawalk.robots.ROBOTS`) is simulated in
     MuJoCo with its leg-linkage loops closed by ``weld`` equality constraints (the complete
-    model) or with the loops frozen (the simplified, serial model). Its actuators are MuJoCo
-    ``position`` actuators (PD inside the simulator, force range = torque limits): on the motors
-    for ``actuation="complete"``, on the serial joints for ``"simplified"``. Physics runs at
+    model) or with the loops frozen (the simplified, serial model). Its actuators are DC motors
+    under a PD servo, both inside the simulator (:mod:`parawalk.envs.motors`): the servo's force
+    clamped to the peak torque, the back-EMF as the actuator's damping (peak torque over no-load
+    speed), so that each motor stays on its torque-speed envelope at every substep; on the
+    motors for ``actuation="complete"``, on the serial joints for ``"simplified"`` (their limits,
+    gains and back-EMF the motors' reflected through the linkages at the nominal pose, see
+    ``docs/env.md``). Physics runs at
     500 Hz (MuJoCo's ``discrete`` integrator), the policy at 50 Hz (``frame_skip`` 10, ``dt`` =
     0.02 s); the loop openings are measured at every substep (see ``docs/env.md``). The task
     itself is a :class:`~parawalk.envs.task.WalkTask` of one world;
@@ -113,10 +117,14 @@ class WalkEnv(gym.Env):
 
         q_target = q_ref(t + dt/2) + action_scale * clip(action, -1, 1)
         v_target = v_ref(t + dt/2)                        (velocity_targets=True, else 0)
-        torque   = clip(kp (q_target - q) + kv (v_target - v) + tau_ref, ±limit)
+        command  = kp (q_target - q) + kv (v_target - v) + tau_ref + b v
+        torque   = clip(command, ±limit) - b v
 
     with ``tau_ref`` the reference feed-forward torque (``feedforward=True``), sent as a target
-    offset so the torque limit holds on the total. A NaN or infinite action raises ``ValueError``.
+    offset so the torque limit holds on the total, ``b`` the motor's back-EMF damping and ``kv``
+    the larger of the servo's damping gain and ``b`` (the servo leaves to the back-EMF the part
+    of its damping that the back-EMF gives). A NaN or infinite action raises
+    ``ValueError``.
 
     **Observations** (:mod:`parawalk.envs.observations`): ordered terms in two groups,
     ``policy`` (the actor's) and ``critic`` (the policy group, then privileged terms). The
@@ -154,9 +162,10 @@ class WalkEnv(gym.Env):
     **Info.** ``reward_terms``, ``observations`` (``{"critic": ...}``), ``time`` (reference time,
     s), ``speed_command`` (the commanded forward speed, m/s), ``phase``, ``closure_pos`` and
     ``closure_rot`` (largest weld violation, m and rad: after a step, the largest over its
-    physics substeps), ``base_height``; after a step, ``unstable`` and ``termination`` (why the
-    episode was terminated: ``"unstable"``, ``"base_height"``, ``"tilt"``, ``"off_path"``, or
-    ``""``).
+    physics substeps), ``base_height``; after a step, ``envelope_excess`` (the largest excess of
+    a motor's torque over its torque-speed envelope at any substep, N m: zero up to rounding,
+    see :mod:`parawalk.envs.motors`), ``unstable`` and ``termination`` (why the episode was
+    terminated: ``"unstable"``, ``"base_height"``, ``"tilt"``, ``"off_path"``, or ``""``).
 
     Args:
         config: the task (:class:`~parawalk.envs.config.TaskCfg`); default ``TaskCfg()``.
@@ -209,7 +218,9 @@ class WalkEnv(gym.Env):
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
         self.torque_limits = self.task.torque_limits
         self._base = self.task.base_body
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (self.model.nu,), np.float32)
+        self.action_space = gym.spaces.Box(
+            -self.cfg.action_bound, self.cfg.action_bound, (self.model.nu,), np.float32
+        )
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.task.n_obs,), np.float32)
         self._renderer: mujoco.Renderer | None = None
         self._viewer: Any = None
@@ -326,6 +337,7 @@ class WalkEnv(gym.Env):
             "phase": float(result.phase[0]),
             "closure_pos": float(result.closure_pos[0]),
             "closure_rot": float(result.closure_rot[0]),
+            "envelope_excess": float(result.envelope_excess[0]),
             "base_height": float(self.task.physics.qpos[0, 2]),
             "unstable": bool(result.unstable[0]),
             "termination": str(result.termination[0]),

@@ -159,7 +159,19 @@ Closure = Weld | Connect
 
 @dataclass
 class Actuator:
-    """A motor: position servo with its torque limit (``forcerange``) and velocity limit."""
+    """A motor: a position servo (PD gains ``kp``, ``kd``) on a DC motor of peak torque
+    ``torque_limit`` and no-load speed ``velocity_limit``.
+
+    The motor follows the DC motor's linear law, ``tau = tau_peak (u - omega / omega_0)`` with
+    the drive's command ``|u| <= 1``: its torque-speed envelope is
+    ``|tau + b omega| <= tau_peak`` with the back-EMF damping ``b = tau_peak / omega_0``
+    (:attr:`back_emf`). MuJoCo integrates the back-EMF implicitly, as the actuator's
+    ``damping``; the drive's command is the servo's force, clamped to ``forcerange``. The servo's
+    own velocity gain is what the back-EMF leaves of ``kd`` (:attr:`servo_kd`), so that below
+    saturation the motor's torque is the PD law ``kp (q* - q) + kd (v* - v)``; a motor whose
+    back-EMF exceeds ``kd`` is damped by its back-EMF alone (MuJoCo reads a positive bias
+    velocity term as a damping ratio, and a voltage drive does not undo its motor's back-EMF).
+    """
 
     name: str
     joint: str
@@ -167,6 +179,16 @@ class Actuator:
     velocity_limit: float
     kp: float
     kd: float
+
+    @property
+    def back_emf(self) -> float:
+        """The back-EMF damping ``tau_peak / omega_0`` (N m s / rad)."""
+        return self.torque_limit / self.velocity_limit
+
+    @property
+    def servo_kd(self) -> float:
+        """The servo's velocity gain beside the back-EMF: ``max(kd - b, 0)``."""
+        return max(self.kd - self.back_emf, 0.0)
 
 
 def _fmt(values: Iterable[float], digits: int = 10) -> str:
@@ -301,13 +323,14 @@ def write_mjcf(
             continue
         ET.SubElement(
             act,
-            "position",
+            "general",
             name=a.name,
             joint=a.joint,
-            kp=f"{a.kp:g}",
-            kv=f"{a.kd:g}",
+            gainprm=f"{a.kp:g}",
+            biastype="affine",
+            biasprm=_fmt((0.0, -a.kp, -a.servo_kd)),
+            damping=f"{a.back_emf:.10g}",
             forcerange=_fmt((-a.torque_limit, a.torque_limit)),
-            inheritrange="1",
         )
     custom = ET.SubElement(mj, "custom")
     for a in actuators:

@@ -21,6 +21,9 @@ Per episode it measures:
 * ``peak_torque_ratio`` / ``rms_torque_ratio``: largest and RMS actuator torque over its limit
   (sampled at the policy rate), per actuator, and their maxima;
 * ``closure_pos_m`` / ``closure_rot_rad``: largest loop-closure violation (complete robot);
+* ``envelope_excess_nm``: largest excess of a motor over its torque-speed envelope at any
+  physics substep (``info["envelope_excess"]``); ``peak_speed_ratio``: the largest actuator
+  speed over its no-load speed (sampled at the policy rate);
 * for each linkage of the robot with dead centres (its spec's ``RobotCfg.linkages``: on the
   BattoBot the knee's four-bar, ``knee``), ``<linkage>_flexion_min_rad``: the smallest value of
   the first joint it drives (the straightest knee, against the lower dead centre), and on the
@@ -31,7 +34,7 @@ The policy is the best one kept by the selection during training (``<run>/best``
 :class:`PolicySelector`), unless asked for the final one or the run has none.
 
 A policy trained on the simplified model is evaluated on the complete robot through closed-loop
-inverse kinematics (:class:`~parawalk.training.transfer.SerialPolicyOnComplete`), tracking the
+inverse kinematics (:class:`~parawalk.envs.deployment.SerialPolicyOnComplete`), tracking the
 same motion converted to the complete model, which is how it would be deployed. The first episode
 is also recorded as an MP4 when offscreen rendering works (``MUJOCO_GL=egl`` or ``osmesa``);
 otherwise the video is skipped with a message.
@@ -47,13 +50,18 @@ import gymnasium as gym
 import numpy as np
 
 from parawalk.envs.config import TaskCfg
+from parawalk.envs.deployment import (
+    SerialPolicyOnComplete,
+    deployment_task,
+    deploys_through_ik,
+)
 from parawalk.envs.rendering import write_mp4
+from parawalk.gaits.conversion import complete_gait_path
 from parawalk.policies import Policy, load_policy
 from parawalk.robots import Linkage
 from parawalk.training import checkpoints as ck
 from parawalk.training.config import RunCfg
 from parawalk.training.envs import make_env
-from parawalk.training.transfer import SerialPolicyOnComplete, complete_gait_path
 from parawalk.utils.io import write_json
 
 #: per linkage with dead centres, the suffixes of its metrics: the smallest value of its first
@@ -75,9 +83,7 @@ def make_eval_env(
     the complete robot tracks its references converted by closed-loop inverse kinematics
     (converted once into ``work_dir``)."""
     task = run.task
-    transfer = task.actuation == "simplified" and robot == "complete"
-    if not transfer and robot != task.actuation:
-        raise ValueError(f"a {task.actuation} policy cannot be evaluated on the {robot} robot")
+    transfer = deploys_through_ik(task.actuation, robot)
     eval_task = dataclasses.replace(
         task,
         actuation=robot,
@@ -85,6 +91,7 @@ def make_eval_env(
         randomization=dataclasses.replace(task.randomization, enabled=randomize),
     )
     if transfer:
+        eval_task = deployment_task(eval_task)
         converted = tuple(
             str(complete_gait_path(path, work_dir, task.robot))
             for path in task.gait_files("simplified")
@@ -155,6 +162,8 @@ def run_episode(
     x0, x0_ref = walk.data.qpos[:3].copy(), walk.reference_state().qpos[:3].copy()
     limits = walk.model.actuator_forcerange[:, 1]
     sq_err, peak, sq_tau, closure_pos, closure_rot = [], np.zeros(walk.model.nu), 0.0, 0.0, 0.0
+    excess, speed_ratio = 0.0, 0.0
+    no_load = walk.robot.velocity_limits
     linkages = [_LinkageWatch(walk, link) for link in walk.robot.cfg.singular_linkages]
     steps, terminated = 0, False
     horizon = min(walk.cfg.termination.max_episode_s, walk.reference.duration)
@@ -168,6 +177,9 @@ def run_episode(
         sq_tau = sq_tau + ratio**2
         closure_pos = max(closure_pos, float(info["closure_pos"]))
         closure_rot = max(closure_rot, float(info["closure_rot"]))
+        excess = max(excess, float(info["envelope_excess"]))
+        motor_speed = np.abs(walk.data.qvel[walk.actuated_qvel_index]) / no_load
+        speed_ratio = max(speed_ratio, float(motor_speed.max()))
         for watch in linkages:
             watch.update(walk.data)
         if frames is not None:
@@ -198,6 +210,8 @@ def run_episode(
         "peak_torque_ratio_per_actuator": peak.tolist(),
         "closure_pos_m": closure_pos,
         "closure_rot_rad": closure_rot,
+        "envelope_excess_nm": excess,
+        "peak_speed_ratio": speed_ratio,
     }
     for watch in linkages:
         result |= watch.metrics()
@@ -266,7 +280,14 @@ def summarize(episodes: list[dict[str, Any]]) -> dict[str, float]:
     mean["speed_error_rms_mps"] = float(
         np.sqrt(np.mean([e["speed_error_mps"] ** 2 for e in episodes]))
     )
-    peaks = ("peak_torque_ratio", "rms_torque_ratio", "closure_pos_m", "closure_rot_rad")
+    peaks = (
+        "peak_torque_ratio",
+        "rms_torque_ratio",
+        "closure_pos_m",
+        "closure_rot_rad",
+        "envelope_excess_nm",
+        "peak_speed_ratio",
+    )
     peaks += tuple(k for k in episodes[0] if k.endswith(LINKAGE_PEAKS))
     worst = {k: float(np.max([e[k] for e in episodes])) for k in peaks}
     for k in (k for k in episodes[0] if k.endswith(LINKAGE_MIN)):

@@ -188,7 +188,7 @@ def _reference(run: RunCfg, run_dir: Path) -> RunCfg:
     task = run.task
     if task.gait is not None or task.actuation != "complete" or run.env_id != ENV_ID:
         return run
-    from parawalk.training.transfer import complete_gait_path
+    from parawalk.gaits.conversion import complete_gait_path
 
     if task.command.speed_range is not None or all(
         Path(p).is_file() for p in task.gait_files("complete")

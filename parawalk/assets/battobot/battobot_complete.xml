@@ -210,18 +210,18 @@
     <weld name="right_ankle_rod_b_lock" body1="right_ankle_rod_b_upper" body2="right_ankle_rod_b_lower" anchor="0 0 0.082495" relpose="0 0 -0.082495 1 0 0 0" solref="0.004 1" solimp="0.99 0.999 0.0001" />
   </equality>
   <actuator>
-    <position name="left_hip_yaw" joint="left_hip_yaw" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
-    <position name="left_hip_roll" joint="left_hip_roll" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
-    <position name="left_hip_pitch" joint="left_hip_pitch" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="left_knee_motor" joint="left_knee_motor" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="left_ankle_motor_a" joint="left_ankle_motor_a" kp="60" kv="2" forcerange="-36 36" inheritrange="1" />
-    <position name="left_ankle_motor_b" joint="left_ankle_motor_b" kp="60" kv="2" forcerange="-36 36" inheritrange="1" />
-    <position name="right_hip_yaw" joint="right_hip_yaw" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
-    <position name="right_hip_roll" joint="right_hip_roll" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
-    <position name="right_hip_pitch" joint="right_hip_pitch" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="right_knee_motor" joint="right_knee_motor" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="right_ankle_motor_a" joint="right_ankle_motor_a" kp="60" kv="2" forcerange="-36 36" inheritrange="1" />
-    <position name="right_ankle_motor_b" joint="right_ankle_motor_b" kp="60" kv="2" forcerange="-36 36" inheritrange="1" />
+    <general name="left_hip_yaw" joint="left_hip_yaw" gainprm="150" biastype="affine" biasprm="0 -150 -1.913043478" damping="2.086956522" forcerange="-48 48" />
+    <general name="left_hip_roll" joint="left_hip_roll" gainprm="150" biastype="affine" biasprm="0 -150 -1.913043478" damping="2.086956522" forcerange="-48 48" />
+    <general name="left_hip_pitch" joint="left_hip_pitch" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="left_knee_motor" joint="left_knee_motor" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="left_ankle_motor_a" joint="left_ankle_motor_a" gainprm="60" biastype="affine" biasprm="0 -60 -0.56" damping="1.44" forcerange="-36 36" />
+    <general name="left_ankle_motor_b" joint="left_ankle_motor_b" gainprm="60" biastype="affine" biasprm="0 -60 -0.56" damping="1.44" forcerange="-36 36" />
+    <general name="right_hip_yaw" joint="right_hip_yaw" gainprm="150" biastype="affine" biasprm="0 -150 -1.913043478" damping="2.086956522" forcerange="-48 48" />
+    <general name="right_hip_roll" joint="right_hip_roll" gainprm="150" biastype="affine" biasprm="0 -150 -1.913043478" damping="2.086956522" forcerange="-48 48" />
+    <general name="right_hip_pitch" joint="right_hip_pitch" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="right_knee_motor" joint="right_knee_motor" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="right_ankle_motor_a" joint="right_ankle_motor_a" gainprm="60" biastype="affine" biasprm="0 -60 -0.56" damping="1.44" forcerange="-36 36" />
+    <general name="right_ankle_motor_b" joint="right_ankle_motor_b" gainprm="60" biastype="affine" biasprm="0 -60 -0.56" damping="1.44" forcerange="-36 36" />
   </actuator>
   <custom>
     <numeric name="velocity_limit:left_hip_yaw" data="23" />
@@ -242,6 +242,6 @@
     <framepos name="right_sole_pos" objtype="site" objname="right_sole" />
   </sensor>
   <keyframe>
-    <key name="home" qpos="0 0 0.57249250561155784 1 0 0 0 0 0 -0.68492900000000001 1.272419 -0.58748999999999996 0 0.94822970118021899 -0.010645170501828977 0.31738685931079252 0.0035630999832616029 0.94403788262930022 0.015739292112901943 0.32941552405404356 -0.0054921176946531409 -1.3759223921998873 -0.056093698920745033 -0.76262040386766983 0.82111777470743652 -0.022451782125065652 -0.11051641245859685 0.1944923484237441 0.033341530709172867 0.65043616436539431 0.92941866932126493 -0.026074102716338761 -0.36795994019843448 -0.01032282392523738 0 0 -0.68492900000000001 1.272419 -0.58748999999999996 0 0.94822970118021899 0.01064517050182898 0.31738685931079252 -0.0035630999832616029 0.94403788262930033 -0.01573929211290194 0.32941552405404351 0.0054921176946531418 -1.3759223921998873 0.056093698920745005 -0.76262040386766983 0.82111777470743652 0.022451782125065663 -0.11051641245859685 0.19449234842374408 -0.033341530709172867 0.65043616436539431 0.92941866932126482 0.026074102716338747 -0.36795994019843448 0.01032282392523738" />
+    <key name="home" qpos="0 0 0.57249250561155784 1 0 0 0 0 0 -0.68492900000000001 1.272419 -0.58748999999999996 0 0.94822970118021899 -0.010645170501828942 0.31738685931079247 0.0035630999832615908 0.94403788262930033 0.015739292112901919 0.32941552405404351 -0.0054921176946531314 -1.3759223921998871 -0.056093698920744992 -0.76262040386766983 0.82111777470743641 -0.022451782125065583 -0.11051641245859685 0.19449234842374397 0.033341530709172819 0.65043616436539431 0.92941866932126493 -0.026074102716338747 -0.36795994019843437 -0.010322823925237382 0 0 -0.68492900000000001 1.272419 -0.58748999999999996 0 0.94822970118021899 0.010645170501828958 0.31738685931079241 -0.003563099983261596 0.94403788262930033 -0.01573929211290194 0.32941552405404345 0.0054921176946531392 -1.3759223921998871 0.056093698920744992 -0.76262040386766983 0.82111777470743641 0.022451782125065614 -0.11051641245859685 0.19449234842374394 -0.033341530709172867 0.65043616436539431 0.92941866932126482 0.026074102716338744 -0.36795994019843448 0.01032282392523738" />
   </keyframe>
 </mujoco>

@@ -178,32 +178,32 @@
     </body>
   </worldbody>
   <actuator>
-    <position name="left_hip_yaw" joint="left_hip_yaw" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
-    <position name="left_hip_roll" joint="left_hip_roll" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
-    <position name="left_hip_pitch" joint="left_hip_pitch" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="left_knee" joint="left_knee" kp="150" kv="4" forcerange="-119.5 119.5" inheritrange="1" />
-    <position name="left_ankle_pitch" joint="left_ankle_pitch" kp="60" kv="2" forcerange="-104.4 104.4" inheritrange="1" />
-    <position name="left_ankle_roll" joint="left_ankle_roll" kp="60" kv="2" forcerange="-86.4 86.4" inheritrange="1" />
-    <position name="right_hip_yaw" joint="right_hip_yaw" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
-    <position name="right_hip_roll" joint="right_hip_roll" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
-    <position name="right_hip_pitch" joint="right_hip_pitch" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="right_knee" joint="right_knee" kp="150" kv="4" forcerange="-119.5 119.5" inheritrange="1" />
-    <position name="right_ankle_pitch" joint="right_ankle_pitch" kp="60" kv="2" forcerange="-104.4 104.4" inheritrange="1" />
-    <position name="right_ankle_roll" joint="right_ankle_roll" kp="60" kv="2" forcerange="-86.4 86.4" inheritrange="1" />
+    <general name="left_hip_yaw" joint="left_hip_yaw" gainprm="150" biastype="affine" biasprm="0 -150 -1.913043478" damping="2.086956522" forcerange="-48 48" />
+    <general name="left_hip_roll" joint="left_hip_roll" gainprm="150" biastype="affine" biasprm="0 -150 -1.913043478" damping="2.086956522" forcerange="-48 48" />
+    <general name="left_hip_pitch" joint="left_hip_pitch" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="left_knee" joint="left_knee" gainprm="276.7" biastype="affine" biasprm="0 -276.7 -0" damping="8.129251701" forcerange="-119.5 119.5" />
+    <general name="left_ankle_pitch" joint="left_ankle_pitch" gainprm="252.3" biastype="affine" biasprm="0 -252.3 -2.340232558" damping="6.069767442" forcerange="-104.4 104.4" />
+    <general name="left_ankle_roll" joint="left_ankle_roll" gainprm="172.7" biastype="affine" biasprm="0 -172.7 -1.606153846" damping="4.153846154" forcerange="-86.4 86.4" />
+    <general name="right_hip_yaw" joint="right_hip_yaw" gainprm="150" biastype="affine" biasprm="0 -150 -1.913043478" damping="2.086956522" forcerange="-48 48" />
+    <general name="right_hip_roll" joint="right_hip_roll" gainprm="150" biastype="affine" biasprm="0 -150 -1.913043478" damping="2.086956522" forcerange="-48 48" />
+    <general name="right_hip_pitch" joint="right_hip_pitch" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="right_knee" joint="right_knee" gainprm="276.7" biastype="affine" biasprm="0 -276.7 -0" damping="8.129251701" forcerange="-119.5 119.5" />
+    <general name="right_ankle_pitch" joint="right_ankle_pitch" gainprm="252.3" biastype="affine" biasprm="0 -252.3 -2.340232558" damping="6.069767442" forcerange="-104.4 104.4" />
+    <general name="right_ankle_roll" joint="right_ankle_roll" gainprm="172.7" biastype="affine" biasprm="0 -172.7 -1.606153846" damping="4.153846154" forcerange="-86.4 86.4" />
   </actuator>
   <custom>
     <numeric name="velocity_limit:left_hip_yaw" data="23" />
     <numeric name="velocity_limit:left_hip_roll" data="23" />
     <numeric name="velocity_limit:left_hip_pitch" data="20" />
     <numeric name="velocity_limit:left_knee" data="14.7" />
-    <numeric name="velocity_limit:left_ankle_pitch" data="9.3" />
-    <numeric name="velocity_limit:left_ankle_roll" data="9.6" />
+    <numeric name="velocity_limit:left_ankle_pitch" data="17.2" />
+    <numeric name="velocity_limit:left_ankle_roll" data="20.8" />
     <numeric name="velocity_limit:right_hip_yaw" data="23" />
     <numeric name="velocity_limit:right_hip_roll" data="23" />
     <numeric name="velocity_limit:right_hip_pitch" data="20" />
     <numeric name="velocity_limit:right_knee" data="14.7" />
-    <numeric name="velocity_limit:right_ankle_pitch" data="9.3" />
-    <numeric name="velocity_limit:right_ankle_roll" data="9.6" />
+    <numeric name="velocity_limit:right_ankle_pitch" data="17.2" />
+    <numeric name="velocity_limit:right_ankle_roll" data="20.8" />
   </custom>
   <sensor>
     <framepos name="left_sole_pos" objtype="site" objname="left_sole" />

@@ -378,18 +378,18 @@
     <connect name="right_yaw_rod" site1="closure:right_yaw_rod:1" site2="closure:right_yaw_rod:2" solref="0.004 1" solimp="0.99 0.999 0.0001" />
   </equality>
   <actuator>
-    <position name="left_yaw_motor" joint="left_yaw_motor" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
-    <position name="left_hip_motor_a" joint="left_hip_motor_a" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="left_hip_motor_b" joint="left_hip_motor_b" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="left_knee_motor" joint="left_knee_motor" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="left_ankle_motor_a" joint="left_ankle_motor_a" kp="60" kv="2" forcerange="-48 48" inheritrange="1" />
-    <position name="left_ankle_motor_b" joint="left_ankle_motor_b" kp="60" kv="2" forcerange="-48 48" inheritrange="1" />
-    <position name="right_yaw_motor" joint="right_yaw_motor" kp="150" kv="4" forcerange="-48 48" inheritrange="1" />
-    <position name="right_hip_motor_a" joint="right_hip_motor_a" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="right_hip_motor_b" joint="right_hip_motor_b" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="right_knee_motor" joint="right_knee_motor" kp="150" kv="4" forcerange="-88 88" inheritrange="1" />
-    <position name="right_ankle_motor_a" joint="right_ankle_motor_a" kp="60" kv="2" forcerange="-48 48" inheritrange="1" />
-    <position name="right_ankle_motor_b" joint="right_ankle_motor_b" kp="60" kv="2" forcerange="-48 48" inheritrange="1" />
+    <general name="left_yaw_motor" joint="left_yaw_motor" gainprm="150" biastype="affine" biasprm="0 -150 -1.913043478" damping="2.086956522" forcerange="-48 48" />
+    <general name="left_hip_motor_a" joint="left_hip_motor_a" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="left_hip_motor_b" joint="left_hip_motor_b" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="left_knee_motor" joint="left_knee_motor" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="left_ankle_motor_a" joint="left_ankle_motor_a" gainprm="60" biastype="affine" biasprm="0 -60 -0" damping="2.086956522" forcerange="-48 48" />
+    <general name="left_ankle_motor_b" joint="left_ankle_motor_b" gainprm="60" biastype="affine" biasprm="0 -60 -0" damping="2.086956522" forcerange="-48 48" />
+    <general name="right_yaw_motor" joint="right_yaw_motor" gainprm="150" biastype="affine" biasprm="0 -150 -1.913043478" damping="2.086956522" forcerange="-48 48" />
+    <general name="right_hip_motor_a" joint="right_hip_motor_a" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="right_hip_motor_b" joint="right_hip_motor_b" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="right_knee_motor" joint="right_knee_motor" gainprm="150" biastype="affine" biasprm="0 -150 -0" damping="4.4" forcerange="-88 88" />
+    <general name="right_ankle_motor_a" joint="right_ankle_motor_a" gainprm="60" biastype="affine" biasprm="0 -60 -0" damping="2.086956522" forcerange="-48 48" />
+    <general name="right_ankle_motor_b" joint="right_ankle_motor_b" gainprm="60" biastype="affine" biasprm="0 -60 -0" damping="2.086956522" forcerange="-48 48" />
   </actuator>
   <custom>
     <numeric name="velocity_limit:left_yaw_motor" data="23" />
@@ -410,6 +410,6 @@
     <framepos name="right_sole_pos" objtype="site" objname="right_sole" />
   </sensor>
   <keyframe>
-    <key name="home" qpos="0 0 0.59716128014737269 1 0 0 0 0 0 -0.55000000000000004 1.1000000000000001 -0.55000000000000004 0 1.1940220936177526 -1.1801932688130004 0 0.47068765295150244 0.63341774999583456 6.106830428143403e-18 0.47068765295150333 -0.47068765295150333 0 0.47068765295150244 0.63341774999583456 -8.6918111290037437e-18 0.47068765295150333 -0.47068765295150333 0 -0.61076334537399524 0.60173573724863627 0 -0.61076334537399524 0.60173573724863627 0 0 0 3.4694469519536142e-17 0 0 -0.55000000000000004 1.1000000000000001 -0.55000000000000004 0 1.1940220936177526 -1.1801932688130004 0 0.47068765295150244 0.63341774999583467 -7.8352868381648359e-18 0.47068765295150333 -0.47068765295150333 0 0.47068765295150244 0.63341774999583456 1.0426534605081525e-17 0.47068765295150333 -0.47068765295150333 0 -0.61076334537399524 0.60173573724863627 0 -0.61076334537399524 0.60173573724863627 0 0 0 3.4694469519536136e-17" />
+    <key name="home" qpos="0 0 0.59716128014737269 1 0 0 0 0 0 -0.55000000000000004 1.1000000000000001 -0.55000000000000004 0 1.1940220936177526 -1.1801932688130004 0 0.47068765295150244 0.63341774999583467 -1.0313219990339783e-17 0.47068765295150333 -0.47068765295150344 0 0.47068765295150244 0.63341774999583467 9.1352789643416417e-19 0.47068765295150333 -0.47068765295150344 0 -0.61076334537399524 0.60173573724863616 0 -0.61076334537399524 0.60173573724863616 0 0 0 2.7581556171310453e-17 0 0 -0.55000000000000004 1.1000000000000001 -0.55000000000000004 0 1.1940220936177526 -1.1801932688130004 0 0.47068765295150244 0.63341774999583467 7.1815717061159867e-18 0.47068765295150333 -0.47068765295150344 0 0.47068765295150244 0.63341774999583467 -1.0894964146878839e-17 0.47068765295150333 -0.47068765295150355 0 -0.61076334537399524 0.60173573724863616 0 -0.61076334537399524 0.60173573724863616 0 0 0 1.8760265133004707e-17" />
   </keyframe>
 </mujoco>

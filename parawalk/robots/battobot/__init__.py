@@ -23,7 +23,6 @@ from parawalk.robots.battobot.description import (
     KNEE_DEAD_CENTRES,
     MOTORS,
     NOMINAL_SERIAL,
-    PD_GAINS,
     ROBOT_NAME,
     SERIAL_JOINTS,
     build_robot,
@@ -115,24 +114,44 @@ def close_loops(robot: Robot, q: np.ndarray) -> np.ndarray:
 
 
 def _fictive_actuators(robot: Robot, q: np.ndarray, motors: list[Actuator]) -> list[Actuator]:
-    """Serial-joint actuators of the simplified variant.
+    """Serial-joint actuators of the simplified variant: the motors as the serial joints feel
+    them at the nominal configuration, one rule for every quantity.
 
-    Their torque limit is the largest torque the motors can produce on that joint alone at the
-    nominal configuration, through the transmission: tau_serial = T^-T tau_motor with
-    T = d(serial)/d(motor); the velocity limit is the motor's divided by the reduction.
+    With ``T = d(serial)/d(motor)`` the transmission Jacobian at ``q``, a joint-space torque is
+    ``tau_serial = T^-T tau_motor`` and a joint-space impedance ``T^-T K_motor T^-1``:
+
+    - torque limit: the largest torque the motors produce on that joint alone,
+      ``|T^-T| tau_motor``;
+    - PD gains and back-EMF damping: the diagonal of the motors' stiffness, damping and
+      back-EMF ``tau_motor / omega_motor`` reflected, so that both robots have the same
+      joint-space impedance at the nominal pose (the knee's ``kp`` is the knee motor's times
+      the squared ratio 1.36: 277 instead of 150), each motor's damping the larger of its
+      ``kd`` and its back-EMF (:class:`~parawalk.robots.mjcf_writer.Actuator`);
+    - no-load speed: where the reflected back-EMF cancels the torque limit (torque limit over
+      back-EMF damping; on a one-motor linkage, the motor's over the ratio), so that the joint's
+      torque-speed envelope is the motors' line seen through the transmission.
     """
-    T = robot.transmission_jacobian(q)
+    T_inv = np.linalg.inv(robot.transmission_jacobian(q))
     by_joint = {a.joint: a for a in motors}
-    tau_m = np.array([by_joint[m].torque_limit for m in robot.motor_joints])
-    vel_m = np.array([by_joint[m].velocity_limit for m in robot.motor_joints])
-    tau_s = np.abs(np.linalg.inv(T).T) @ tau_m
-    vel_s = 1.0 / (np.abs(np.linalg.inv(T)) @ (1.0 / vel_m))
-    out = []
-    for i, name in enumerate(robot.serial_joints):
-        kind = "hip" if "hip" in name else ("knee" if "knee" in name else "ankle")
-        out.append(
-            Actuator(
-                name, name, round(float(tau_s[i]), 1), round(float(vel_s[i]), 1), *PD_GAINS[kind]
-            )
+    ordered = [by_joint[m] for m in robot.motor_joints]
+    tau_m = np.array([a.torque_limit for a in ordered])
+    vel_m = np.array([a.velocity_limit for a in ordered])
+
+    def reflected(gains: np.ndarray) -> np.ndarray:
+        return np.diag(T_inv.T @ np.diag(gains) @ T_inv)
+
+    tau_s = np.abs(T_inv.T) @ tau_m
+    vel_s = tau_s / reflected(tau_m / vel_m)
+    kp_s = reflected(np.array([a.kp for a in ordered]))
+    kd_s = reflected(np.array([max(a.kd, a.back_emf) for a in ordered]))
+    return [
+        Actuator(
+            name,
+            name,
+            round(float(tau_s[i]), 1),
+            round(float(vel_s[i]), 1),
+            round(float(kp_s[i]), 1),
+            round(float(kd_s[i]), 2),
         )
-    return out
+        for i, name in enumerate(robot.serial_joints)
+    ]
