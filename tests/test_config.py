@@ -148,7 +148,7 @@ def _configs() -> list:
         task,
         ocp,
         RunCfg(task=task, train=warm),
-        BenchCfg(steps=4096, actuations=("complete",), task=task, warm=warm),
+        BenchCfg(steps=4096, controls=("complete",), task=task, warm=warm),
     ]
 
 

@@ -57,9 +57,11 @@ def test_a_simplified_model_is_refused_with_the_reason(make):
         make()
 
 
-def test_the_bench_of_a_fully_parallel_robot_is_its_complete_model():
-    cfg = BenchCfg(task=TaskCfg(robot="wallaby"), actuations=("complete",))
-    assert [cell.task.actuation for cell in (cfg.cell("complete", "warm", 0),)] == ["complete"]
+def test_the_bench_of_a_fully_parallel_robot_is_its_complete_model(tmp_path):
+    cfg = BenchCfg(task=TaskCfg(robot="wallaby"), controls=("complete",))
+    assert cfg.cell("complete", "warm", 0, tmp_path).task.actuation == "complete"
+    with pytest.raises(ValueError, match="has no simplified model"):
+        BenchCfg(task=TaskCfg(robot="wallaby"), controls=("complete_on_simplified_reference",))
 
 
 def test_the_comparison_refuses_a_robot_without_a_simplified_model(tmp_path):

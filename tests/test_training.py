@@ -306,18 +306,92 @@ def test_bench_table_and_curves(tmp_path: Path) -> None:
     from parawalk.training.bench import BenchCfg, format_table, run_bench
 
     warm = _tiny_warm()
-    cfg = BenchCfg(steps=32, actuations=("simplified",), inits=("warm",), eval_seeds=1, warm=warm)
+    cfg = BenchCfg(
+        steps=32, controls=("simplified",), inits=("warm",), eval_seeds=1, warm=warm, seeds=2
+    )
     result = run_bench(cfg, tmp_path)
-    (row,) = result["rows"]
-    assert row["actuation"] == "simplified" and row["init"] == "warm"
-    assert 0.0 <= row["success_rate_complete"] <= 1.0
-    assert sum(row["ends_complete"].values()) == 1
+    # a simplified policy is evaluated on the complete robot (deployed) and on its own
+    assert [(r["seed"], r["robot"]) for r in result["rows"]] == [
+        (0, "complete"),
+        (0, "simplified"),
+        (1, "complete"),
+        (1, "simplified"),
+    ]
+    row = result["rows"][0]
+    assert row["control"] == "simplified" and row["init"] == "warm"
+    assert 0.0 <= row["success_rate"] <= 1.0
+    assert sum(row["ends"].values()) == 1
+    assert row["envelope_excess_nm"] < 1e-6 and row["peak_speed_ratio"] > 0.0
     # deployed on the complete robot: the knee stays short of the four-bar's dead centre (0.307)
     assert 0.28 < row["knee_flexion_min_rad"] < 1.3
     assert 0.0 < row["knee_motor_torque_peak_nm"] <= 88.0 and row["knee_motor_speed_peak_radps"] > 0
     for name in ("bench_rl.json", "bench_rl.md", "learning_curves.png"):
         assert (tmp_path / name).is_file()
-    assert "| simplified | warm | 0 |" in format_table(result)
+    table = format_table(result)
+    assert "| simplified | warm | 0 | complete |" in table
+    # the summary: per robot, the two seeds' mean and interval
+    (deployed, own) = result["summary"]
+    assert deployed["robot"] == "complete" and deployed["seeds"] == 2
+    durations = [r["duration_s"] for r in result["rows"] if r["robot"] == "complete"]
+    assert deployed["duration_s"] == pytest.approx(np.mean(durations))
+    low, high = deployed["duration_s_ci95"]
+    assert low <= min(durations) and high >= max(durations)
+    # each cell's record resumes the bench without its run
+    import shutil
+
+    shutil.rmtree(tmp_path / "runs")
+    again = run_bench(cfg, tmp_path)
+    for key in ("rows", "cells"):  # (as JSON: NaN, a threshold not reached, equals itself)
+        assert json.dumps(again[key], sort_keys=True) == json.dumps(result[key], sort_keys=True)
+
+
+def test_bench_intervals_and_contrasts() -> None:
+    from parawalk.training.bench import separated, summarize
+    from parawalk.utils.stats import interval
+
+    mean, low, high = interval([1.0, 2.0, 3.0])
+    # t(0.975, 2) = 4.303, s = 1, n = 3
+    assert (mean, high - mean) == pytest.approx((2.0, 4.303 / np.sqrt(3)), abs=1e-3)
+    assert interval([2.5]) == (2.5, 2.5, 2.5)
+
+    def row(control: str, seed: int, duration: float) -> dict:
+        return {
+            "control": control,
+            "init": "warm",
+            "robot": "complete",
+            "seed": seed,
+            "duration_s": duration,
+            "success_rate": float(duration >= 10.0),
+        }
+
+    rows = [row("complete", k, 10.0) for k in range(3)]
+    rows += [row("simplified", k, d) for k, d in enumerate((3.0, 3.5, 4.0))]
+    rows += [row("complete_on_simplified_reference", k, d) for k, d in enumerate((2.0, 10.0, 6))]
+    summary = {g["control"]: g for g in summarize(rows)}
+    assert summary["simplified"]["contrast_with_complete"]  # 3.5 +- 1.2 against 10 +- 0
+    assert not summary["complete_on_simplified_reference"]["contrast_with_complete"]
+    assert separated(summary["simplified"], summary["complete"])
+
+
+def test_bench_controls_are_validated() -> None:
+    from parawalk.training.bench import BenchCfg
+
+    with pytest.raises(ValueError, match="unknown bench controls"):
+        BenchCfg(controls=("serial",))
+
+
+def test_bench_control_runs(tmp_path: Path) -> None:
+    """The reference and randomisation of each control reach its run's task."""
+    from parawalk.training.bench import CONTROL_RANDOMIZATION, BenchCfg
+
+    cfg = BenchCfg()
+    reference = cfg.cell("complete_on_simplified_reference", "warm", 0, tmp_path).task
+    assert reference.actuation == "complete" and reference.gait.endswith("_as_complete.npz")
+    assert Path(reference.gait).is_file()
+    randomized = cfg.cell("simplified_randomized", "warm", 0, tmp_path).task
+    assert randomized.actuation == "simplified"
+    assert randomized.randomization == CONTROL_RANDOMIZATION
+    assert randomized.randomization.max_latency_steps == 4
 
 
 @pytest.mark.parametrize("task", ["WalkCommand", "Stairs"])
@@ -330,22 +404,23 @@ def test_bench_runs_each_demanding_task(task: str, tmp_path: Path) -> None:
     warm = _tiny_warm()
     cfg = BenchCfg(
         steps=32,
-        actuations=("simplified",),
+        controls=("simplified",),
         inits=("warm",),
         eval_seeds=2,
         warm=warm,
         task=TASKS[task].config,
     )
     result = run_bench(cfg, tmp_path)
-    (row,) = result["rows"]
+    row = result["rows"][0]
+    assert row["robot"] == "complete"
     assert task_name(result["bench"]["task"]) == task
     if task == "WalkCommand":  # two episodes, two commands drawn from their seeds
-        assert 0.1 <= row["nominal_speed_mps_complete"] <= 0.7
+        assert 0.1 <= row["nominal_speed_mps"] <= 0.7
         converted = sorted(p.name for p in (tmp_path / "runs").rglob("*_as_complete.npz"))
         assert len(converted) == 4
     else:  # the converted climb keeps its stairs: the reference rises while the episode lasts
-        assert row["reference_climb_m_complete"] > 0.0
-    assert np.isfinite(row["speed_error_rms_mps_complete"]) and row["closure_pos_m_complete"] < 1e-3
+        assert row["reference_climb_m"] > 0.0
+    assert np.isfinite(row["speed_error_rms_mps"]) and row["closure_pos_m"] < 1e-3
     assert "| simplified | warm | 0 |" in format_table(result)
 
 

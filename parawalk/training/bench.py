@@ -1,8 +1,22 @@
-"""``parawalk bench rl``: {simplified, complete} x {scratch, warm} x seeds, side by side.
+"""``parawalk bench rl``: controls x {scratch, warm} x seeds, side by side.
 
-Every cell trains one PPO run with the same budget of environment steps and then evaluates it on
-the complete robot (a simplified-model policy through closed-loop inverse kinematics, as it
-would be deployed). The table reports, per cell:
+A control is what a cell trains and where it is evaluated (:data:`CONTROLS`), so that the gap
+between the two actuations can be attributed:
+
+* ``complete``: a policy of the complete model on its own reference, on the complete robot;
+* ``simplified``: a policy of the simplified model, on the complete robot (through closed-loop
+  inverse kinematics, with no bound on its motor residuals: only the motors' range and envelope
+  limit them, as on the robot) and on its own simplified robot;
+* ``complete_on_simplified_reference``: a complete policy tracking the simplified reference
+  converted by closed-loop inverse kinematics: the reference's part of the gap, apart from the
+  model;
+* ``simplified_randomized``: a simplified policy trained with domain randomisation of its
+  dynamics (masses, PD gains, friction, action latency of up to 4 substeps): what a practitioner
+  does to cross a model gap.
+
+Every cell trains one PPO run with the same budget of environment steps and then evaluates it
+(``eval_seeds`` episodes from randomised starts) on each robot of its control. The table
+reports, per cell and robot:
 
 * environment steps and wall time until the mean training-episode return first reaches
   ``threshold`` (the reward is at most 1.4 per step at 50 Hz; tracking the shipped reference
@@ -19,14 +33,17 @@ would be deployed). The table reports, per cell:
   torque and speed, on the complete robot, of the best policy kept during training (and at which
   step).
 
-Runs live in ``<out>/runs/<actuation>-<init>-s<seed>`` and are resumed when the bench is rerun,
-so an interrupted bench continues where it stopped. ``bench_rl.json`` (table, bench config, the
-base training config, versions), ``bench_rl.md`` and ``learning_curves.png`` are written
-atomically.
+Runs live in ``<out>/runs/<control>-<init>-s<seed>`` and are resumed when the bench is rerun,
+so an interrupted bench continues where it stopped; each finished cell writes its rows to
+``<out>/cells/<control>-<init>-s<seed>.json`` (small: a bench's records to commit), and a cell
+whose record exists is not trained again, even without its run. ``bench_rl.json`` (rows,
+per-control summaries with 95 % intervals across seeds, bench config, versions),
+``bench_rl.md`` and ``learning_curves.png`` are written atomically.
 
 Every cell is a :class:`~parawalk.training.config.RunCfg`: the bench's ``task`` with the cell's
-actuation, and its ``scratch`` or ``warm`` training configuration (each the :func:`preset` of
-that start with the bench's batch and selection settings) with the cell's seed and budget.
+control (its actuation, reference and randomisation), and its ``scratch`` or ``warm`` training
+configuration (each the :func:`preset` of that start with the bench's batch and selection
+settings) with the cell's seed and budget.
 """
 
 from __future__ import annotations
@@ -37,12 +54,45 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from parawalk.envs.config import TaskCfg
-from parawalk.robots import VARIANTS, Variant, robot_cfg
+from parawalk.envs.config import RandomizationCfg, TaskCfg
+from parawalk.robots import Variant, robot_cfg
 from parawalk.training import checkpoints as ck
 from parawalk.training.config import Algo, Init, RunCfg, TrainCfg, preset
 from parawalk.utils.config import to_dict
-from parawalk.utils.io import atomic_open, versions, write_json
+from parawalk.utils.io import atomic_open, read_json, versions, write_json
+from parawalk.utils.stats import interval
+
+
+@dataclass(frozen=True)
+class Control:
+    """What a bench cell trains and where it is evaluated.
+
+    Attributes:
+        actuation: the model the policy is trained on.
+        reference: ``"own"`` (the model's reference gaits) or ``"simplified"`` (the simplified
+            model's, converted by closed-loop inverse kinematics for the complete model).
+        randomized: train with the domain randomisation of :data:`CONTROL_RANDOMIZATION`.
+        evaluated_on: the robot models the policy is evaluated on.
+    """
+
+    actuation: Variant
+    reference: str = "own"
+    randomized: bool = False
+    evaluated_on: tuple[Variant, ...] = ("complete",)
+
+
+#: the bench's controls (see the module docstring)
+CONTROLS = {
+    "complete": Control("complete"),
+    "simplified": Control("simplified", evaluated_on=("complete", "simplified")),
+    "complete_on_simplified_reference": Control("complete", reference="simplified"),
+    "simplified_randomized": Control(
+        "simplified", randomized=True, evaluated_on=("complete", "simplified")
+    ),
+}
+#: the randomisation of the ``simplified_randomized`` control: the task's ranges (masses and PD
+#: gains +-10 %, friction 0.4 to 1.0) and up to 4 substeps (8 ms) of action latency
+CONTROL_RANDOMIZATION = RandomizationCfg(enabled=True, max_latency_steps=4)
 
 
 def bench_train(init: Init) -> TrainCfg:
@@ -71,14 +121,14 @@ class BenchCfg:
     seeds: int = 1
     #: seeds of the warm-start cells (default: ``seeds``); warm starts are the cells compared most
     warm_seeds: int | None = None
-    #: the robot models trained on, one cell each (the simplified one first: the baseline)
-    actuations: tuple[Variant, ...] = VARIANTS[::-1]
+    #: the controls, one cell each (names of :data:`CONTROLS`; the simplified one first)
+    controls: tuple[str, ...] = ("simplified", "complete")
     #: the starts, one cell each
     inits: tuple[Init, ...] = ("scratch", "warm")
     #: mean training-episode return a cell must reach (see the module docstring)
     threshold: float = 250.0
-    #: evaluation episodes of each cell's policy on the complete robot
-    eval_seeds: int = 3
+    #: evaluation episodes of each cell's policy on each robot of its control
+    eval_seeds: int = 10
     #: the task of every cell (its actuation is the cell's)
     task: TaskCfg = field(default_factory=TaskCfg)
     #: training configuration of the scratch cells (algo, seed and steps are the cell's)
@@ -87,17 +137,42 @@ class BenchCfg:
     warm: TrainCfg = field(default_factory=lambda: bench_train("warm"))
 
     def __post_init__(self) -> None:
-        # a fully parallel robot has no simplified model: its bench is `--actuations complete`
-        for actuation in self.actuations:
-            robot_cfg(self.task.robot).check_variant(actuation)
+        unknown = [c for c in self.controls if c not in CONTROLS]
+        if unknown:
+            raise ValueError(f"unknown bench controls {unknown}; controls: {', '.join(CONTROLS)}")
+        # a fully parallel robot has no simplified model: its bench is `--controls complete`
+        for name in self.controls:
+            control = CONTROLS[name]
+            for variant in {control.actuation, *control.evaluated_on}:
+                robot_cfg(self.task.robot).check_variant(variant)
+            if control.reference == "simplified":
+                robot_cfg(self.task.robot).check_variant("simplified")
 
-    def cell(self, actuation: str, init: Init, seed: int) -> RunCfg:
-        """The run of one cell."""
+    def cell(self, control: str, init: Init, seed: int, out: Path) -> RunCfg:
+        """The run of one cell (a converted reference is written into ``out``)."""
+        spec = CONTROLS[control]
+        task = dataclasses.replace(self.task, actuation=spec.actuation)
+        if spec.reference == "simplified" and spec.actuation == "complete":
+            task = _on_converted_references(task, out / "references")
+        if spec.randomized:
+            task = dataclasses.replace(task, randomization=CONTROL_RANDOMIZATION)
         train = getattr(self, init)
         return RunCfg(
-            task=dataclasses.replace(self.task, actuation=actuation),
+            task=task,
             train=dataclasses.replace(train, algo=self.algo, seed=seed, steps=self.steps),
         )
+
+
+def _on_converted_references(task: TaskCfg, out: Path) -> TaskCfg:
+    """``task`` (complete) tracking its simplified references converted by closed-loop IK."""
+    from parawalk.gaits.conversion import complete_gait_path
+
+    converted = tuple(
+        str(complete_gait_path(path, out, task.robot)) for path in task.gait_files("simplified")
+    )
+    if task.command.speed_range is not None:
+        return dataclasses.replace(task, command=dataclasses.replace(task.command, gaits=converted))
+    return dataclasses.replace(task, gait=converted[0])
 
 
 def first_reaching(curve: list[dict[str, float]], threshold: float) -> tuple[float, float]:
@@ -108,47 +183,107 @@ def first_reaching(curve: list[dict[str, float]], threshold: float) -> tuple[flo
     return math.nan, math.nan
 
 
-def run_cell(cfg: BenchCfg, actuation: str, init: Init, seed: int, out: Path) -> dict[str, Any]:
-    """Train (or resume) and evaluate one cell; its table row."""
+def cell_name(control: str, init: Init, seed: int) -> str:
+    """The name of a cell's run and record."""
+    return f"{control}-{init}-s{seed}"
+
+
+def run_cell(cfg: BenchCfg, control: str, init: Init, seed: int, out: Path) -> dict[str, Any]:
+    """Train (or resume) and evaluate one cell; its record (read back when the cell has one):
+    its table rows, one per evaluation robot, and its learning curve."""
     from parawalk.training.evaluate import LINKAGE_MIN, LINKAGE_PEAKS, evaluate
     from parawalk.training.run import train
 
-    run_dir = out / "runs" / f"{actuation}-{init}-s{seed}"
+    name = cell_name(control, init, seed)
+    record = out / "cells" / f"{name}.json"
+    if record.is_file():
+        return read_json(record, "bench cell record")
+    run_dir = out / "runs" / name
     if (run_dir / ck.CONFIG).exists():
         train(run_dir=run_dir, resume=True, steps=cfg.steps)
     else:
-        train(cfg.cell(actuation, init, seed), run_dir)
+        train(cfg.cell(control, init, seed, out), run_dir)
     curve = ck.read_progress(run_dir)
     steps, wall = first_reaching(curve, cfg.threshold)
-    ev_result = evaluate(run_dir, robot="complete", seeds=cfg.eval_seeds, video=False)
-    ev = ev_result["summary"]
-    linkages = {k: ev[k] for k in ev if k.endswith((LINKAGE_MIN, *LINKAGE_PEAKS))}
-    return {
-        "actuation": actuation,
-        "init": init,
-        "seed": seed,
-        "steps_to_threshold": steps,
-        "wall_s_to_threshold": wall,
-        "final_mean_return": curve[-1]["mean_return"] if curve else math.nan,
-        "wall_s": curve[-1]["wall_time_s"] if curve else math.nan,
-        "success_rate_complete": ev["success_rate"],
-        "duration_s_complete": ev["duration_s"],
-        "ends_complete": ev["ends"],
-        "speed_mps_complete": ev["speed_mps"],
-        "reference_speed_mps_complete": ev["reference_speed_mps"],
-        "speed_error_rms_mps_complete": ev["speed_error_rms_mps"],
-        "nominal_speed_mps_complete": ev["nominal_speed_mps"],
-        "climb_m_complete": ev["climb_m"],
-        "reference_climb_m_complete": ev["reference_climb_m"],
-        "joint_rms_rad_complete": ev["joint_rms_rad"],
-        "rms_motor_torque_ratio": ev["rms_torque_ratio"],
-        "closure_pos_m_complete": ev["closure_pos_m"],
-        "evaluated_policy": ev_result["policy"],
-        "evaluated_policy_env_steps": ev_result["env_steps"],
-        "peak_motor_torque_ratio": ev["peak_torque_ratio"],
-        **linkages,
-        "run_dir": str(run_dir),
+    rows = []
+    for robot in CONTROLS[control].evaluated_on:
+        ev_result = evaluate(run_dir, robot=robot, seeds=cfg.eval_seeds, video=False)
+        ev = ev_result["summary"]
+        linkages = {k: ev[k] for k in ev if k.endswith((LINKAGE_MIN, *LINKAGE_PEAKS))}
+        rows.append(
+            {
+                "control": control,
+                "actuation": CONTROLS[control].actuation,
+                "init": init,
+                "seed": seed,
+                "robot": robot,
+                "steps_to_threshold": steps,
+                "wall_s_to_threshold": wall,
+                "final_mean_return": curve[-1]["mean_return"] if curve else math.nan,
+                "wall_s": curve[-1]["wall_time_s"] if curve else math.nan,
+                "success_rate": ev["success_rate"],
+                "duration_s": ev["duration_s"],
+                "ends": ev["ends"],
+                "speed_mps": ev["speed_mps"],
+                "reference_speed_mps": ev["reference_speed_mps"],
+                "speed_error_rms_mps": ev["speed_error_rms_mps"],
+                "nominal_speed_mps": ev["nominal_speed_mps"],
+                "climb_m": ev["climb_m"],
+                "reference_climb_m": ev["reference_climb_m"],
+                "joint_rms_rad": ev["joint_rms_rad"],
+                "rms_motor_torque_ratio": ev["rms_torque_ratio"],
+                "peak_motor_torque_ratio": ev["peak_torque_ratio"],
+                "closure_pos_m": ev["closure_pos_m"],
+                "envelope_excess_nm": ev["envelope_excess_nm"],
+                "peak_speed_ratio": ev["peak_speed_ratio"],
+                "evaluated_policy": ev_result["policy"],
+                "evaluated_policy_env_steps": ev_result["env_steps"],
+                **linkages,
+                "run_dir": str(run_dir),
+            }
+        )
+    result = {
+        "cell": name,
+        "rows": rows,
+        "curve": [{k: p[k] for k in ("env_steps", "mean_return")} for p in curve],
+        "versions": versions(),
     }
+    write_json(record, result)
+    return result
+
+
+def summarize(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per control, start and evaluation robot: the seeds' mean time walked and success rate
+    with their 95 % intervals (Student t across seeds)."""
+    groups: dict[tuple[str, str, str], list[dict[str, Any]]] = {}
+    for r in rows:
+        groups.setdefault((r["control"], r["init"], r["robot"]), []).append(r)
+    out = []
+    for (control, init, robot), group in groups.items():
+        entry: dict[str, Any] = {
+            "control": control,
+            "init": init,
+            "robot": robot,
+            "seeds": len(group),
+        }
+        for key in ("duration_s", "success_rate"):
+            mean, low, high = interval([r[key] for r in group])
+            entry[key] = mean
+            entry[f"{key}_ci95"] = [low, high]
+        out.append(entry)
+    baselines = {(e["init"], e["robot"]): e for e in out if e["control"] == "complete"}
+    for e in out:
+        base = baselines.get((e["init"], "complete"))
+        contrast = base is not None and e is not base and e["robot"] == "complete"
+        # a contrast with the complete policy: the two intervals of time walked separate
+        e["contrast_with_complete"] = bool(contrast and separated(e, base))
+    return out
+
+
+def separated(a: dict[str, Any], b: dict[str, Any], key: str = "duration_s") -> bool:
+    """Whether two summaries' 95 % intervals of ``key`` do not overlap (a contrast)."""
+    (a_low, a_high), (b_low, b_high) = a[f"{key}_ci95"], b[f"{key}_ci95"]
+    return a_high < b_low or b_high < a_low
 
 
 def task_name(task: dict[str, Any]) -> str:
@@ -166,73 +301,82 @@ def task_name(task: dict[str, Any]) -> str:
 
 
 def format_table(result: dict[str, Any]) -> str:
-    """The bench table in Markdown (a pair of columns per linkage with dead centres)."""
+    """The bench tables in Markdown: the per-control summary (means and 95 % intervals across
+    seeds), then every cell and robot (a pair of columns per linkage with dead centres)."""
     from parawalk.training.evaluate import LINKAGE_MIN, LINKAGE_PEAKS
 
+    lines = [
+        "| control | init | evaluated on | seeds | walked s (95 % interval) "
+        "| success (95 % interval) | contrast with the complete policy |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for g in result["summary"]:
+        (d_low, d_high), (s_low, s_high) = g["duration_s_ci95"], g["success_rate_ci95"]
+        lines.append(
+            f"| {g['control']} | {g['init']} | {g['robot']} | {g['seeds']} "
+            f"| {g['duration_s']:.2f} ({d_low:.2f} to {d_high:.2f}) "
+            f"| {100 * g['success_rate']:.0f} % ({100 * s_low:.0f} to {100 * s_high:.0f}) "
+            f"| {'yes' if g['contrast_with_complete'] else '-'} |"
+        )
     torque, speed = LINKAGE_PEAKS
     names = [link.name for link in robot_cfg(result["bench"]["task"]["robot"]).singular_linkages]
     head = (
-        "| model | init | seed | steps to threshold | wall s to threshold | final return "
-        "| wall s | evaluated policy | success (complete) | walked s (complete) | ends "
-        "| speed (reference) m/s | speed RMS error m/s | climb (reference) m | joint RMS rad "
-        "| torque / limit: peak, RMS | loop opening mm |"
-        + "".join(f" {n} min (rad) | {n} motor Nm, rad/s |" for n in names)
+        "| control | init | seed | evaluated on | steps to threshold | final return | wall s "
+        "| evaluated policy | success | walked s | ends | speed (reference) m/s "
+        "| speed RMS error m/s | climb (reference) m | joint RMS rad "
+        "| torque / limit: peak, RMS | speed / no-load: peak | envelope excess N m "
+        "| loop opening mm |" + "".join(f" {n} min (rad) | {n} motor Nm, rad/s |" for n in names)
     )
-    lines = [head, "|" + "---|" * (17 + 2 * len(names))]
+    lines += ["", head, "|" + "---|" * (19 + 2 * len(names))]
     for r in result["rows"]:
         linkages = "".join(
             f" {r[n + LINKAGE_MIN]:.3f} | {r[n + torque]:.1f}, {r[n + speed]:.1f} |" for n in names
         )
         reached = not math.isnan(r["steps_to_threshold"])
         steps = f"{r['steps_to_threshold']:.0f}" if reached else "not reached"
-        wall = f"{r['wall_s_to_threshold']:.0f}" if reached else "-"
         lines.append(
-            f"| {r['actuation']} | {r['init']} | {r['seed']} | {steps} "
-            f"| {wall} | {r['final_mean_return']:.1f} | {r['wall_s']:.0f} "
+            f"| {r['control']} | {r['init']} | {r['seed']} | {r['robot']} | {steps} "
+            f"| {r['final_mean_return']:.1f} | {r['wall_s']:.0f} "
             f"| {r['evaluated_policy']} ({r['evaluated_policy_env_steps']} steps) "
-            f"| {100 * r['success_rate_complete']:.0f} % | {r['duration_s_complete']:.2f} "
-            f"| {', '.join(f'{n} {why}' for why, n in r['ends_complete'].items())} "
-            f"| {r['speed_mps_complete']:.3f} ({r['reference_speed_mps_complete']:.3f}) "
-            f"| {r['speed_error_rms_mps_complete']:.3f} "
-            f"| {r['climb_m_complete']:.3f} ({r['reference_climb_m_complete']:.3f}) "
-            f"| {r['joint_rms_rad_complete']:.3f} "
+            f"| {100 * r['success_rate']:.0f} % | {r['duration_s']:.2f} "
+            f"| {', '.join(f'{n} {why}' for why, n in r['ends'].items())} "
+            f"| {r['speed_mps']:.3f} ({r['reference_speed_mps']:.3f}) "
+            f"| {r['speed_error_rms_mps']:.3f} "
+            f"| {r['climb_m']:.3f} ({r['reference_climb_m']:.3f}) "
+            f"| {r['joint_rms_rad']:.3f} "
             f"| {r['peak_motor_torque_ratio']:.2f}, {r['rms_motor_torque_ratio']:.2f} "
-            f"| {1e3 * r['closure_pos_m_complete']:.2f} |{linkages}"
+            f"| {r['peak_speed_ratio']:.2f} | {r['envelope_excess_nm']:.1e} "
+            f"| {1e3 * r['closure_pos_m']:.2f} |{linkages}"
         )
     return "\n".join(lines)
 
 
 def plot_curves(result: dict[str, Any], path: Path) -> None:
-    """Mean training-episode return against environment steps, one line per cell, every
-    checkpoint marked (so that a cell with a single one shows)."""
+    """Mean training-episode return against environment steps, one line per cell (a colour
+    per control and start), every checkpoint marked (so that a cell with a single one shows)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    colors = {
-        ("simplified", "scratch"): "C0",
-        ("simplified", "warm"): "C1",
-        ("complete", "scratch"): "C2",
-        ("complete", "warm"): "C3",
-    }
-    for r in result["rows"]:
-        curve = ck.read_progress(r["run_dir"])
-        label = f"{r['actuation']} {r['init']} s{r['seed']}"
+    keys = sorted({(c["control"], c["init"]) for c in result["cells"]})
+    colors = {key: f"C{i}" for i, key in enumerate(keys)}
+    for cell in result["cells"]:
+        key = (cell["control"], cell["init"])
         ax.plot(
-            [p["env_steps"] for p in curve],
-            [p["mean_return"] for p in curve],
-            color=colors[r["actuation"], r["init"]],
+            [p["env_steps"] for p in cell["curve"]],
+            [p["mean_return"] for p in cell["curve"]],
+            color=colors[key],
             marker="o",  # a curve of one checkpoint is a point, which a bare line would not show
             markersize=3,
-            label=label,
+            label=f"{key[0]} {key[1]} s{cell['seed']}",
         )
     ax.axhline(result["bench"]["threshold"], color="k", ls="--", lw=0.8, label="threshold")
     ax.set_xlabel("environment steps")
     ax.set_ylabel("mean training-episode return")
     ax.set_title(f"PPO ({result['bench']['algo']}) on {task_name(result['bench']['task'])}")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7)
     fig.tight_layout()
     with atomic_open(path, "wb") as f:
         fig.savefig(f, format="png", dpi=120)
@@ -240,16 +384,29 @@ def plot_curves(result: dict[str, Any], path: Path) -> None:
 
 
 def run_bench(cfg: BenchCfg, out: str | Path) -> dict[str, Any]:
-    """Run every cell of ``cfg`` into ``out``; the result (also written to ``out``)."""
+    """Run every cell of ``cfg`` into ``out`` (those without a record); the result (also
+    written to ``out``)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = [
-        run_cell(cfg, actuation, init, seed, out)
-        for actuation in cfg.actuations
+    # seed by seed, so that an interrupted bench has the same seeds of every control
+    order = [
+        (seed, control, init)
+        for control in cfg.controls
         for init in cfg.inits
         for seed in range((cfg.warm_seeds or cfg.seeds) if init == "warm" else cfg.seeds)
     ]
-    result = {"bench": to_dict(cfg), "rows": rows, "versions": versions()}
+    cells = []
+    for seed, control, init in sorted(order, key=lambda cell: cell[0]):
+        record = run_cell(cfg, control, init, seed, out)
+        cells.append({"control": control, "init": init, "seed": seed, **record})
+    rows = [row for cell in cells for row in cell["rows"]]
+    result = {
+        "bench": to_dict(cfg),
+        "summary": summarize(rows),
+        "rows": rows,
+        "cells": [{k: c[k] for k in ("control", "init", "seed", "curve")} for c in cells],
+        "versions": versions(),
+    }
     write_json(out / "bench_rl.json", result)
     with atomic_open(out / "bench_rl.md") as f:
         f.write(format_table(result) + "\n")

@@ -133,7 +133,7 @@ class Export:
 
 @dataclass
 class Bench:
-    """Benchmarks: `bench rl` compares PPO set-ups (actuations x starts x seeds)."""
+    """Benchmarks: `bench rl` compares PPO set-ups (controls x starts x seeds)."""
 
     what: tyro.conf.Positional[Literal["rl"]]
     """the benchmark"""
