@@ -21,6 +21,9 @@ With ``--ablations``, the simplified robot is replayed again with its serial act
   linkages at the nominal pose; the back-EMF kept;
 - ``simplified_no_back_emf``: the reflected gains without the back-EMF (no torque-speed
   envelope: its excess is then not zero);
+- ``simplified_reflected_armature``: the motors' armature reflected through the linkages at
+  the nominal pose added to the serial joints (the knee and ankle have none in the serial
+  model, the OCP's as MuJoCo's);
 - ``simplified_motor_gains_no_back_emf``: both (the previous version's serial actuators but for
   the knee's damping, 4.4 here against its servo gain of 4.0 then).
 
@@ -49,11 +52,13 @@ from parawalk.robots import ROBOTS, load
 from parawalk.utils.io import atomic_open, versions, write_json
 from parawalk.utils.stats import interval
 
-#: the ablations of the simplified robot's actuators: (the motors' gains, the back-EMF)
+#: the ablations of the simplified robot's actuators: (the motors' gains, the back-EMF, the
+#: motors' reflected armature)
 ABLATIONS = {
-    "simplified_motor_gains": (True, True),
-    "simplified_no_back_emf": (False, False),
-    "simplified_motor_gains_no_back_emf": (True, False),
+    "simplified_motor_gains": (True, True, False),
+    "simplified_no_back_emf": (False, False, False),
+    "simplified_motor_gains_no_back_emf": (True, False, False),
+    "simplified_reflected_armature": (False, True, True),
 }
 
 
@@ -99,14 +104,29 @@ def format_table(task: str, rows: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
-def edited_simplified(robot: str, motor_gains: bool, back_emf: bool, out: Path) -> Path:
+def edited_simplified(
+    robot: str, motor_gains: bool, back_emf: bool, armature: bool, out: Path
+) -> Path:
     """A copy of ``robot``'s simplified file in ``out`` whose serial actuators have the gains of
-    the motors that drive them (``motor_gains``; else their own, reflected) and the back-EMF
-    damping or none (``back_emf``)."""
-    complete = load(robot, "complete").mj_model
+    the motors that drive them (``motor_gains``; else their own, reflected), the back-EMF
+    damping or none (``back_emf``), and the motors' armature reflected through the linkages
+    at the nominal pose beyond the joint's own (``armature``)."""
+    full = load(robot, "complete")
+    complete = full.mj_model
     cfg = ROBOTS[robot].ROBOT_CFG
+    serial = load(robot, "simplified")
+    T_inv = np.linalg.inv(full.transmission_jacobian(full.q0))
+
+    def armatures(model: mujoco.MjModel, joints: list[str]) -> np.ndarray:
+        return np.array([model.dof_armature[model.jnt_dofadr[model.joint(j).id]] for j in joints])
+
+    reflected = np.diag(T_inv.T @ np.diag(armatures(complete, full.motor_joints)) @ T_inv)
+    own = armatures(serial.mj_model, serial.serial_joints)
     spec = mujoco.MjSpec.from_file(str(ROBOTS[robot].VARIANT_FILES["simplified"]))
     for act in spec.actuators:
+        if armature:
+            i = serial.serial_joints.index(act.name)
+            act.armature = max(float(reflected[i] - own[i]), 0.0)
         kp, kd = act.gainprm[0], act.damping[0] - act.biasprm[2]
         if motor_gains:
             leg, joint = act.name.split("_", 1)
@@ -117,7 +137,7 @@ def edited_simplified(robot: str, motor_gains: bool, back_emf: bool, out: Path) 
         # the servo's own velocity gain, as the robot files write it (Actuator.servo_kd)
         act.gainprm[0], act.biasprm[1], act.biasprm[2] = kp, -kp, -max(kd - damping, 0.0)
         act.damping[0] = damping
-    path = out / f"{robot}_simplified_{int(motor_gains)}{int(back_emf)}.xml"
+    path = out / f"{robot}_simplified_{int(motor_gains)}{int(back_emf)}{int(armature)}.xml"
     path.write_text(spec.to_xml())
     return path
 
@@ -145,8 +165,8 @@ def main() -> None:
         }
         files = {name: None for name in setups}
         if args.ablations:
-            for name, (gains, back_emf) in ABLATIONS.items():
-                files[name] = edited_simplified(task.robot, gains, back_emf, Path(work))
+            for name, flags in ABLATIONS.items():
+                files[name] = edited_simplified(task.robot, *flags, Path(work))
                 setups[name] = setups["simplified"]
         rows = {}
         variant_files = ROBOTS[task.robot].VARIANT_FILES

@@ -200,18 +200,18 @@ def test_bench_draws_a_one_point_curve(tmp_path: Path, monkeypatch: pytest.Monke
     """Item 7: a learning curve of one point is drawn (as a marker), not an empty figure."""
     import matplotlib.pyplot as plt
 
-    from parawalk.training import checkpoints as ck
-    from parawalk.training.bench import plot_curves
-
-    run = tmp_path / "cell"
-    run.mkdir()
-    (run / ck.PROGRESS).write_text(ck.PROGRESS_HEADER + "4096,10.0,150.0,120.0\n")
-    row = {"run_dir": str(run), "actuation": "complete", "init": "warm", "seed": 0}
     from parawalk.envs.config import TaskCfg
+    from parawalk.training.bench import plot_curves
     from parawalk.utils.config import to_dict
 
+    cell = {
+        "control": "complete",
+        "init": "warm",
+        "seed": 0,
+        "curve": [{"env_steps": 4096, "mean_return": 150.0}],
+    }
     bench = {"threshold": 250.0, "algo": "rsl-rl", "task": to_dict(TaskCfg())}
-    result = {"bench": bench, "rows": [row]}
+    result = {"bench": bench, "cells": [cell]}
     figures = []
     monkeypatch.setattr(plt, "close", figures.append)  # keep the figure to look at it
     plot_curves(result, tmp_path / "curves.png")
@@ -220,8 +220,8 @@ def test_bench_draws_a_one_point_curve(tmp_path: Path, monkeypatch: pytest.Monke
     fig.axes[0].get_legend().remove()  # the legend's sample line is not the curve
     fig.canvas.draw()
     image = np.asarray(fig.canvas.buffer_rgba())[..., :3] / 255
-    c3 = np.array([0xD6, 0x27, 0x28]) / 255  # matplotlib's C3, the complete warm cells
-    assert (np.abs(image - c3).max(axis=-1) < 0.05).sum() > 20
+    c0 = np.array([0x1F, 0x77, 0xB4]) / 255  # matplotlib's C0, the first control's colour
+    assert (np.abs(image - c0).max(axis=-1) < 0.05).sum() > 20
 
 
 def _corrupt_member(src: Path, dst: Path) -> None:
