@@ -5,7 +5,11 @@ walk's library: one row per speed; the stairs: one row per shipped stair height)
 what the OCP of each model reached (converged, iterations, feasible on its own model, peak torque
 over its limit, the straightest knee) and whether the simplified solution lifts onto the
 complete model (eq. 21: intervals lifted, the first node out of the linkages' range and by how
-much, the lifted motion's peak motor torque). Nothing is solved: the solvers' records are the
+much, the lifted motion's peak motor torque). A second table holds each reference against the
+simulated motors' torque-speed envelope (``parawalk.envs.motors``; the OCP bounds the torques,
+not the speeds): the peak actuator speed over its no-load speed, and the largest excess of the
+reference's torque over the envelope at its speed, ``|tau + (tau_peak / omega_0) v| - tau_peak``
+(negative: the margin), with the nodes beyond it. Nothing is solved: the solvers' records are the
 gait files' metadata; the lifting takes a few seconds per reference.
 
 Usage::
@@ -78,6 +82,41 @@ def lifting_cell(serial: ReferenceGait, complete_robot) -> str:
     return f"{ok}: {k}/{n} intervals | {where} | {100 * peak:.0f} %"
 
 
+def envelope_cell(gait: ReferenceGait, robot) -> str:
+    """Peak speed over the no-load speed, the envelope's excess (or margin) and the nodes past
+    it, of a solution on its own model's actuators."""
+    v = np.array([robot.model.joints[robot.joint_id(j)].idx_v for j in robot.actuated_joints])
+    speed = gait.v[: len(gait.tau), v]
+    ratio = np.abs(speed) / robot.velocity_limits
+    back_emf = robot.torque_limits / robot.velocity_limits
+    excess = np.abs(gait.tau + back_emf * speed) - robot.torque_limits
+    worst = np.unravel_index(np.argmax(ratio), ratio.shape)[1]
+    beyond = int((excess.max(axis=1) > 0.0).sum())
+    return (
+        f"{ratio.max():.2f} ({robot.actuated_joints[worst]}) | {excess.max():+.1f} "
+        f"| {beyond}/{len(excess)}"
+    )
+
+
+def envelope_table() -> str:
+    """The markdown table of every task's shipped references against the motors' envelope."""
+    robots = {v: load(DEFAULT_ROBOT, v) for v in ("simplified", "complete")}
+    head = (
+        "| task | reference | simplified: peak speed / no-load | envelope excess N m "
+        "| nodes past it | complete: peak speed / no-load | envelope excess N m "
+        "| nodes past it |"
+    )
+    lines = [head, "|" + "---|" * 8]
+    for task in TASKS:
+        for label, simplified, complete in references(task):
+            cells = [
+                envelope_cell(ReferenceGait.load(path), robots[variant])
+                for variant, path in (("simplified", simplified), ("complete", complete))
+            ]
+            lines.append(f"| {task} | {label} | {cells[0]} | {cells[1]} |")
+    return "\n".join(lines)
+
+
 def table() -> str:
     """The markdown table of every task's shipped references."""
     complete_robot = load(DEFAULT_ROBOT, "complete")
@@ -103,7 +142,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, help="also write the table to this file")
     args = parser.parse_args()
-    text = table()
+    text = table() + "\n\n" + envelope_table()
     print(text)
     if args.out is not None:
         with atomic_open(args.out) as f:
