@@ -26,6 +26,7 @@ import gymnasium as gym
 import numpy as np
 
 from parawalk.envs.config import TaskCfg
+from parawalk.envs.vector import vector_env
 from parawalk.policies.networks import OBS_CLIP
 from parawalk.training.config import RunCfg
 from parawalk.utils.io import atomic_open
@@ -229,5 +230,4 @@ def make_vector_env(
         )
         return NormalizeVectorObservation(envs, actor, critic)
     fns = [lambda: NormalizeObservation(make_env(run), actor, critic)] * train.num_envs
-    cls = gym.vector.AsyncVectorEnv if train.vector_env == "async" else gym.vector.SyncVectorEnv
-    return cls(fns, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP)
+    return vector_env(fns, asynchronous=train.vector_env == "async")
