@@ -398,10 +398,15 @@ def test_unknown_observation_group_or_robot_is_refused() -> None:
         WalkEnv(robot="no_such_robot")
 
 
-def test_latency_longer_than_a_policy_step_is_refused() -> None:
-    cfg = TaskCfg(randomization=RandomizationCfg(enabled=True, max_latency_steps=20))
+def test_a_task_refuses_itself_before_any_env_is_built() -> None:
     with pytest.raises(ValueError, match="max_latency_steps"):
-        WalkEnv(config=cfg)
+        TaskCfg(randomization=RandomizationCfg(enabled=True, max_latency_steps=20))
+    with pytest.raises(ValueError, match="unknown observation group 'actor'"):
+        TaskCfg(observation="actor")
+    with pytest.raises(ValueError, match="unknown robot 'cassie'"):
+        TaskCfg(robot="cassie")
+    with pytest.raises(ValueError, match="has no simplified model"):
+        TaskCfg(robot="wallaby", actuation="simplified")
 
 
 def test_standing_reference_is_held() -> None:

@@ -3,7 +3,6 @@ impedance rule between the two BattoBot models, and a serial policy's unbounded 
 
 from __future__ import annotations
 
-import dataclasses
 import re
 from pathlib import Path
 
@@ -169,4 +168,4 @@ def test_a_serial_policy_deploys_without_the_residual_bound() -> None:
 
 def test_a_nonpositive_action_bound_is_refused() -> None:
     with pytest.raises(ValueError, match="action_bound must be positive"):
-        WalkEnv(config=dataclasses.replace(TaskCfg(), action_bound=0.0))
+        TaskCfg(action_bound=0.0)

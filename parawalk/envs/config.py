@@ -15,7 +15,8 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from parawalk.gaits.reference_gait import SPEED_LIBRARY, Motion, default_gait_path
-from parawalk.robots import DEFAULT_ROBOT, Variant
+from parawalk.envs.observations import group_terms
+from parawalk.robots import DEFAULT_ROBOT, Variant, robot_cfg
 
 
 @dataclass(frozen=True)
@@ -31,7 +32,7 @@ class RewardTermCfg:
     scale: float | None = None
 
 
-@dataclass
+@dataclass(frozen=True)
 class RewardsCfg:
     """Weights and widths of the reward terms, one field per term of
     :data:`parawalk.envs.rewards.TERMS` (same names), each with its error and why its values."""
@@ -72,7 +73,7 @@ Integrator = Literal["discrete", "implicitfast", "implicit", "euler", "rk4"]
 Jacobian = Literal["sparse", "dense", "auto"]
 
 
-@dataclass
+@dataclass(frozen=True)
 class SimCfg:
     """Physics settings (they override the robot file's ``<option>``; the actuators are the
     robot file's).
@@ -111,7 +112,7 @@ class SimCfg:
         return self.timestep * self.frame_skip
 
 
-@dataclass
+@dataclass(frozen=True)
 class TerminationCfg:
     """Early termination (a fall) and truncation (the horizon)."""
 
@@ -132,7 +133,7 @@ class TerminationCfg:
     reset_at_start_prob: float = 0.2
 
 
-@dataclass
+@dataclass(frozen=True)
 class RandomizationCfg:
     """Domain randomisation, resampled at every reset. Everything is off by default."""
 
@@ -158,7 +159,7 @@ class RandomizationCfg:
     max_latency_steps: int = 0
 
 
-@dataclass
+@dataclass(frozen=True)
 class CommandCfg:
     """A forward speed commanded per episode (``parawalk/WalkCommand-v0``): the reference is a
     library of OCP walks at several speeds blended at the commanded one
@@ -182,7 +183,7 @@ class CommandCfg:
                 )
 
 
-@dataclass
+@dataclass(frozen=True)
 class TaskCfg:
     """The whole walking task: robot, reference, actions, observations, rewards, physics,
     episodes and randomisation."""
@@ -240,6 +241,18 @@ class TaskCfg:
     termination: TerminationCfg = field(default_factory=TerminationCfg)
     #: domain randomisation
     randomization: RandomizationCfg = field(default_factory=RandomizationCfg)
+
+    def __post_init__(self) -> None:
+        """Refuse a task no environment could run, naming the field, before one is built."""
+        robot_cfg(self.robot).check_variant(self.actuation)
+        group_terms(self.observation)
+        if not self.action_bound > 0.0:
+            raise ValueError(f"action_bound must be positive, not {self.action_bound}")
+        if not 0 <= self.randomization.max_latency_steps < self.sim.frame_skip:
+            raise ValueError(
+                f"max_latency_steps must be in [0, frame_skip={self.sim.frame_skip}), not "
+                f"{self.randomization.max_latency_steps}"
+            )
 
     def gait_files(self, variant: str | None = None) -> tuple[str, ...]:
         """The gait files the task's reference is made of on ``variant`` (default: the

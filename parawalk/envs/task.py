@@ -158,19 +158,11 @@ class WalkTask:
             )
         if nworld < 1:
             raise ValueError(f"a task needs at least one world, not {nworld}")
-        if not cfg.action_bound > 0.0:
-            raise ValueError(f"action_bound must be positive, not {cfg.action_bound}")
-        if not 0 <= cfg.randomization.max_latency_steps < cfg.sim.frame_skip:
-            raise ValueError(
-                f"max_latency_steps must be in [0, frame_skip={cfg.sim.frame_skip}), not "
-                f"{cfg.randomization.max_latency_steps}"
-            )
         if backend == "warp" and cfg.randomization.enabled:
             raise ValueError(
                 "domain randomisation of the model runs on the CPU backend only; "
                 "use backend='cpu' or disable TaskCfg.randomization"
             )
-        observations.group_terms(cfg.observation)
         self.cfg = cfg
         self.nworld = nworld
         self.robot = load(cfg.robot, cfg.actuation)
