@@ -9,8 +9,9 @@ place they are defined. This file only assembles them:
 - ``parawalk model``: robot summary and reduction-ratio plot (:mod:`parawalk.robots.cli`);
 - ``parawalk gait``: a walking OCP (:mod:`parawalk.ocp.cli`);
 - ``parawalk compare``: the paper's comparison (:mod:`parawalk.experiments.cli`);
-- ``parawalk replay`` / ``play``: gaits and policies in MuJoCo (:mod:`parawalk.envs.cli`);
-- ``parawalk train`` / ``eval`` / ``export`` / ``bench``: PPO (:mod:`parawalk.training.cli`);
+- ``parawalk replay``: a gait in MuJoCo (:mod:`parawalk.envs.cli`);
+- ``parawalk train`` / ``eval`` / ``export`` / ``bench`` / ``play``: PPO and its policies in
+  MuJoCo (:mod:`parawalk.training.cli`);
 - ``parawalk demo``: the main job of the README.
 
 Three options come before the fields: ``--config FILE`` reads a command's configuration (its

@@ -2,9 +2,10 @@
 
 From the bottom: ``utils``; ``robots``; ``dynamics``; ``gaits``; ``ocp`` and ``envs`` side by
 side (neither imports the other); ``policies`` (on ``utils`` alone: a deployed policy needs
-neither the simulator nor the optimal control); ``experiments``; ``training``. On top, the
-command lines (``parawalk.cli``, ``parawalk.demo``, every ``__main__`` and every package's own
-``cli`` module) and the root package, which may import anything.
+neither the simulator nor the optimal control); ``experiments``; ``training``. A package's own
+``cli`` module is in its package's layer. On top, the command line that assembles them
+(``parawalk.cli``, ``parawalk.demo``, every ``__main__``) and the root package, which may import
+anything.
 
 Imports are read from the source (AST) at any depth, inside functions included, so a lazy
 import counts as much as one at the top of a module. Besides the package's own layers, the
@@ -82,7 +83,7 @@ def imported(module: str, path: Path) -> set[str]:
 def layer(module: str) -> str | None:
     """The layer a parawalk module belongs to (``None``: the top, which may import anything)."""
     parts = module.split(".")
-    if len(parts) < 2 or parts[1] not in LAYERS or parts[-1] in ("cli", "__main__"):
+    if len(parts) < 2 or parts[1] not in LAYERS or parts[-1] == "__main__":
         return None
     return parts[1]
 
@@ -126,7 +127,8 @@ def test_layering() -> None:
         ("parawalk.ocp.solve", "from parawalk.envs import walk_env\n", "not a layer below"),
         ("parawalk.policies.networks", "from parawalk.robots import load\n", "utils alone"),
         ("parawalk.utils.io", "from ..robots import spec\n", "not a layer below"),
-        ("parawalk.training.run", "from parawalk.training import cli\n", "a command line"),
+        ("parawalk.training.run", "from parawalk import cli\n", "a command line"),
+        ("parawalk.envs.cli", "from parawalk.policies import load_policy\n", "not a layer below"),
         ("parawalk.gaits.extend", "import rsl_rl\n", "training's"),
     ],
 )
@@ -135,4 +137,4 @@ def test_a_violation_is_found(module: str, source: str, expected: str, tmp_path:
     path = tmp_path / "module.py"
     path.write_text(source)
     assert any(expected in v for v in violations(module, path))
-    assert not violations("parawalk.training.cli", path)  # a command line may import anything
+    assert not violations("parawalk.cli", path)  # the top command line may import anything

@@ -14,8 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-from parawalk.gaits.reference_gait import SPEED_LIBRARY, Motion, default_gait_path
 from parawalk.envs.observations import group_terms
+from parawalk.gaits.reference_gait import SPEED_LIBRARY, Motion, default_gait_path
 from parawalk.robots import DEFAULT_ROBOT, Variant, robot_cfg
 
 

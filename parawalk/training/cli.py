@@ -1,4 +1,5 @@
-"""``parawalk train`` / ``eval`` / ``export`` / ``bench``: PPO on the walking environment.
+"""``parawalk train`` / ``eval`` / ``export`` / ``bench`` / ``play``: PPO on the walking
+environment, and its policies rendered.
 
 Every field of the run's configuration tree (:class:`~parawalk.training.config.RunCfg`) is an
 option, by its path: ``--task.*`` for the environment (:class:`~parawalk.envs.config.TaskCfg`),
@@ -10,6 +11,7 @@ option, by its path: ``--task.*`` for the environment (:class:`~parawalk.envs.co
     parawalk eval runs/rsl-rl-complete-warm-s0 --seeds 5            # on the complete robot
     parawalk export runs/rsl-rl-complete-warm-s0 -o walk.onnx
     parawalk bench rl --steps 100000 --seeds 2
+    parawalk play -o walk.mp4                                       # the shipped policy
 
 ``--preset`` picks the learner's starting values (``scratch``, the default, or ``warm``: see
 :data:`parawalk.training.config.PRESETS`). Torch and the learning libraries are imported inside
@@ -21,13 +23,18 @@ from __future__ import annotations
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated, ClassVar, Literal
+from typing import TYPE_CHECKING, Annotated, ClassVar, Literal
 
 import tyro
 
+from parawalk.envs.cli import task_for
+from parawalk.envs.config import TaskCfg
 from parawalk.robots import Variant
 from parawalk.training.bench import BenchCfg
 from parawalk.training.config import Init, RunCfg, preset
+
+if TYPE_CHECKING:
+    from parawalk.gaits.reference_gait import ReferenceGait
 
 
 @dataclass
@@ -152,4 +159,135 @@ class Bench:
         return 0
 
 
-COMMANDS = {"train": Train, "eval": Eval, "export": Export, "bench": Bench}
+@dataclass
+class Play:
+    """Render the shipped policy walking, another policy, or a reference gait, to MP4 or MuJoCo's
+    viewer."""
+
+    gait: Path | None = None
+    """gait file (default: the task's, else the shipped walk); with a gait and no --policy,
+    the reference itself is played"""
+    policy: Path | None = None
+    """policy: a run directory, policy.pt or .onnx (parawalk.policies.load_policy); default:
+    the policy shipped for the task's robot, walking its shipped gait"""
+    reference_only: bool = False
+    """play the reference gait itself (zero residual action), not a policy"""
+    actuation: Variant | None = None
+    """model to simulate (default: the policy's, else the gait's variant)"""
+    output: Annotated[Path, tyro.conf.arg(aliases=("-o",))] = Path("play.mp4")
+    """MP4 to write"""
+    width: int = 640
+    """image width (pixels)"""
+    height: int = 480
+    """image height (pixels)"""
+    human: bool = False
+    """MuJoCo's viewer instead of a file"""
+    frames: Path | None = None
+    """also write six frames of the rollout, evenly spaced, side by side (PNG)"""
+    cfg: Annotated[TaskCfg, tyro.conf.arg(name="task")] = field(default_factory=TaskCfg)
+    """the task (feed-forward, PD targets, simulation settings)"""
+
+    def policy_path(self) -> Path | None:
+        """The policy to play: the given one; with no gait either, the shipped one of the task's
+        robot and motion if it has one; ``None`` with ``--reference-only``."""
+        if self.reference_only:
+            if self.policy is not None:
+                raise ValueError("--reference-only plays no policy: leave out --policy")
+            return None
+        if self.policy is not None or self.gait is not None:
+            return self.policy
+        from parawalk.policies import default_policy_path
+
+        shipped = default_policy_path(self.cfg.robot, self.cfg.motion)
+        return shipped if (shipped / "policy.pt").is_file() else None
+
+    def run(self) -> int:
+        """Roll out from the start of the reference and render it.
+
+        Raises:
+            ValueError: an output that cannot be written (checked before anything is rendered),
+                or a policy on a model it was not trained for: as ``parawalk eval``, a policy
+                plays on its own model, and a simplified one also on the complete robot (through
+                closed-loop inverse kinematics, on the complete version of its reference).
+        """
+        from parawalk.envs.deployment import (
+            SerialPolicyOnComplete,
+            deployment_task,
+            deploys_through_ik,
+        )
+        from parawalk.envs.rendering import check_video_path, view, write_frame_strip, write_mp4
+        from parawalk.envs.replay import replay_gait
+        from parawalk.envs.walk_env import WalkEnv
+
+        if not self.human:
+            check_video_path(self.output)
+        if self.frames is not None and self.frames.suffix != ".png":
+            raise ValueError(f"--frames {self.frames}: the strip of frames is a .png file")
+        policy, wrap, gait = None, None, None
+        actuation = self.actuation
+        policy_path = self.policy_path()
+        if policy_path is not None:
+            from parawalk.policies import load_policy
+
+            print(f"policy: {policy_path}")
+            policy = load_policy(policy_path)
+            trained = policy.metadata.get("actuation")
+            actuation = actuation or trained
+            if trained is not None:
+                try:
+                    through_ik = deploys_through_ik(trained, actuation)
+                except ValueError as exc:
+                    raise ValueError(f"--policy {policy_path}: {exc}") from None
+                if through_ik:
+                    gait = _complete_reference(self.gait, self.cfg, policy.metadata)
+                    wrap = SerialPolicyOnComplete
+        task = task_for(self.cfg, actuation, self.gait if gait is None else None)
+        if wrap is not None:
+            task = deployment_task(task)
+        if self.human:
+            env = WalkEnv(config=task, gait=gait, render_mode="human")
+            try:
+                view(env if wrap is None else wrap(env), policy)
+            finally:
+                env.close()
+            return 0
+        report = replay_gait(
+            task.gait if gait is None else gait,
+            task.actuation,
+            policy=policy,
+            config=task,
+            render=True,
+            width=self.width,
+            height=self.height,
+            wrap=wrap,
+        )
+        print(report.summary())
+        print(f"wrote {write_mp4(report.frames, self.output, fps=report.fps)}")
+        if self.frames is not None:
+            print(f"wrote {write_frame_strip(report.frames, self.frames)}")
+        return 0
+
+
+def _complete_reference(gait: Path | None, task: TaskCfg, policy: dict) -> ReferenceGait:
+    """The complete robot's version of a simplified policy's reference (the given gait, else
+    the task's, else the policy's own, else the robot's shipped simplified walk): the serial
+    motion by closed-loop inverse kinematics, as ``parawalk eval`` runs it."""
+    from parawalk.gaits.conversion import complete_gait_from_serial
+    from parawalk.gaits.reference_gait import ReferenceGait
+    from parawalk.robots import load
+
+    source = gait or task.gait or policy.get("reference")
+    path = Path(source) if source else Path(task.gait_files("simplified")[0])
+    serial = ReferenceGait.load(path)
+    if serial.variant == "complete":
+        return serial
+    return complete_gait_from_serial(serial, load(task.robot, "complete"))
+
+
+COMMANDS = {
+    "train": Train,
+    "eval": Eval,
+    "export": Export,
+    "bench": Bench,
+    "play": Play,
+}
