@@ -78,13 +78,11 @@ class SimCfg:
     """Physics settings (they override the robot file's ``<option>``; the actuators are the
     robot file's).
 
-    Chosen from the largest loop opening at every substep over 10 000 random-action steps of the
-    complete robot, the physics cost and the zero-residual replay of both models (see
-    ``docs/env.md``): MuJoCo's ``discrete`` integrator solves the constraints with the
-    actuators' stiffness and damping in its metric, so the PD's damping no longer works against
-    the welds as under ``implicitfast`` (whose openings reached 1.03 mm at 1 kHz); at 500 Hz with
-    stiff welds the loops open by at most 0.30 mm, for half the physics cost of ``implicitfast``
-    at 1 kHz.
+    Chosen from the largest loop opening at every substep over random-action steps of the
+    complete robot, the physics cost and the zero-residual replay of both models (the
+    measurements are in ``docs/env.md``): MuJoCo's ``discrete`` integrator solves the
+    constraints with the actuators' stiffness and damping in its metric, so the PD's damping
+    does not work against the welds as under ``implicitfast``.
     """
 
     #: physics time step (s)
@@ -93,13 +91,12 @@ class SimCfg:
     frame_skip: int = 10
     #: MuJoCo integrator (``discrete`` is new in MuJoCo 4.0)
     integrator: Integrator = "discrete"
-    #: constraint Jacobian layout: ``sparse`` costs 0.87 of the dense one here (nv = 54)
+    #: constraint Jacobian layout (``sparse`` is the cheaper one on these models)
     jacobian: Jacobian = "sparse"
     #: time constant and damping ratio of the loop-closure welds (MuJoCo ``solref``): critically
-    #: damped, half a time step. Under ``discrete`` equality rows are evaluated at the end of the
-    #: step and kept as authored (the other integrators clamp the time constant to two steps),
-    #: and a time constant towards 0 tends to the rigid constraint rather than to instability:
-    #: 1 ms gave 0.30 mm, 2 ms 0.43 mm, 0.5 ms 0.27 mm
+    #: damped, half a time step. Under ``discrete`` equality rows are kept as authored (the
+    #: other integrators clamp the time constant to two steps), and a time constant towards 0
+    #: tends to the rigid constraint rather than to instability
     closure_solref: tuple[float, float] = (0.001, 1.0)
     #: impedance of the welds (MuJoCo ``solimp``: dmin, dmax, width)
     closure_solimp: tuple[float, float, float] = (0.99, 0.999, 1e-4)

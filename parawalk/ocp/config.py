@@ -49,18 +49,13 @@ class OcpCfg:
             same OCP lifted onto the complete model, eq. 21) or ``"auto"`` (the default): the
             lifted guess for the complete model of a robot that has a simplified one, when the
             simplified solution converges and lifts onto every interval, else the quasi-static
-            guess (the gait's metadata says which, ``initial_guess_used``). From the lifted guess
-            the reference complete walk converged in 25 iterations instead of 113, to a cost of
-            73.87 instead of 73.08 (a neighbouring optimum, 1.1 % costlier), in 61 s of CPU
-            instead of 193 s with the simplified solve and the lifting
-            (``benchmarks/bench_ocp.py --full``, docs/ocp.md).
+            guess (the gait's metadata says which, ``initial_guess_used``). The two starts
+            reach neighbouring optima; ``docs/ocp.md`` gives their iterations, costs and times
+            (``benchmarks/bench_ocp.py --full``).
         lifted_reg_init: FDDP's first regularisation when it starts from the lifted guess
-            (from the other guesses it starts at ``reg_min``). From ``reg_min`` FDDP rejected
-            every step of its first iterations from the lifted guess, raising the
-            regularisation tenfold each time, until 1e-2 (the 0.1 to 0.5 m/s walks); starting
-            there, the 0.4 and 0.5 m/s walks converged to the same cost in 13 and 21 iterations
-            instead of 17 and 25, the 0.1 and 0.3 m/s walks to neighbouring optima (-0.04 % and
-            +0.08 %) in 105 and 52 instead of 109 and 63 (docs/ocp.md).
+            (from the other guesses it starts at ``reg_min``): a lifted guess is close to a
+            complete optimum but off its dynamics, and from ``reg_min`` FDDP rejects its first
+            steps (``docs/ocp.md`` gives the measurements).
     """
 
     robot: str = DEFAULT_ROBOT

@@ -77,10 +77,8 @@ class PpoCfg:
     clip_range: float = 0.2
     #: entropy bonus
     entropy_coef: float = 0.0
-    #: factor on the rewards the learner sees (the logged returns stay raw). With rewards up to
-    #: 1.4 per step and ``gamma`` 0.99, raw values reach 100; scaled by 0.1 they reach 10.
-    #: (Alone it did not stop the complete warm runs' collapse; the critic's own learning rate,
-    #: ``critic_lr``, did: see ``docs/training.md``.)
+    #: factor on the rewards the learner sees (the logged returns stay raw): with rewards up to
+    #: 1.4 per step and ``gamma`` 0.99, raw values reach 100, scaled by 0.1 they reach 10
     reward_scale: float = 0.1
     #: steps per environment and per PPO iteration (batch = ``num_envs * n_steps``)
     n_steps: int = 256
@@ -194,8 +192,7 @@ class TrainCfg:
     #: robot model the selection walks the policy on: ``"complete"``, the one every policy is
     #: deployed on (a simplified-model policy through closed-loop inverse kinematics, as
     #: ``parawalk eval`` runs it), or ``"simplified"`` for a simplified run scored on its own
-    #: model. (A simplified warm policy walked about 2 s on its own model at every selection and
-    #: 9.75 s on the complete robot at the end.)
+    #: model
     select_robot: Variant = "complete"
     #: reference rollouts used to fix the observation normalisation (scratch runs; warm runs
     #: reuse their cloning data)
@@ -243,17 +240,15 @@ class TrainCfg:
 #: :class:`TrainCfg`'s defaults.
 #:
 #: * ``"scratch"``: random networks, Adam rate 3e-4 shared by the actor and the critic, target
-#:   KL 0.01 (an iteration then moves the policy by a KL of 0.025 to 0.03), initial log std -0.5.
+#:   KL 0.01, initial log std -0.5.
 #: * ``"warm"``: the clone of the reference and the pretrained critic. A small initial log std,
 #:   -2.0 (std 0.14 in action units), so that PPO explores around the clone rather than
 #:   destroying it; a small rate, 1e-5, so that the first iteration, before the adaptive
-#:   schedule has adapted, does not move the clone by more than the later ones (from 3e-4 the
-#:   first iteration moved it by a KL of 0.06, the next ones by 0.01); a smaller target KL,
-#:   0.002, so that PPO refines the warm start instead of leaving it (an iteration moved the
-#:   policy by a KL of 0.025 to 0.03 with 0.01, about 0.01 with 0.002); and the critic's own
-#:   fixed rate, 1e-3: a critic sharing the actor's small rate lags behind the improving policy,
-#:   and on the complete robot its value loss grew four- to sevenfold and the policy collapsed
-#:   after 13 to 25 iterations in every such run; with its own rate of 1e-3 it did not.
+#:   schedule has adapted, does not move the clone more than the later ones; a smaller target
+#:   KL, 0.002, so that PPO refines the warm start instead of leaving it; and the critic's own
+#:   fixed rate, 1e-3, so that the critic keeps up with the improving policy (with the actor's
+#:   small rate it lagged and the policy collapsed: ``docs/training.md`` gives the
+#:   measurements).
 PRESETS: dict[str, TrainCfg] = {
     "scratch": TrainCfg(
         init="scratch",
