@@ -9,6 +9,7 @@ of other lengths: they are compared to 1e-12.
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import gymnasium as gym
 import mujoco
@@ -16,6 +17,7 @@ import numpy as np
 import pytest
 
 import parawalk  # noqa: F401  (registers the environments)
+from parawalk.envs import ENV_ID
 from parawalk.envs.batched import BatchedWalkEnv
 from parawalk.envs.config import RandomizationCfg, TaskCfg, TerminationCfg
 from parawalk.envs.vector import make_vector_env
@@ -186,3 +188,15 @@ def test_sb3_and_rsl_rl_step_the_batched_env() -> None:
     for _ in range(5):
         _, rewards, dones, extras = envs.step(torch.zeros(2, envs.num_actions))
     assert dones.all() and extras["time_outs"].all()
+
+
+def test_both_envs_take_a_gait_file_as_str_or_path() -> None:
+    from parawalk.gaits.reference_gait import default_gait_path
+
+    path = default_gait_path("complete", "battobot", "walk")
+    for gait in (str(path), Path(path)):
+        single = gym.make(ENV_ID, gait=gait).unwrapped
+        batched = gym.make_vec(
+            ENV_ID, num_envs=2, vectorization_mode="vector_entry_point", gait=gait
+        ).unwrapped
+        assert single.cfg.gait == batched.cfg.gait == str(path)

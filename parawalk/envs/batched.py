@@ -31,8 +31,8 @@ import numpy as np
 from gymnasium.utils import seeding
 
 from parawalk.envs.config import TaskCfg
-from parawalk.envs.task import StepResult, WalkTask
-from parawalk.envs.walk_env import check_actions, task_config
+from parawalk.envs.task import STEP_ONLY_INFO, StepResult, WalkTask
+from parawalk.envs.walk_env import check_actions, gait_object, task_config
 
 
 class BatchedWalkEnv(gym.vector.VectorEnv):
@@ -73,7 +73,7 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         self.task = WalkTask(
             cfg,
             num_envs,
-            gait=None if gait is None or isinstance(gait, str) else gait,
+            gait=gait_object(gait),
             backend=backend,
             nthread=num_threads,
         )
@@ -157,32 +157,12 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
     def _step_info(self, r: StepResult) -> dict[str, Any]:
         """The batched info of a step, every world."""
         all_ = np.ones(self.num_envs, bool)
-        qpos = self.task.physics.qpos
         info: dict[str, Any] = {
             "reward_terms": {**r.reward_terms, **{f"_{k}": all_ for k in r.reward_terms}},
             "observations": {"critic": r.observations["critic"], "_critic": all_},
-            "time": self.task.time.copy(),
-            "speed_command": self.task.command.copy(),
-            "phase": r.phase.copy(),
-            "closure_pos": r.closure_pos,
-            "closure_rot": r.closure_rot,
-            "envelope_excess": r.envelope_excess,
-            "base_height": qpos[:, 2].copy(),
-            "unstable": r.unstable,
-            "termination": r.termination,
         }
-        for key in (
-            "time",
-            "speed_command",
-            "phase",
-            "closure_pos",
-            "closure_rot",
-            "envelope_excess",
-            "base_height",
-            "unstable",
-            "termination",
-        ):
-            info[f"_{key}"] = all_
+        for key, values in self.task.step_info(r).items():
+            info[key], info[f"_{key}"] = values, all_
         return info
 
     def _info(
@@ -196,37 +176,22 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         the reset worlds as a vector env's autoreset does: the reset info replaces the step's,
         whose keys the reset does not give stay unmasked there)."""
         n = self.num_envs
+        reset = self.task.reset_info(ids)
         if not keep_step:
-            info = {
-                "reward_terms": {},
-                "observations": {"critic": np.zeros((n, groups["critic"].shape[1]), np.float32)},
-                "time": np.zeros(n),
-                "speed_command": np.zeros(n),
-                "phase": np.zeros(n),
-                "closure_pos": np.zeros(n),
-                "closure_rot": np.zeros(n),
-                "base_height": np.zeros(n),
-            }
+            critic = np.zeros((n, groups["critic"].shape[1]), np.float32)
+            info = {"reward_terms": {}, "observations": {"critic": critic}}
+            info |= {key: np.zeros(n, values.dtype) for key, values in reset.items()}
         info["observations"]["critic"] = info["observations"]["critic"].copy()
         info["observations"]["critic"][ids] = groups["critic"]
         info["observations"]["_critic"] = np.ones(n, bool)
-        pos, rot = self.task.sensors.closure(self.task.sensordata[ids])
-        ref = self.task.reference_states(ids=ids)
-        for key, values in (
-            ("time", self.task.time[ids]),
-            ("speed_command", self.task.command[ids]),
-            ("phase", ref.phase),
-            ("closure_pos", pos),
-            ("closure_rot", rot),
-            ("base_height", self.task.physics.qpos[ids, 2]),
-        ):
+        for key, values in reset.items():
             info[key] = info[key].copy()
             info[key][ids] = values
             info[f"_{key}"] = np.ones(n, bool)
         # the reset worlds' info has no step entries
         stepped = np.ones(n, bool)
         stepped[ids] = False
-        for key in ("envelope_excess", "unstable", "termination"):
+        for key in STEP_ONLY_INFO:
             if key in info:
                 info[f"_{key}"] = info[f"_{key}"] & stepped
         terms = info["reward_terms"]

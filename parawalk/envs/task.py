@@ -79,6 +79,10 @@ class StepResult:
     envelope_excess: np.ndarray
 
 
+#: the info entries of a step that a reset does not give (:meth:`WalkTask.step_info`)
+STEP_ONLY_INFO = ("envelope_excess", "unstable", "termination")
+
+
 def _rows(ref: ReferenceState, rows: slice) -> ReferenceState:
     """The worlds ``rows`` of a batched reference state."""
     return ReferenceState(
@@ -391,6 +395,36 @@ class WalkTask:
             closure_rot=closure_rot,
             envelope_excess=envelope_excess,
         )
+
+    # ----- infos ---------------------------------------------------------------------------
+    def step_info(self, result: StepResult) -> dict[str, np.ndarray]:
+        """The per-world entries of a step's info, every world (beside ``reward_terms`` and
+        ``observations``): the entries of :meth:`reset_info` at the new state, then
+        :data:`STEP_ONLY_INFO`."""
+        return {
+            **self._state_info(slice(None), result.phase, result.closure_pos, result.closure_rot),
+            "envelope_excess": result.envelope_excess,
+            "unstable": result.unstable,
+            "termination": result.termination,
+        }
+
+    def reset_info(self, ids: np.ndarray) -> dict[str, np.ndarray]:
+        """The per-world entries of the info of worlds ``ids`` just reset: reference time,
+        commanded speed, gait phase, loop opening and rotation error, base height."""
+        pos, rot = self.sensors.closure(self.sensordata[ids])
+        return self._state_info(ids, self.reference_states(ids=ids).phase, pos, rot)
+
+    def _state_info(
+        self, ids: np.ndarray | slice, phase: np.ndarray, pos: np.ndarray, rot: np.ndarray
+    ) -> dict[str, np.ndarray]:
+        return {
+            "time": self.time[ids].copy(),
+            "speed_command": self.command[ids].copy(),
+            "phase": np.array(phase, dtype=float, copy=True),
+            "closure_pos": pos,
+            "closure_rot": rot,
+            "base_height": self.physics.qpos[ids, 2].copy(),
+        }
 
     # ----- internals ---------------------------------------------------------------------------
     def _set_models(self) -> None:

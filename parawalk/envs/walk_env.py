@@ -46,6 +46,13 @@ def task_config(
     return dataclasses.replace(cfg, **overrides)
 
 
+def gait_object(gait: Any) -> Any:
+    """The in-memory reference of a ``gait`` shortcut argument (a ``ReferenceGait`` or a
+    reference motion), ``None`` for a file (``str`` or ``Path``: it goes into the task's
+    configuration, :func:`task_config`) or none."""
+    return None if gait is None or isinstance(gait, str | Path) else gait
+
+
 def check_actions(actions: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     """``actions`` if of ``shape`` and finite.
 
@@ -206,7 +213,7 @@ class WalkEnv(gym.Env):
         self.cfg = cfg
         self.render_mode = render_mode
         self.width, self.height = width, height
-        self.task = WalkTask(cfg, 1, gait=None if isinstance(gait, str | Path) else gait)
+        self.task = WalkTask(cfg, 1, gait=gait_object(gait))
         self.robot, self.model, self.reference = (
             self.task.robot,
             self.task.model,
@@ -332,15 +339,7 @@ class WalkEnv(gym.Env):
         info = {
             "reward_terms": {k: float(v[0]) for k, v in result.reward_terms.items()},
             "observations": {"critic": result.observations["critic"][0]},
-            "time": float(self.task.time[0]),
-            "speed_command": self.speed_command,
-            "phase": float(result.phase[0]),
-            "closure_pos": float(result.closure_pos[0]),
-            "closure_rot": float(result.closure_rot[0]),
-            "envelope_excess": float(result.envelope_excess[0]),
-            "base_height": float(self.task.physics.qpos[0, 2]),
-            "unstable": bool(result.unstable[0]),
-            "termination": str(result.termination[0]),
+            **_first(self.task.step_info(result)),
         }
         if self.render_mode == "human":
             self.render()
@@ -373,16 +372,10 @@ class WalkEnv(gym.Env):
 
     def _info(self, groups: dict[str, np.ndarray]) -> dict[str, Any]:
         """The info of a reset."""
-        pos, rot = self.task.sensors.closure(self.task.sensordata[:1])
         return {
             "reward_terms": {},
             "observations": {"critic": groups["critic"][0]},
-            "time": float(self.task.time[0]),
-            "speed_command": self.speed_command,
-            "phase": float(self.reference_state().phase),
-            "closure_pos": float(pos[0]),
-            "closure_rot": float(rot[0]),
-            "base_height": float(self.task.physics.qpos[0, 2]),
+            **_first(self.task.reset_info(np.zeros(1, dtype=int))),
         }
 
     # ----- rendering -----------------------------------------------------------------------
@@ -429,3 +422,11 @@ WalkEnv.__doc__ = WalkEnv.__doc__.replace(
         "    ",
     ).lstrip(),
 )
+
+
+def _first(entries: dict[str, np.ndarray]) -> dict[str, Any]:
+    """The first world's value of each per-world info entry, as a Python scalar."""
+    return {
+        key: values[0].item() if hasattr(values[0], "item") else values[0]
+        for key, values in entries.items()
+    }
