@@ -23,7 +23,7 @@ NEXT_STEPS = """\
 Next:
   parawalk compare -o results/compare              the paper's whole comparison (15 min on 2 cores)
   parawalk train --preset warm --task.actuation complete --train.algo rsl-rl --train.steps 600000
-                                                   a warm-started PPO run (about half an hour)
+                                                   a warm-started PPO run (13 min on 2 cores)
   parawalk COMMAND --help                          every option of a command, with its default"""
 
 

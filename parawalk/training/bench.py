@@ -42,8 +42,8 @@ per-control summaries with 95 % intervals across seeds, bench config, versions),
 
 Every cell is a :class:`~parawalk.training.config.RunCfg`: the bench's ``task`` with the cell's
 control (its actuation, reference and randomisation), and its ``scratch`` or ``warm`` training
-configuration (each the :func:`preset` of that start with the bench's batch and selection
-settings) with the cell's seed and budget.
+configuration (by default the :func:`preset` of that start, as ``parawalk train --preset``
+trains) with the cell's seed and budget.
 """
 
 from __future__ import annotations
@@ -95,20 +95,6 @@ CONTROLS = {
 CONTROL_RANDOMIZATION = RandomizationCfg(enabled=True, max_latency_steps=4)
 
 
-def bench_train(init: Init) -> TrainCfg:
-    """The bench's training configuration of a start: its :func:`preset` with 4096-transition
-    batches (32 x 128), a checkpoint every 2 iterations and a selection every 6 on 3 episodes."""
-    base = preset(init)
-    return dataclasses.replace(
-        base,
-        num_envs=32,
-        checkpoint_every=2,
-        select_every=6,
-        select_episodes=3,
-        ppo=dataclasses.replace(base.ppo, n_steps=128),
-    )
-
-
 @dataclass(frozen=True)
 class BenchCfg:
     """A comparison of PPO set-ups (see the module docstring for the measured quantities)."""
@@ -131,10 +117,11 @@ class BenchCfg:
     eval_seeds: int = 10
     #: the task of every cell (its actuation is the cell's)
     task: TaskCfg = field(default_factory=TaskCfg)
-    #: training configuration of the scratch cells (algo, seed and steps are the cell's)
-    scratch: TrainCfg = field(default_factory=lambda: bench_train("scratch"))
-    #: training configuration of the warm cells
-    warm: TrainCfg = field(default_factory=lambda: bench_train("warm"))
+    #: training configuration of the scratch cells (algo, seed and steps are the cell's): the
+    #: ``scratch`` preset, as ``parawalk train --preset scratch`` trains
+    scratch: TrainCfg = field(default_factory=lambda: preset("scratch"))
+    #: training configuration of the warm cells: the ``warm`` preset
+    warm: TrainCfg = field(default_factory=lambda: preset("warm"))
 
     def __post_init__(self) -> None:
         unknown = [c for c in self.controls if c not in CONTROLS]

@@ -81,7 +81,7 @@ class PpoCfg:
     #: 1.4 per step and ``gamma`` 0.99, raw values reach 100, scaled by 0.1 they reach 10
     reward_scale: float = 0.1
     #: steps per environment and per PPO iteration (batch = ``num_envs * n_steps``)
-    n_steps: int = 256
+    n_steps: int = 128
 
     def __post_init__(self) -> None:
         _check_positive(
@@ -165,8 +165,9 @@ class TrainCfg:
     steps: int = 200_000
     #: seed of the networks, the environments and the sampling
     seed: int = 0
-    #: parallel environments; the main knob for a GPU or a cluster
-    num_envs: int = 4
+    #: parallel environments; the main knob for a GPU or a cluster (32 batched worlds fill
+    #: two cores)
+    num_envs: int = 32
     #: torch device of the learner (``"cpu"``, ``"cuda"``, ``"cuda:1"``...)
     device: str = "cpu"
     #: ``"batched"`` (every world in one :class:`~parawalk.envs.batched.BatchedWalkEnv`, the
@@ -179,16 +180,16 @@ class TrainCfg:
     #: CPU threads torch may use (1 on a shared machine)
     torch_threads: int = 1
     #: PPO iterations between atomic checkpoints (``--resume`` loses at most this many)
-    checkpoint_every: int = 5
+    checkpoint_every: int = 2
     #: PPO iterations between evaluations of the deterministic policy on ``select_episodes``
     #: episodes from the start of the reference, on the ``select_robot`` model (at the next
     #: checkpoint); the best policy so far (longest time walked, then smallest distance to the
     #: reference base) is kept in ``<run>/best``, since PPO's last policy is not its best. 0 turns
     #: the selection off; it needs the walking environment, whose time walked it measures
-    select_every: int = 10
+    select_every: int = 6
     #: episodes of each selection evaluation (seeds distinct from ``parawalk eval``'s, so the
     #: reported evaluation is not the one that chose)
-    select_episodes: int = 2
+    select_episodes: int = 3
     #: robot model the selection walks the policy on: ``"complete"``, the one every policy is
     #: deployed on (a simplified-model policy through closed-loop inverse kinematics, as
     #: ``parawalk eval`` runs it), or ``"simplified"`` for a simplified run scored on its own
