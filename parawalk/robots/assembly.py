@@ -15,19 +15,21 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from parawalk.robots.loader import read_robot
 from parawalk.robots.mjcf_writer import Actuator, Body, Closure, write_mjcf
 from parawalk.robots.robot import Robot
+from parawalk.robots.spec import RobotCfg
 
 
-def draft_robot(name: str, root: Body, closures: list[Closure], actuators: list[Actuator]) -> Robot:
+def draft_robot(
+    cfg: RobotCfg, root: Body, closures: list[Closure], actuators: list[Actuator]
+) -> Robot:
     """The complete model of a description, read from a draft MJCF without keyframe (its
     ``q0`` is Pinocchio's neutral configuration)."""
-    from parawalk.robots import load_from_file
-
     with tempfile.TemporaryDirectory() as tmp:
         draft = Path(tmp) / "draft.xml"
-        draft.write_text(write_mjcf(name, root, closures, actuators))
-        return load_from_file(draft, name, "complete", q0=None)
+        draft.write_text(write_mjcf(cfg.name, root, closures, actuators))
+        return read_robot(draft, cfg, "complete", q0=None)
 
 
 def nominal_pose(

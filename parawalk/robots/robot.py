@@ -3,7 +3,7 @@
 One MJCF file per variant is the source that both engines read: MuJoCo directly, Pinocchio's
 kinematic tree through its MJCF parser. The loop closures are not the parser's: each of MuJoCo's
 compiled welds becomes a 6D ``RigidConstraintModel`` between the Pinocchio joints of its two
-bodies, each connect a 3D one (:func:`parawalk.robots.loop_closures`). The file's ``home``
+bodies, each connect a 3D one (:func:`parawalk.robots.loader.loop_closures`). The file's ``home``
 keyframe is the nominal closed configuration.
 
 Conventions between the engines: Pinocchio stores quaternions (x, y, z, w), MuJoCo (w, x, y, z);
@@ -38,7 +38,7 @@ class Robot:
         model: Pinocchio model (free-flyer base).
         closures: loop closures (``RigidConstraintModel``, LOCAL), one per MJCF weld (6D) or
             connect (3D), named after it and built from MuJoCo's compiled equality
-            (:func:`parawalk.robots.loop_closures`).
+            (:func:`parawalk.robots.loader.loop_closures`).
         mj_model: MuJoCo model.
         actuated_joints: names of the joints that carry actuators (the 12 motors for
             ``complete``, the 12 serial joints for ``simplified``), in actuator order.

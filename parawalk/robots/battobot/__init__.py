@@ -61,7 +61,7 @@ def generate(out_dir: Path = ASSET_DIR) -> dict[str, str]:
     """Build both variants' MJCF text from the description (and write them to ``out_dir``)."""
     root, welds, actuators = build_robot()
     header = "Generated from parawalk/robots/battobot/description.py: edit that file, not this one."
-    robot = draft_robot(ROBOT_NAME, root, welds, actuators)
+    robot = draft_robot(ROBOT_CFG, root, welds, actuators)
     q = nominal_pose(robot, NOMINAL_SERIAL, lambda q: close_loops(robot, q))
     qpos = robot.q_to_qpos(q)
 

@@ -70,7 +70,7 @@ def generate(out_dir: Path = ASSET_DIR) -> dict[str, str]:
     """Build the MJCF text of the complete model from the description (and write it)."""
     root, closures, actuators, rods = build_robot()
     header = "Generated from parawalk/robots/wallaby/description.py: edit that file, not this one."
-    robot = draft_robot(ROBOT_NAME, root, closures, actuators)
+    robot = draft_robot(ROBOT_CFG, root, closures, actuators)
     q = nominal_pose(robot, NOMINAL_SERIAL, lambda q: close_loops(robot, q, rods))
     text = write_mjcf(
         ROBOT_NAME, root, closures, actuators, keyframe=robot.q_to_qpos(q), header_comment=header
