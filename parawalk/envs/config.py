@@ -15,7 +15,8 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from parawalk.envs.observations import group_terms
-from parawalk.gaits.reference_gait import SPEED_LIBRARY, Motion, default_gait_path
+from parawalk.gaits.preparation import shipped_gait, shipped_library
+from parawalk.gaits.reference_gait import Motion
 from parawalk.robots import DEFAULT_ROBOT, Variant, robot_cfg
 
 
@@ -255,17 +256,20 @@ class TaskCfg:
         """The gait files the task's reference is made of on ``variant`` (default: the
         actuation): ``command.gaits``, else the robot's shipped speed library, for a commanded
         speed; ``gait``, else the robot's shipped ``motion`` (the climb of ``stair_height`` for
-        the stairs), otherwise; empty for the standing reference."""
+        the stairs), otherwise; empty for the standing reference, which a robot that ships no
+        walk also has (:func:`parawalk.gaits.preparation.shipped_gait`, whose
+        ``FileNotFoundError`` a missing shipped climb or motion raises)."""
         variant = variant or self.actuation
         if self.command.speed_range is not None:
             if self.command.gaits:
                 return self.command.gaits
-            return tuple(str(default_gait_path(variant, self.robot, m)) for m in SPEED_LIBRARY)
+            return tuple(str(path) for path in shipped_library(variant, self.robot))
         if self.gait == "standing":
             return ()
         if self.gait is not None:
             return (self.gait,)
-        return (str(default_gait_path(variant, self.robot, self.motion, self.stair_height)),)
+        shipped = shipped_gait(variant, self.robot, self.motion, self.stair_height)
+        return () if shipped is None else (str(shipped),)
 
     @property
     def max_episode_steps(self) -> int | None:

@@ -22,13 +22,16 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from parawalk.gaits.extend import cycle_starts, extend_gait
-from parawalk.gaits.feasibility import Feasibility, InfeasibleGaitError, gait_feasibility
+from parawalk.gaits.feasibility import Feasibility, gait_feasibility
+from parawalk.gaits.preparation import (
+    check_feasible,
+    prepared_gait,
+    shipped_gait,
+    shipped_library,
+)
 from parawalk.gaits.reference_gait import (
-    SPEED_LIBRARY,
     ReferenceGait,
     cycle_phase,
-    default_gait_path,
 )
 from parawalk.robots import Robot
 from parawalk.robots.closed_loop_kinematics import closure_jacobian
@@ -369,21 +372,6 @@ def standing(robot: Robot, duration: float = 10.0, dt: float = 0.015) -> Referen
 _FILE_REFERENCES: dict[tuple, tuple[Feasibility, ReferenceMotion]] = {}
 
 
-def check_feasible(verdict: Feasibility, source: str = "the gait") -> None:
-    """Refuse a gait (read from ``source``) whose verdict is infeasible: its mark, or, for a file
-    written before the mark, its solver status and checks
-    (:func:`parawalk.gaits.feasibility.gait_feasibility`).
-
-    Raises:
-        InfeasibleGaitError: naming ``source``, the reasons and how to use it anyway.
-    """
-    if not verdict.feasible:
-        raise InfeasibleGaitError(
-            f"{source} is marked infeasible: {'; '.join(verdict.reasons)}; to imitate it anyway "
-            "set TaskCfg.allow_infeasible_reference (--task.allow-infeasible-reference)"
-        )
-
-
 def load_reference(
     source: Any,
     robot: Robot,
@@ -417,20 +405,7 @@ def load_reference(
     if isinstance(source, ReferenceMotion | SpeedLibrary):
         return source
     if source is None:
-        path = default_gait_path(robot.variant, robot.name, motion, stair_height)
-        if not path.is_file() and motion == "stairs":
-            raise FileNotFoundError(
-                f"no shipped climb of {stair_height} m stairs for the {robot.name} "
-                f"{robot.variant} model ({path.name}); solve one with `parawalk gait --variant "
-                f"{robot.variant} --stair-height {stair_height} --gait.n-steps 6 -o stairs.npz` "
-                "and give it as the gait"
-            )
-        if not path.is_file() and motion != "walk":
-            raise FileNotFoundError(
-                f"no shipped {motion!r} reference for the {robot.name} {robot.variant} model "
-                f"({path.name}): give a gait file"
-            )
-        source = path if path.is_file() else "standing"
+        source = shipped_gait(robot.variant, robot.name, motion, stair_height) or "standing"
     if isinstance(source, str) and source == "standing":
         return standing(robot, duration)
     if isinstance(source, str | Path):
@@ -449,11 +424,7 @@ def load_reference(
             motion = load_reference(gait, robot, duration, extend, allow_infeasible=True)
             _FILE_REFERENCES[key] = verdict, motion
         return motion
-    if not allow_infeasible:
-        check_feasible(gait_feasibility(source.metadata))
-    if extend and (source.variant or robot.variant) == robot.variant and cycle_starts(source):
-        source = extend_gait(source, robot, duration)  # unchanged when already long enough
-    return from_gait(source, robot)
+    return from_gait(prepared_gait(source, robot, duration, extend, allow_infeasible), robot)
 
 
 def load_library(
@@ -472,7 +443,7 @@ def load_library(
         InfeasibleGaitError: a walk is marked infeasible and ``allow_infeasible`` is false.
     """
     if not sources:
-        sources = tuple(default_gait_path(robot.variant, robot.name, m) for m in SPEED_LIBRARY)
+        sources = shipped_library(robot.variant, robot.name)
         missing = [p.name for p in sources if not p.is_file()]
         if missing:
             raise FileNotFoundError(
