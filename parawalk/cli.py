@@ -30,8 +30,6 @@ import contextlib
 import dataclasses
 import importlib
 import io
-import os
-import re
 import sys
 from typing import Any
 
@@ -164,28 +162,36 @@ def parse(name: str, argv: list[str]) -> Any:
 
 def _parse_reporting_values(name: str, argv: list[str]) -> Any:
     """:func:`parse`, with a value that a configuration refuses (its ``__post_init__``'s
-    ``ValueError``, which tyro reports in a box) turned into a ``ValueError`` of one line; tyro's
-    other reports (unknown or malformed options, with its suggestions) are passed on as they are."""
+    ``ValueError``, which tyro reports in a box of its own) raised as that ``ValueError``; tyro's
+    other reports (unknown or malformed options, with its suggestions) are passed on as they are.
+
+    The refusal is the ``ValueError`` that tyro's exit was raised from (the exception chain
+    that Python keeps), so no report is read back."""
     if "-h" in argv or "--help" in argv:  # the help, at the terminal's width
         return parse(name, argv)
     buffer = io.StringIO()
-    columns = os.environ.get("COLUMNS")
-    os.environ["COLUMNS"] = "1000"  # one line per message in tyro's report
     try:
         with contextlib.redirect_stderr(buffer):
             return parse(name, argv)
-    except SystemExit:
-        report = buffer.getvalue()
-        refused = re.search(r"Error parsing \S+: (.+?)[\s│]*$", report, re.MULTILINE)
-        if refused:
-            raise ValueError(refused.group(1)) from None
-        sys.stderr.write(report)
+    except SystemExit as exc:
+        refused = _refusal(exc)
+        if refused is not None:
+            raise refused from None
+        sys.stderr.write(buffer.getvalue())
         raise
-    finally:
-        if columns is None:
-            os.environ.pop("COLUMNS", None)
-        else:
-            os.environ["COLUMNS"] = columns
+
+
+def _refusal(exc: BaseException) -> ValueError | None:
+    """The innermost ``ValueError`` in the chain of exceptions ``exc`` was raised during, if
+    any: the configuration's refusal behind a tyro exit."""
+    found, seen = None, set()
+    cause = exc.__context__
+    while cause is not None and id(cause) not in seen:
+        seen.add(id(cause))
+        if isinstance(cause, ValueError):
+            found = cause
+        cause = cause.__context__
+    return found
 
 
 def main(argv: list[str] | None = None) -> int:
