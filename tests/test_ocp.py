@@ -265,7 +265,7 @@ def test_unconverged_cases_are_marked_and_left_out_of_the_findings() -> None:
         # a complete solution whose loops drifted open is not the robot's either
         _record("com_weight", "complete", com_weight=10.0, com=7.0, loops=0.2),
     ]
-    text = "\n".join(findings(records))
+    text = "\n".join(f.line() for f in findings(records))
     assert "40.0 mm (simplified) vs 10.0 mm (complete)" in text  # 9.0 m is not in the span
     results = {
         "robot": DEFAULT_ROBOT,
@@ -292,7 +292,7 @@ def test_the_stairs_finding_names_each_valid_climb_by_its_height() -> None:
         _record("stairs", "simplified", stair_height=0.02),
         unlifted,
     ]
-    line = next(f for f in findings(records) if f.startswith("5."))
+    line = next(f.line() for f in findings(records) if f.number == 5)
     assert "complete 0.02 m: 1.40; simplified 0.02 m: 1.40, 0.05 m: 2.20;" in line
     assert "lift onto the linkages except at 0.05 m" in line
     assert "**partly reproduces**" in line  # the complete model did not use a higher ratio

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import gzip
 import json
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -39,8 +40,10 @@ def read_results(path: str | Path) -> dict[str, Any]:
 
 
 def write_report(results: dict[str, Any], folder: str | Path, plot: bool = True) -> Path:
-    """Write ``summary.md`` (and, with ``plot``, the figures) of ``results`` into ``folder``;
-    without ``plot`` the summary lists the figures already there. Returns the summary's path."""
+    """Write ``summary.md``, ``findings.md`` (the findings table and the verdicts' line,
+    which ``docs/ocp.md`` and the README quote) and, with ``plot``, the figures of ``results``
+    into ``folder``; without ``plot`` the summary lists the figures already there. Returns the
+    summary's path."""
     folder = Path(folder)
     if plot:
         figures = make_figures(results["cases"], folder)
@@ -49,6 +52,9 @@ def write_report(results: dict[str, Any], folder: str | Path, plot: bool = True)
     path = folder / "summary.md"
     with atomic_open(path) as f:
         f.write(summary_markdown(results, figures))
+    found = findings(results["cases"], results["robot"])
+    with atomic_open(folder / "findings.md") as f:
+        f.write(findings_markdown(found) + "\n\n" + verdicts_line(found) + "\n")
     return path
 
 
@@ -229,12 +235,45 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
     return figures
 
 
-def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[str]:
-    """The paper's findings 1-6, each with the numbers of this run on ``robot`` and a verdict."""
+@dataclass(frozen=True)
+class Finding:
+    """One of the paper's findings on this run: its claims, each with the rule that decides it.
+
+    Attributes:
+        number: the finding's number (1 to 6, ``docs/ocp.md``'s order).
+        paper: what the paper reports.
+        measured: this run's numbers.
+        claims: (the claim and the rule that decides it, whether it holds) for each part of the
+            finding.
+    """
+
+    number: int
+    paper: str
+    measured: str
+    claims: tuple[tuple[str, bool], ...]
+
+    @property
+    def verdict(self) -> str:
+        """``"reproduces"`` when every claim holds, ``"does not reproduce"`` when none does,
+        else ``"partly reproduces"``."""
+        held = [ok for _, ok in self.claims]
+        if all(held):
+            return "reproduces"
+        return "partly reproduces" if any(held) else "does not reproduce"
+
+    def line(self) -> str:
+        """The finding as a line of the summary."""
+        claims = "; ".join(f"{text}: {'holds' if ok else 'fails'}" for text, ok in self.claims)
+        return f"{self.number}. {self.measured} {claims}. Finding {self.number} **{self.verdict}**."
+
+
+def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
+    """The paper's findings 1-6 that this run's results measure, each with the numbers of this
+    run on ``robot``, its claims and the rules that decide them (:attr:`Finding.verdict`)."""
     cfg = robot_cfg(robot)
     link = _watched(cfg)
     lowest = f"{link.name}_min"
-    out: list[str] = []
+    out: list[Finding] = []
     ref_c = _select(records, "reference", "complete")
     ref_s = _select(records, "reference", "simplified")
     if ref_c and ref_s:
@@ -242,26 +281,46 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[str]:
         hc, hs = c["metrics"]["com_height_mean"], s["metrics"]["com_height_mean"]
         mc, ms = c["metrics"]["com_height_max"], s["metrics"]["com_height_max"]
         dist = (c["metrics"]["distance"], s["metrics"]["distance"])
-        verdict = "reproduces" if hs > hc + 0.005 else "does not reproduce"
         out.append(
-            f"1. Reference walk: CoM height mean {hs:.3f} m (simplified) vs {hc:.3f} m "
-            f"(complete), max {ms:.3f} vs {mc:.3f} m; distance walked {dist[1]:.2f} vs "
-            f"{dist[0]:.2f} m. Finding 1 (simplified raises the CoM) **{verdict}**."
+            Finding(
+                1,
+                "flat walk at 0.5 m/s: alike feet, but the simplified model raises the CoM",
+                f"Reference walk: CoM height mean {hs:.3f} m (simplified) vs {hc:.3f} m "
+                f"(complete), max {ms:.3f} vs {mc:.3f} m; distance walked {dist[1]:.2f} vs "
+                f"{dist[0]:.2f} m.",
+                (
+                    (
+                        "the simplified mean CoM is more than 5 mm above the complete one",
+                        hs > hc + 0.005,
+                    ),
+                    (
+                        "the feet walk alike (distances within 5 %)",
+                        abs(dist[1] - dist[0]) <= 0.05 * dist[0],
+                    ),
+                ),
+            )
         )
     sweeps = {v: _sweep(records, "com_weight", v, "com_weight") for v in VARIANTS}
     if all(len(r) > 1 for r in sweeps.values()):
         span = {
             v: np.ptp([r["metrics"]["com_height_mean"] for r in recs]) for v, recs in sweeps.items()
         }
-        verdict = (
-            "reproduces" if span["simplified"] > 2 * span["complete"] else "does not reproduce"
-        )
         out.append(
-            f"2. CoM-height weight sweep: mean CoM height spans "
-            f"{1e3 * span['simplified']:.1f} mm (simplified) vs "
-            f"{1e3 * span['complete']:.1f} mm (complete) over weights "
-            f"{[r['case']['com_weight'] for r in sweeps['complete']]}. Finding 2 "
-            f"(simplified sensitive, complete robust) **{verdict}**."
+            Finding(
+                2,
+                "the simplified CoM height depends strongly on the CoM-height weight; the "
+                "complete model is robust to it",
+                f"CoM-height weight sweep: mean CoM height spans "
+                f"{1e3 * span['simplified']:.1f} mm (simplified) vs "
+                f"{1e3 * span['complete']:.1f} mm (complete) over weights "
+                f"{[r['case']['com_weight'] for r in sweeps['complete']]}.",
+                (
+                    (
+                        "the simplified span is more than twice the complete one",
+                        bool(span["simplified"] > 2 * span["complete"]),
+                    ),
+                ),
+            )
         )
         knee_s = [_knee_peak(r) for r in sweeps["simplified"]]
         knee_c = [_knee_peak(r) for r in sweeps["complete"]]
@@ -269,18 +328,27 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[str]:
         ratio_c = max(_ratio_max(r) for r in sweeps["complete"])
         flex_s = min(r["metrics"][lowest] for r in sweeps["simplified"])
         flex_c = min(r["metrics"][lowest] for r in sweeps["complete"])
-        verdict = (
-            "reproduces"
-            if np.nanmax(knee_s) > 1.1 * np.nanmax(knee_c) and ratio_s > ratio_c
-            else "does not reproduce"
-        )
         out.append(
-            f"3. Knee motor: peak torque of the lifted simplified solutions "
-            f"{np.nanmax(knee_s):.1f} Nm vs {np.nanmax(knee_c):.1f} Nm for the complete "
-            f"ones; largest knee reduction ratio used {ratio_s:.2f} vs {ratio_c:.2f}; "
-            f"straightest knee {flex_s:.3f} vs {flex_c:.3f} rad (dead centre "
-            f"{link.dead_centres[0]:.3f}). Finding 3 (the simplified model drives the knee "
-            f"toward its singularity and a torque peak) **{verdict}**."
+            Finding(
+                3,
+                "the simplified model stretches the leg toward the linkage singularity, which "
+                "gives a knee-motor torque peak once lifted; the complete model avoids it",
+                f"Knee motor: peak torque of the lifted simplified solutions "
+                f"{np.nanmax(knee_s):.1f} Nm vs {np.nanmax(knee_c):.1f} Nm for the complete "
+                f"ones; largest knee reduction ratio used {ratio_s:.2f} vs {ratio_c:.2f}; "
+                f"straightest knee {flex_s:.3f} vs {flex_c:.3f} rad (dead centre "
+                f"{link.dead_centres[0]:.3f}).",
+                (
+                    (
+                        "the simplified model straightens the knee further, at a larger ratio",
+                        bool(flex_s < flex_c and ratio_s > ratio_c),
+                    ),
+                    (
+                        "its lifted knee-motor peak exceeds the complete one's by more than 10 %",
+                        bool(np.nanmax(knee_s) > 1.1 * np.nanmax(knee_c)),
+                    ),
+                ),
+            )
         )
     speeds = {v: _sweep(records, "speed", v, "speed") for v in VARIANTS}
     if all(len(r) > 1 for r in speeds.values()):
@@ -290,11 +358,13 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[str]:
             return float(np.polyfit(x, [r["metrics"]["com_height_mean"] for r in recs], 1)[0])
 
         by_speed = {r["case"]["speed"]: r for r in speeds["complete"]}
-        higher = [
-            r["metrics"]["com_height_mean"]
-            > by_speed[r["case"]["speed"]]["metrics"]["com_height_mean"]
+        pairs = [
+            (r, by_speed[r["case"]["speed"]])
             for r in speeds["simplified"]
             if r["case"]["speed"] in by_speed
+        ]
+        higher = [
+            s["metrics"]["com_height_mean"] > c["metrics"]["com_height_mean"] for s, c in pairs
         ]
         infeasible = [r["case"]["speed"] for r in speeds["simplified"] if not _lift_ok(r)]
         excess = {
@@ -303,32 +373,47 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[str]:
             if r["lifting"].get("max_range_excess", 0.0) > 0.0
         }
         effort = max(_peak_motor(r) for r in speeds["complete"])
-        ok = slope(speeds["complete"]) < 0 and slope(speeds["simplified"]) < 0 and all(higher)
-        verdict = (
-            "reproduces"
-            if ok and infeasible and min(infeasible) >= 0.6
-            else ("partly reproduces" if ok or infeasible else "does not reproduce")
-        )
+        # Fig. 9: the knee-motor peaks at each speed, lifted simplified against complete
+        knee = [(s["case"]["speed"], _knee_peak(s), _knee_peak(c)) for s, c in pairs if _lift_ok(s)]
+        knee_text = ", ".join(f"{v:g} m/s {ks:.1f} vs {kc:.1f}" for v, ks, kc in knee)
         out.append(
-            f"4. Speed sweep: CoM height slope {1e3 * slope(speeds['simplified']):.1f} mm "
-            f"per m/s (simplified) and {1e3 * slope(speeds['complete']):.1f} (complete); "
-            f"simplified higher at {sum(higher)}/{len(higher)} speeds; lifting infeasible "
-            f"at speeds {infeasible} (past the linkage's range by "
-            f"{ {k: round(v, 3) for k, v in excess.items()} } rad); complete peak motor "
-            f"torque at most {100 * effort:.0f} % of a limit. Finding 4 **{verdict}**."
+            Finding(
+                4,
+                "both walk lower when faster, the simplified one always higher; from 0.7 m/s "
+                "the simplified solution leaves the feasible range and cannot be lifted; the "
+                "complete model keeps motor effort reasonable, below the lifted simplified "
+                "knee-motor peaks (Fig. 9)",
+                f"Speed sweep: CoM height slope {1e3 * slope(speeds['simplified']):.1f} mm "
+                f"per m/s (simplified) and {1e3 * slope(speeds['complete']):.1f} (complete); "
+                f"simplified higher at {sum(higher)}/{len(higher)} speeds; lifting infeasible "
+                f"at speeds {infeasible} (past the linkage's range by "
+                f"{ {k: round(v, 3) for k, v in excess.items()} } rad); complete peak motor "
+                f"torque at most {100 * effort:.0f} % of a limit; knee-motor peak, lifted "
+                f"simplified vs complete (Nm): {knee_text}.",
+                (
+                    (
+                        "both models walk lower when faster",
+                        slope(speeds["complete"]) < 0 and slope(speeds["simplified"]) < 0,
+                    ),
+                    ("the simplified CoM is higher at every speed", all(higher)),
+                    (
+                        "the simplified walk fails to lift from 0.6 m/s up, and only there",
+                        bool(infeasible) and min(infeasible) >= 0.6,
+                    ),
+                    ("the complete motors stay within their limits at every speed", effort <= 1.0),
+                    (
+                        "the lifted simplified knee-motor peak exceeds the complete one at "
+                        "every lifted speed",
+                        bool(knee) and all(ks > kc for _, ks, kc in knee),
+                    ),
+                ),
+            )
         )
     stairs = {v: _sweep(records, "stairs", v, "stair_height") for v in VARIANTS}
     if all(stairs.values()):
         infeasible = [r["case"]["stair_height"] for r in stairs["simplified"] if not _lift_ok(r)]
-        ratio_c = [_ratio_max(r) for r in stairs["complete"]]
-        ratio_s = [_ratio_max(r) for r in stairs["simplified"]]
-        verdict = (
-            "reproduces"
-            if infeasible and max(ratio_c) >= max(ratio_s)
-            else "partly reproduces"
-            if infeasible or max(ratio_c) >= max(ratio_s)
-            else "does not reproduce"
-        )
+        ratio_c = {r["case"]["stair_height"]: _ratio_max(r) for r in stairs["complete"]}
+        both = [r for r in stairs["simplified"] if r["case"]["stair_height"] in ratio_c]
 
         def per_height(rows: list[dict]) -> str:
             return ", ".join(f"{r['case']['stair_height']:g} m: {_ratio_max(r):.2f}" for r in rows)
@@ -339,10 +424,27 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[str]:
             else "all lift onto the linkages"
         )
         out.append(
-            f"5. Stairs: largest knee ratio used per stair height, complete "
-            f"{per_height(stairs['complete'])}; simplified {per_height(stairs['simplified'])}; "
-            f"the simplified climbs {lifts}. "
-            f"Finding 5 **{verdict}**."
+            Finding(
+                5,
+                "stairs: the complete model uses a higher reduction ratio when torque is "
+                "needed; for higher steps the simplified model stretches its back leg into "
+                "infeasibility",
+                f"Stairs: largest knee ratio used per stair height, complete "
+                f"{per_height(stairs['complete'])}; simplified "
+                f"{per_height(stairs['simplified'])}; the simplified climbs {lifts}.",
+                (
+                    (
+                        "a simplified climb fails to lift onto the linkages",
+                        bool(infeasible),
+                    ),
+                    (
+                        "the complete model's largest knee ratio is higher at every height "
+                        "where both climbs are valid",
+                        bool(both)
+                        and all(ratio_c[r["case"]["stair_height"]] > _ratio_max(r) for r in both),
+                    ),
+                ),
+            )
         )
     if ref_c and ref_s and "lifted_costs" in ref_s[0]:
         cc, cl = ref_c[0]["costs"], ref_s[0]["lifted_costs"]
@@ -356,21 +458,44 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[str]:
             for _, motors in PAPER_PEAK_MOTORS
         )
         change = 100 * (u_l - u_c) / u_c if u_c else float("nan")
-        verdict = "reproduces" if change > 5 else "does not reproduce"
         out.append(
-            f"6. Lifted simplified vs complete optimum (reference walk, costs of the "
-            f"complete OCP): control cost {u_l:.2f} vs {u_c:.2f} ({change:+.0f} %; paper "
-            f"+24 %); CoP cost {cop_l:.3g} vs {cop_c:.3g} (paper ~20 000 vs ~2, in the "
-            f"authors' cost scaling); lifted peak torques {hip:.1f} Nm (hip pitch), "
-            f"{ankle:.1f} Nm (ankle motors) (paper ~85 and up to 68). Finding 6 "
-            f"**{verdict}**."
-        )
-    elif ref_s:
-        out.append(
-            "6. The reference simplified walk could not be lifted completely: "
-            + ref_s[0].get("lifting_report", "no lifting")
+            Finding(
+                6,
+                "lifted simplified vs complete optimum at the reference walk: control cost "
+                "+24 %, CoP cost about 20 000 vs 2, lifted peaks about 85 Nm (hip pitch) and "
+                "up to 68 Nm (ankle motors)",
+                f"Lifted simplified vs complete optimum (reference walk, costs of the "
+                f"complete OCP): control cost {u_l:.2f} vs {u_c:.2f} ({change:+.0f} %); CoP "
+                f"cost {cop_l:.3g} vs {cop_c:.3g} ({cop_l / cop_c:.0f} times; costs in this "
+                f"project's scaling); lifted peak torques {hip:.1f} Nm (hip pitch), "
+                f"{ankle:.1f} Nm (ankle motors).",
+                (
+                    ("the lifted control cost is more than 5 % higher", bool(change > 5)),
+                    (
+                        "the lifted CoP cost is more than 100 times higher",
+                        bool(cop_l > 100 * cop_c),
+                    ),
+                ),
+            )
         )
     return out
+
+
+def findings_markdown(found: list[Finding]) -> str:
+    """The findings table: the paper, this run, each claim with its rule, the verdict."""
+    lines = [
+        "| # | the paper | this run | claims (rule: holds or fails) | verdict |",
+        "|---|---|---|---|---|",
+    ]
+    for f in found:
+        claims = "; ".join(f"{text}: **{'holds' if ok else 'fails'}**" for text, ok in f.claims)
+        lines.append(f"| {f.number} | {f.paper} | {f.measured} | {claims} | {f.verdict} |")
+    return "\n".join(lines)
+
+
+def verdicts_line(found: list[Finding]) -> str:
+    """The verdicts in one line, finding by finding (the README's)."""
+    return "; ".join(f"finding {f.number} {f.verdict}" for f in found)
 
 
 def summary_markdown(results: dict, figures: dict[str, str]) -> str:
@@ -427,7 +552,7 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
         "## Paper findings",
         "",
     ]
-    lines += findings(records, results["robot"])
+    lines += [f.line() for f in findings(records, results["robot"])]
     lines += ["", "## Figures", ""] + [f"- {name}: `{path}`" for name, path in figures.items()]
     lifted = [r for r in _ok(records) if "lifting_report" in r]
     if lifted:
