@@ -341,6 +341,11 @@ def test_bench_table_and_curves(tmp_path: Path) -> None:
 
     shutil.rmtree(tmp_path / "runs")
     again = run_bench(cfg, tmp_path)
+    # the report of a partial bench: the recorded cells only, nothing trained
+    (tmp_path / "cells" / "simplified-warm-s1.json").unlink()
+    partial = run_bench(cfg, tmp_path, report_only=True)
+    assert [c["seed"] for c in partial["cells"]] == [0]
+    assert not (tmp_path / "runs").exists()
     for key in ("rows", "cells"):  # (as JSON: NaN, a threshold not reached, equals itself)
         assert json.dumps(again[key], sort_keys=True) == json.dumps(result[key], sort_keys=True)
 

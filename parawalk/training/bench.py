@@ -370,22 +370,33 @@ def plot_curves(result: dict[str, Any], path: Path) -> None:
     plt.close(fig)
 
 
-def run_bench(cfg: BenchCfg, out: str | Path) -> dict[str, Any]:
-    """Run every cell of ``cfg`` into ``out`` (those without a record); the result (also
-    written to ``out``)."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    # seed by seed, so that an interrupted bench has the same seeds of every control
+def bench_cells(cfg: BenchCfg) -> list[tuple[int, str, Init]]:
+    """The cells of ``cfg`` as (seed, control, start), seed by seed, so that an interrupted
+    bench has the same seeds of every control."""
     order = [
         (seed, control, init)
         for control in cfg.controls
         for init in cfg.inits
         for seed in range((cfg.warm_seeds or cfg.seeds) if init == "warm" else cfg.seeds)
     ]
+    return sorted(order, key=lambda cell: cell[0])
+
+
+def run_bench(cfg: BenchCfg, out: str | Path, report_only: bool = False) -> dict[str, Any]:
+    """Run every cell of ``cfg`` into ``out`` (those without a record), or with
+    ``report_only`` none (the cells recorded so far make the report); the result (also
+    written to ``out``)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
     cells = []
-    for seed, control, init in sorted(order, key=lambda cell: cell[0]):
+    for seed, control, init in bench_cells(cfg):
+        record_path = out / "cells" / f"{cell_name(control, init, seed)}.json"
+        if report_only and not record_path.is_file():
+            continue
         record = run_cell(cfg, control, init, seed, out)
         cells.append({"control": control, "init": init, "seed": seed, **record})
+    if not cells:
+        raise FileNotFoundError(f"no bench cell recorded in {out / 'cells'}")
     rows = [row for cell in cells for row in cell["rows"]]
     result = {
         "bench": to_dict(cfg),

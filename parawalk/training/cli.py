@@ -148,12 +148,14 @@ class Bench:
     """the cells: learner, budget, seeds, task and the two starts' training configurations"""
     out: Path = Path("results/bench_rl")
     """results folder (resumable: finished cells are kept)"""
+    report_only: bool = False
+    """train nothing: the report of the cells recorded so far"""
 
     def run(self) -> int:
-        """Run the missing cells and print the table."""
+        """Run the missing cells (none with --report-only) and print the table."""
         from parawalk.training.bench import format_table, run_bench
 
-        result = run_bench(self.cfg, self.out)
+        result = run_bench(self.cfg, self.out, report_only=self.report_only)
         print(format_table(result))
         print(f"results in {self.out}")
         return 0
