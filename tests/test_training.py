@@ -357,7 +357,8 @@ def test_bench_intervals_and_contrasts() -> None:
     mean, low, high = interval([1.0, 2.0, 3.0])
     # t(0.975, 2) = 4.303, s = 1, n = 3
     assert (mean, high - mean) == pytest.approx((2.0, 4.303 / np.sqrt(3)), abs=1e-3)
-    assert interval([2.5]) == (2.5, 2.5, 2.5)
+    mean, low, high = interval([2.5])
+    assert mean == 2.5 and np.isnan(low) and np.isnan(high)  # one seed: no interval
 
     def row(control: str, seed: int, duration: float) -> dict:
         return {
@@ -374,6 +375,9 @@ def test_bench_intervals_and_contrasts() -> None:
     rows += [row("complete_on_simplified_reference", k, d) for k, d in enumerate((2.0, 10.0, 6))]
     summary = {g["control"]: g for g in summarize(rows)}
     assert summary["simplified"]["contrast_with_complete"]  # 3.5 +- 1.2 against 10 +- 0
+    # one seed each: no interval, no contrast however far apart
+    one = summarize([row("complete", 0, 10.0), row("simplified", 0, 3.0)])
+    assert not any(g["contrast_with_complete"] for g in one)
     assert not summary["complete_on_simplified_reference"]["contrast_with_complete"]
     assert separated(summary["simplified"], summary["complete"])
 

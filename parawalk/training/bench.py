@@ -268,9 +268,10 @@ def summarize(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def separated(a: dict[str, Any], b: dict[str, Any], key: str = "duration_s") -> bool:
-    """Whether two summaries' 95 % intervals of ``key`` do not overlap (a contrast)."""
+    """Whether two summaries' 95 % intervals of ``key`` do not overlap (a contrast; never
+    with a single seed on either side, which has no interval)."""
     (a_low, a_high), (b_low, b_high) = a[f"{key}_ci95"], b[f"{key}_ci95"]
-    return a_high < b_low or b_high < a_low
+    return bool(a_high < b_low or b_high < a_low)
 
 
 def task_name(task: dict[str, Any]) -> str:
@@ -299,11 +300,14 @@ def format_table(result: dict[str, Any]) -> str:
     ]
     for g in result["summary"]:
         (d_low, d_high), (s_low, s_high) = g["duration_s_ci95"], g["success_rate_ci95"]
+        single = math.isnan(d_low)  # one seed: no interval
+        walked = f"{g['duration_s']:.2f}" + ("" if single else f" ({d_low:.2f} to {d_high:.2f})")
+        success = f"{100 * g['success_rate']:.0f} %" + (
+            "" if single else f" ({100 * s_low:.0f} to {100 * s_high:.0f})"
+        )
         lines.append(
-            f"| {g['control']} | {g['init']} | {g['robot']} | {g['seeds']} "
-            f"| {g['duration_s']:.2f} ({d_low:.2f} to {d_high:.2f}) "
-            f"| {100 * g['success_rate']:.0f} % ({100 * s_low:.0f} to {100 * s_high:.0f}) "
-            f"| {'yes' if g['contrast_with_complete'] else '-'} |"
+            f"| {g['control']} | {g['init']} | {g['robot']} | {g['seeds']} | {walked} "
+            f"| {success} | {'yes' if g['contrast_with_complete'] else '-'} |"
         )
     torque, speed = LINKAGE_PEAKS
     names = [link.name for link in robot_cfg(result["bench"]["task"]["robot"]).singular_linkages]
