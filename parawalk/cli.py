@@ -10,6 +10,7 @@ place they are defined. This file only assembles them:
 - ``parawalk gait``: a walking OCP (:mod:`parawalk.ocp.cli`);
 - ``parawalk compare``: the paper's comparison (:mod:`parawalk.experiments.cli`);
 - ``parawalk replay``: a gait in MuJoCo (:mod:`parawalk.envs.cli`);
+- ``parawalk mpc``: whole-body MPC walking the complete robot (:mod:`parawalk.mpc.cli`);
 - ``parawalk train`` / ``eval`` / ``export`` / ``bench`` / ``play``: PPO and its policies in
   MuJoCo (:mod:`parawalk.training.cli`);
 - ``parawalk demo``: the main job of the README.
@@ -38,6 +39,7 @@ COMMAND_MODULES = (
     "parawalk.ocp.cli",
     "parawalk.experiments.cli",
     "parawalk.envs.cli",
+    "parawalk.mpc.cli",
     "parawalk.training.cli",
     "parawalk.demo",
 )

@@ -2,7 +2,8 @@
 
 From the bottom: ``utils``; ``robots``; ``dynamics``; ``gaits``; ``ocp`` and ``envs`` side by
 side (neither imports the other); ``policies`` (on ``utils`` alone: a deployed policy needs
-neither the simulator nor the optimal control); ``experiments``; ``training``. A package's own
+neither the simulator nor the optimal control) and ``mpc`` (on both ``ocp`` and ``envs``) side
+by side; ``experiments``; ``training``. A package's own
 ``cli`` module is in its package's layer. On top, the command line that assembles them
 (``parawalk.cli``, ``parawalk.demo``, every ``__main__``) and the root package, which may import
 anything.
@@ -32,6 +33,7 @@ LAYERS = {
     "ocp": 4,
     "envs": 4,
     "policies": 5,
+    "mpc": 5,
     "experiments": 6,
     "training": 7,
 }

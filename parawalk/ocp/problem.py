@@ -354,12 +354,19 @@ class WalkingProblem:
         return costs
 
     def _terminal_model(self) -> crocoddyl.IntegratedActionModelEuler:
+        return self.state_terminal_model(self.terminal_reference())
+
+    def state_terminal_model(self, reference: np.ndarray) -> crocoddyl.IntegratedActionModelEuler:
+        """A terminal node in double support whose cost pulls the state toward ``reference``
+        (the terminal-state weight, the state cost's importances): the problem's own end, or the
+        end of a receding horizon, whose reference moves with it (its residual is
+        ``differential.costs.costs["terminal_state"].cost.residual``)."""
         st, nu = self.state, self.nu
         costs = crocoddyl.CostModelSum(st, nu)
         self._add(
             costs,
             "terminal_state",
-            crocoddyl.ResidualModelState(st, self.terminal_reference(), nu),
+            crocoddyl.ResidualModelState(st, np.asarray(reference, dtype=float), nu),
             self.weights.terminal_state,
             crocoddyl.ActivationModelWeightedQuad(self.state_weights()),
         )

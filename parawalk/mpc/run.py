@@ -1,0 +1,198 @@
+"""An MPC episode: the complete robot in MuJoCo walking a task's reference under
+:class:`~parawalk.mpc.RecedingHorizon`, with its scores (``parawalk mpc``).
+
+The reference is the task's complete-model OCP gait (:meth:`parawalk.envs.config.TaskCfg.
+gait_files`), lengthened by steady gait cycles to the episode's length and one horizon more
+(:func:`parawalk.gaits.extend.extend_gait`), and the walking problem is the gait's own
+(:meth:`parawalk.ocp.OcpCfg.from_gait`) with as many steps: the same contact schedule and
+costs, node by node. A climb is not lengthened: the episode ends with it, on its stairs.
+
+Each node of the gait is one tick: the plant's state is measured, the window re-solved, and
+its first control applied with its Riccati feedback at every physics step of the node
+(``MpcCfg.substeps``). The episode ends at ``duration`` or at a fall (the environments'
+height and tilt limits). :class:`MpcResult` holds the RL bench's metrics (time up, speed, peak
+torque and speed against the envelope, the straightest knee, the loop opening, the envelope's
+excess) and the ticks' solve times (median, 95th percentile, largest) with the real-time factor
+on this machine.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from parawalk.envs.config import TaskCfg, TerminationCfg
+from parawalk.envs.reference import from_gait
+from parawalk.envs.scene import Stairs
+from parawalk.gaits.extend import extend_gait
+from parawalk.gaits.reference_gait import ReferenceGait
+from parawalk.mpc.controller import MpcCfg, RecedingHorizon
+from parawalk.mpc.simulation import TorqueSim
+from parawalk.ocp.config import OcpCfg
+from parawalk.ocp.problem import WalkingProblem
+from parawalk.robots import Robot, load
+
+
+@dataclass(frozen=True)
+class PushCfg:
+    """A push on the base: ``force`` (N, world frame) for ``duration`` s from ``start`` s; its
+    impulse is ``force * duration``. A zero force (the default) is no push."""
+
+    force: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    start: float = 1.0
+    duration: float = 0.1
+
+
+@dataclass(frozen=True)
+class MpcRunCfg:
+    """An MPC episode."""
+
+    #: the task whose complete reference gait is walked (its robot, gait, stairs)
+    task: TaskCfg = field(default_factory=TaskCfg)
+    #: episode length (s)
+    duration: float = 10.0
+    #: the receding horizon
+    mpc: MpcCfg = field(default_factory=MpcCfg)
+    #: a push on the base (none by default)
+    push: PushCfg = field(default_factory=PushCfg)
+    #: the model's trunk mass scaled by this factor in the plant only (a model error)
+    trunk_mass_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not self.duration > 0.0:
+            raise ValueError(f"duration must be positive, not {self.duration}")
+        if self.task.command.speed_range is not None:
+            raise ValueError(
+                "MPC walks one reference gait: a commanded-speed task (command.speed_range) "
+                "has a library of them; give the task of one speed"
+            )
+        if not self.trunk_mass_scale > 0.0:
+            raise ValueError(f"trunk_mass_scale must be positive, not {self.trunk_mass_scale}")
+
+
+@dataclass
+class MpcResult:
+    """The scores of an episode (see the module docstring); ``solve_s`` per tick."""
+
+    duration_s: float
+    fell: bool
+    speed_mps: float
+    reference_speed_mps: float
+    peak_torque_ratio: float
+    peak_speed_ratio: float
+    knee_flexion_min_rad: float
+    closure_pos_m: float
+    envelope_excess_nm: float
+    solve_s: list[float]
+    wall_s: float
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated time over wall time."""
+        return self.duration_s / self.wall_s
+
+    def summary(self) -> dict[str, float | bool]:
+        """The scores with the solve times' median, 95th percentile and largest (ms)."""
+        solve = np.asarray(self.solve_s) * 1e3
+        out = {k: v for k, v in dataclasses.asdict(self).items() if k != "solve_s"}
+        return out | {
+            "solve_median_ms": float(np.median(solve)),
+            "solve_p95_ms": float(np.percentile(solve, 95)),
+            "solve_max_ms": float(solve.max()),
+            "real_time_factor": self.real_time_factor,
+        }
+
+
+def reference(
+    task: TaskCfg, robot: Robot, duration: float, extra_nodes: int = 0
+) -> tuple[WalkingProblem, list[np.ndarray], list[np.ndarray], ReferenceGait]:
+    """The walking problem and reference trajectory (states, controls) of ``task``'s complete
+    gait, lengthened to ``duration`` and ``extra_nodes`` more when it walks on flat ground; the
+    gait itself."""
+    (path,) = task.gait_files("complete") or (None,)
+    if path is None:
+        raise ValueError("the task has no reference gait (standing): give a gait file")
+    gait = ReferenceGait.load(path)
+    cfg = OcpCfg.from_gait(gait)
+    if cfg is None:
+        raise ValueError(f"{path} records no OCP configuration: MPC needs the gait's problem")
+    if not cfg.gait.step_heights:
+        gait = extend_gait(gait, robot, duration + extra_nodes * cfg.gait.dt)
+    repeats = gait.metadata.get("extension", {}).get("repeats", 0)
+    pattern = dataclasses.replace(cfg.gait, n_steps=cfg.gait.n_steps + 2 * repeats)
+    problem = WalkingProblem(robot, pattern, cfg.weights, cfg.options)
+    n = problem.schedule.n_nodes
+    xs = [np.concatenate([q, v]) for q, v in zip(gait.q[: n + 1], gait.v[: n + 1], strict=True)]
+    return problem, xs, list(gait.tau[:n]), gait
+
+
+def run_mpc(
+    cfg: MpcRunCfg, progress: Callable[[float, dict[str, float]], None] | None = None
+) -> MpcResult:
+    """Run the episode of ``cfg``; ``progress(t, scores)`` is called after every tick."""
+    robot = load(cfg.task.robot, "complete")
+    problem, xs, us, gait = reference(cfg.task, robot, cfg.duration, cfg.mpc.horizon)
+    dt = problem.gait.dt
+    stairs = Stairs.of_reference(from_gait(gait, robot)) if problem.gait.step_heights else None
+    sim = TorqueSim(robot, dt / cfg.mpc.substeps, stairs)
+    if cfg.trunk_mass_scale != 1.0:
+        sim.model.body_mass[sim.model.body(robot.cfg.base_body).id] *= cfg.trunk_mass_scale
+    mpc = RecedingHorizon(problem, xs, us, cfg.mpc)
+    sim.reset(xs[0])
+    term = TerminationCfg()
+    knee = [
+        robot.model.joints[robot.joint_id(j)].idx_q
+        for link in robot.cfg.singular_linkages
+        for j in robot.cfg.per_leg(link.joints[:1])
+    ]
+    limits, no_load = robot.torque_limits, robot.velocity_limits
+    torque = speed = opening = excess = 0.0
+    flexion = np.inf
+    solve_s: list[float] = []
+    start = time.perf_counter()
+    ticks = min(int(round(cfg.duration / dt)), len(us))
+    fell = False
+    for tick in range(ticks):
+        if any(cfg.push.force) and abs(tick * dt - cfg.push.start) < 0.5 * dt:
+            sim.push(np.asarray(cfg.push.force), cfg.push.duration)
+        begun = time.perf_counter()
+        plan = mpc.tick(sim.state())
+        solve_s.append(time.perf_counter() - begun)
+        for s in range(cfg.mpc.substeps):
+            sim.apply(plan.control(sim.state(), s / cfg.mpc.substeps))
+            sim.step()
+            # the step's sensors: its forces (with this control) and speeds, of one state
+            torque = max(torque, float(np.max(np.abs(sim.data.actuator_force) / limits)))
+            speed = max(speed, float(np.max(np.abs(sim.motor_speed) / no_load)))
+            records = sim.data.sensordata[None, None]
+            excess = max(excess, float(sim.envelope.excess(records, sim.sensors)[0]))
+        mpc.shift()
+        opening = max(opening, sim.loop_opening())
+        if knee:
+            flexion = min(flexion, float(np.min(robot.qpos_to_q(sim.data.qpos)[knee])))
+        if sim.base_height < term.min_base_height or sim.tilt > term.max_tilt:
+            fell = True
+        if progress is not None:
+            progress(sim.data.time, {"x": float(sim.data.qpos[0]), "solve_ms": 1e3 * solve_s[-1]})
+        if fell:
+            break
+    wall = time.perf_counter() - start
+    walked = sim.data.time
+    ref_x = xs[min(len(solve_s), len(xs) - 1)][0] - xs[0][0]
+    return MpcResult(
+        duration_s=walked,
+        fell=fell,
+        speed_mps=float((sim.data.qpos[0] - xs[0][0]) / walked),
+        reference_speed_mps=float(ref_x / walked),
+        peak_torque_ratio=torque,
+        peak_speed_ratio=speed,
+        knee_flexion_min_rad=float(flexion),
+        closure_pos_m=opening,
+        envelope_excess_nm=excess,
+        solve_s=solve_s,
+        wall_s=wall,
+    )

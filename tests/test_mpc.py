@@ -1,0 +1,84 @@
+"""Whole-body MPC: the torque plant puts the commanded torques on the motors, the receding
+horizon shifts its warm start by one node, and a short-horizon MPC keeps the complete robot
+standing through a push."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from parawalk.gaits.pattern import Gait
+from parawalk.mpc import MpcCfg, RecedingHorizon, TorqueSim
+from parawalk.mpc.run import MpcRunCfg
+from parawalk.ocp.problem import WalkingProblem
+from parawalk.robots import load
+
+
+@pytest.fixture(scope="module")
+def complete():
+    return load("battobot", "complete")
+
+
+@pytest.fixture(scope="module")
+def standing(complete):
+    problem = WalkingProblem(complete, Gait(speed=0.0, n_steps=0))
+    xs, us = problem.initial_guess()
+    return problem, xs, us
+
+
+def test_the_torque_plant_applies_the_commanded_torques(complete) -> None:
+    sim = TorqueSim(complete, 0.002)
+    x = np.concatenate([complete.q0, np.zeros(complete.model.nv)])
+    sim.reset(x)
+    rng = np.random.default_rng(0)
+    sim.data.qvel[sim._motor_v] = rng.uniform(-5.0, 5.0, len(sim._motor_v))  # moving motors
+    inside = rng.uniform(-0.5, 0.5, complete.mj_model.nu) * complete.torque_limits
+    sim.apply(inside)
+    np.testing.assert_allclose(sim.applied_torque(), inside, atol=1e-9)
+    # beyond the envelope the motor gives its edge: the peak torque less the back-EMF
+    sim.apply(2.0 * complete.torque_limits)
+    edge = complete.torque_limits - sim.envelope.damping * sim.motor_speed
+    np.testing.assert_allclose(sim.applied_torque(), edge, atol=1e-9)
+
+
+def test_the_warm_start_is_the_previous_solution_shifted(standing) -> None:
+    problem, xs, us = standing
+    mpc = RecedingHorizon(problem, xs, us, MpcCfg(horizon=6))
+    mpc.tick(xs[0])
+    previous_xs, previous_us = [x.copy() for x in mpc.xs], [u.copy() for u in mpc.us]
+    mpc.shift()
+    for a, b in zip(mpc.xs[:-1], previous_xs[1:], strict=True):
+        np.testing.assert_array_equal(a, b)
+    for a, b in zip(mpc.us[:-1], previous_us[1:], strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(mpc.xs[-1], previous_xs[-1])  # the last one held
+    assert mpc.problem.T == 6 and mpc.node == 1
+
+
+def test_a_short_horizon_mpc_keeps_the_robot_standing_through_a_push(complete, standing) -> None:
+    problem, xs, us = standing
+    cfg = MpcCfg(horizon=10, max_iter=1, substeps=8)
+    mpc = RecedingHorizon(problem, xs, us, cfg)
+    dt = problem.gait.dt
+    sim = TorqueSim(complete, dt / cfg.substeps)
+    sim.reset(xs[0])
+    worst = 0.0
+    for node in range(round(2.0 / dt)):
+        if node == round(0.5 / dt):
+            sim.push(np.array([0.0, 60.0, 0.0]), 0.1)  # 6 N s sideways, 0.23 m/s of the base
+        plan = mpc.tick(sim.state())
+        for s in range(cfg.substeps):
+            sim.apply(plan.control(sim.state(), s / cfg.substeps))
+            sim.step()
+        mpc.shift()
+        worst = max(worst, sim.tilt)
+    assert 0.03 < worst < 0.3  # the push tilted it, and it did not fall
+    assert sim.tilt < 0.02 and abs(sim.base_height - xs[0][2]) < 0.02  # back upright
+    assert sim.loop_opening() < 1e-3
+
+
+def test_an_mpc_episode_refuses_a_commanded_speed() -> None:
+    from parawalk.envs import TASKS
+
+    with pytest.raises(ValueError, match="commanded-speed task"):
+        MpcRunCfg(task=TASKS["WalkCommand"].config)
