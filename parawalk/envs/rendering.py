@@ -1,4 +1,5 @@
-"""Rendering helpers: headless OpenGL selection, MP4 writing and a real-time viewer loop.
+"""Rendering helpers: an offscreen renderer and a camera following a body, MP4 writing and a
+real-time viewer loop.
 
 Offscreen frames come from :meth:`parawalk.envs.walk_env.WalkEnv.render` (``rgb_array``). On a
 machine without a display MuJoCo needs ``MUJOCO_GL=egl`` or ``MUJOCO_GL=osmesa`` (Debian's
@@ -14,10 +15,34 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import mujoco
 import numpy as np
 
 if TYPE_CHECKING:
     import gymnasium as gym
+
+
+def offscreen_renderer(model: mujoco.MjModel, height: int, width: int) -> mujoco.Renderer:
+    """A MuJoCo renderer of ``model``, or a ``RuntimeError`` that says how to render without a
+    display."""
+    try:
+        return mujoco.Renderer(model, height, width)
+    except mujoco.FatalError as exc:
+        raise RuntimeError(
+            f"cannot render offscreen ({exc}); without a display set MUJOCO_GL=egl "
+            "or MUJOCO_GL=osmesa before MuJoCo is imported"
+        ) from exc
+
+
+def tracking_frame(renderer: mujoco.Renderer, data: mujoco.MjData, body: int) -> np.ndarray:
+    """An RGB frame from a camera following ``body`` (2 m away, from the front left, slightly
+    above)."""
+    cam = mujoco.MjvCamera()
+    cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+    cam.trackbodyid = body
+    cam.distance, cam.azimuth, cam.elevation = 2.0, 120.0, -15.0
+    renderer.update_scene(data, camera=cam)
+    return renderer.render()
 
 
 def check_video_path(path: str | Path) -> Path:

@@ -14,6 +14,7 @@ import numpy as np
 from parawalk.envs import observations
 from parawalk.envs.config import TaskCfg
 from parawalk.envs.reference import ReferenceState
+from parawalk.envs.rendering import offscreen_renderer, tracking_frame
 from parawalk.envs.task import WalkTask
 from parawalk.robots import DEFAULT_ROBOT, robot_cfg
 
@@ -383,19 +384,8 @@ class WalkEnv(gym.Env):
         """An RGB frame (``rgb_array``) from a camera following the base, or a viewer update."""
         if self.render_mode == "rgb_array":
             if self._renderer is None:
-                try:
-                    self._renderer = mujoco.Renderer(self.model, self.height, self.width)
-                except mujoco.FatalError as exc:
-                    raise RuntimeError(
-                        f"cannot render offscreen ({exc}); without a display set MUJOCO_GL=egl "
-                        "or MUJOCO_GL=osmesa before MuJoCo is imported"
-                    ) from exc
-            cam = mujoco.MjvCamera()
-            cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-            cam.trackbodyid = self._base
-            cam.distance, cam.azimuth, cam.elevation = 2.0, 120.0, -15.0
-            self._renderer.update_scene(self.data, camera=cam)
-            return self._renderer.render()
+                self._renderer = offscreen_renderer(self.model, self.height, self.width)
+            return tracking_frame(self._renderer, self.data, self._base)
         if self.render_mode == "human":
             data = self.data  # brought up to date for the viewer, which holds it
             if self._viewer is None:

@@ -27,15 +27,20 @@ class Mpc:
     """the episode: task, duration, horizon, push"""
     output: Annotated[Path | None, tyro.conf.arg(aliases=("-o",))] = None
     """also write the scores to this JSON file"""
+    video: Path | None = None
+    """also write an MP4 of the episode (offscreen: MUJOCO_GL=egl or osmesa)"""
 
     def run(self) -> int:
         """Run the episode with a progress bar, print its scores."""
         from tqdm import tqdm
 
+        from parawalk.envs.rendering import check_video_path, write_mp4
         from parawalk.mpc.run import run_mpc
         from parawalk.utils.config import to_dict
         from parawalk.utils.io import versions, write_json
 
+        if self.video is not None:
+            check_video_path(self.video)
         with tqdm(total=round(self.cfg.duration, 3), unit="s", desc="mpc") as bar:
 
             def progress(t: float, scores: dict[str, float]) -> None:
@@ -43,16 +48,16 @@ class Mpc:
                 bar.set_postfix(x=f"{scores['x']:.2f} m", solve=f"{scores['solve_ms']:.0f} ms")
                 bar.refresh()
 
-            result = run_mpc(self.cfg, progress)
+            result = run_mpc(self.cfg, progress, None if self.video is None else (360, 480))
         summary = result.summary()
         for key, value in summary.items():
             print(f"  {key:<22}{value:.4g}" if isinstance(value, float) else f"  {key:<22}{value}")
         if self.output is not None:
-            write_json(
-                self.output,
-                {"config": to_dict(self.cfg), "result": summary, "versions": versions()},
-            )
+            record = {"config": to_dict(self.cfg), "result": summary, "versions": versions()}
+            write_json(self.output, record)
             print(f"wrote {self.output}")
+        if self.video is not None:
+            print(f"wrote {write_mp4(result.frames, self.video, fps=result.fps)}")
         return 0
 
 

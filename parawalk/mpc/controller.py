@@ -29,8 +29,9 @@ class MpcCfg:
 
     #: nodes of the window (of the gait's node duration ``gait.dt`` each)
     horizon: int = 34
-    #: FDDP iterations per tick (the budget of a real-time tick)
-    max_iter: int = 1
+    #: FDDP iterations per tick, a fixed budget (one kept the robot standing through a push;
+    #: walking took three, see docs/benchmark.md)
+    max_iter: int = 3
     #: FDDP's regularisation at each tick (a warm start is near an optimum)
     reg_init: float = 1e-6
     #: physics steps per node (the plant's time step is ``gait.dt / substeps``)

@@ -27,6 +27,7 @@ import numpy as np
 
 from parawalk.envs.config import TaskCfg, TerminationCfg
 from parawalk.envs.reference import from_gait
+from parawalk.envs.rendering import offscreen_renderer, tracking_frame
 from parawalk.envs.scene import Stairs
 from parawalk.gaits.extend import extend_gait
 from parawalk.gaits.reference_gait import ReferenceGait
@@ -89,6 +90,9 @@ class MpcResult:
     envelope_excess_nm: float
     solve_s: list[float]
     wall_s: float
+    #: rendered frames (with ``video``), at ``fps``
+    frames: list[np.ndarray] = field(default_factory=list)
+    fps: float = 0.0
 
     @property
     def real_time_factor(self) -> float:
@@ -98,7 +102,8 @@ class MpcResult:
     def summary(self) -> dict[str, float | bool]:
         """The scores with the solve times' median, 95th percentile and largest (ms)."""
         solve = np.asarray(self.solve_s) * 1e3
-        out = {k: v for k, v in dataclasses.asdict(self).items() if k != "solve_s"}
+        skip = ("solve_s", "frames", "fps")
+        out = {k: v for k, v in dataclasses.asdict(self).items() if k not in skip}
         return out | {
             "solve_median_ms": float(np.median(solve)),
             "solve_p95_ms": float(np.percentile(solve, 95)),
@@ -131,9 +136,12 @@ def reference(
 
 
 def run_mpc(
-    cfg: MpcRunCfg, progress: Callable[[float, dict[str, float]], None] | None = None
+    cfg: MpcRunCfg,
+    progress: Callable[[float, dict[str, float]], None] | None = None,
+    video: tuple[int, int] | None = None,
 ) -> MpcResult:
-    """Run the episode of ``cfg``; ``progress(t, scores)`` is called after every tick."""
+    """Run the episode of ``cfg``; ``progress(t, scores)`` is called after every tick; with
+    ``video`` (height, width) every other tick is rendered, by a camera following the base."""
     robot = load(cfg.task.robot, "complete")
     problem, xs, us, gait = reference(cfg.task, robot, cfg.duration, cfg.mpc.horizon)
     dt = problem.gait.dt
@@ -143,6 +151,9 @@ def run_mpc(
         sim.model.body_mass[sim.model.body(robot.cfg.base_body).id] *= cfg.trunk_mass_scale
     mpc = RecedingHorizon(problem, xs, us, cfg.mpc)
     sim.reset(xs[0])
+    renderer = None if video is None else offscreen_renderer(sim.model, *video)
+    base = sim.model.body(robot.cfg.base_body).id
+    frames: list[np.ndarray] = []
     term = TerminationCfg()
     knee = [
         robot.model.joints[robot.joint_id(j)].idx_q
@@ -171,6 +182,8 @@ def run_mpc(
             records = sim.data.sensordata[None, None]
             excess = max(excess, float(sim.envelope.excess(records, sim.sensors)[0]))
         mpc.shift()
+        if renderer is not None and tick % 2 == 0:
+            frames.append(tracking_frame(renderer, sim.data, base))
         opening = max(opening, sim.loop_opening())
         if knee:
             flexion = min(flexion, float(np.min(robot.qpos_to_q(sim.data.qpos)[knee])))
@@ -195,4 +208,6 @@ def run_mpc(
         envelope_excess_nm=excess,
         solve_s=solve_s,
         wall_s=wall,
+        frames=frames,
+        fps=1.0 / (2.0 * dt),
     )
