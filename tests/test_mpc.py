@@ -82,3 +82,30 @@ def test_an_mpc_episode_refuses_a_commanded_speed() -> None:
 
     with pytest.raises(ValueError, match="commanded-speed task"):
         MpcRunCfg(task=TASKS["WalkCommand"].config)
+
+
+def test_the_mpc_command_walks_and_writes_its_scores(tmp_path) -> None:
+    import json
+
+    from parawalk.cli import main
+
+    out = tmp_path / "mpc.json"
+    code = main(
+        ["mpc", "--duration", "0.3", "--mpc.horizon", "6", "--mpc.max-iter", "1", "-o", str(out)]
+    )
+    assert code == 0
+    record = json.loads(out.read_text())
+    result = record["result"]
+    assert result["duration_s"] == pytest.approx(0.3, abs=0.02) and not result["fell"]
+    assert result["envelope_excess_nm"] < 1e-6 and result["closure_pos_m"] < 1e-3
+    assert record["config"]["mpc"]["horizon"] == 6 and "mujoco" in record["versions"]
+
+
+def test_the_reference_is_lengthened_by_whole_cycles(complete) -> None:
+    from parawalk.envs.config import TaskCfg
+    from parawalk.mpc.run import reference
+
+    problem, xs, us, gait = reference(TaskCfg(), complete, 6.0)
+    n = problem.schedule.n_nodes
+    assert len(xs) == n + 1 and len(us) == n and n * problem.gait.dt >= 6.0
+    np.testing.assert_array_equal(problem.schedule.contacts, gait.contacts[: n + 1])
