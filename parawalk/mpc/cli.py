@@ -44,9 +44,10 @@ class Mpc:
         with tqdm(total=round(self.cfg.duration, 3), unit="s", desc="mpc") as bar:
 
             def progress(t: float, scores: dict[str, float]) -> None:
-                bar.n = round(min(t, self.cfg.duration), 3)
-                bar.set_postfix(x=f"{scores['x']:.2f} m", solve=f"{scores['solve_ms']:.0f} ms")
-                bar.refresh()
+                bar.set_postfix(
+                    x=f"{scores['x']:.2f} m", solve=f"{scores['solve_ms']:.0f} ms", refresh=False
+                )
+                bar.update(round(min(t, self.cfg.duration), 3) - bar.n)  # tqdm throttles
 
             result = run_mpc(self.cfg, progress, None if self.video is None else (360, 480))
         summary = result.summary()
