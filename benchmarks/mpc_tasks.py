@@ -27,16 +27,36 @@ EPISODES = {
     "stairs_50mm": ["--task", "Stairs"],
     "stairs_80mm": ["--task", "Stairs", "--task.stair-height", "0.08"],
     "wallaby_walk": ["--task", "Walk", "--task.robot", "wallaby"],
+    # the baseline: MPC on the simplified model, through the transmission and on its own robot
+    "walk_simplified_on_complete": ["--task", "Walk", "--task.actuation", "simplified"],
+    "walk_simplified_on_simplified": [
+        "--task",
+        "Walk",
+        "--task.actuation",
+        "simplified",
+        "--plant",
+        "simplified",
+    ],
+    "walk_fast_simplified_on_complete": ["--task", "WalkFast", "--task.actuation", "simplified"],
+    "stairs_80mm_simplified_on_complete": [
+        "--task",
+        "Stairs",
+        "--task.stair-height",
+        "0.08",
+        "--task.actuation",
+        "simplified",
+    ],
 }
 
 
 def table(out: Path) -> str:
     """The Markdown table of the episodes recorded in ``out``."""
     lines = [
-        "| episode | robot | walked s | fell | speed (reference) m/s | torque / limit: peak "
-        "| speed / no-load: peak | knee min rad | loop opening mm | envelope excess N m "
+        "| episode | robot | model on plant | walked s | fell | speed (reference) m/s "
+        "| torque / limit: peak | speed / no-load: peak | knee min rad | loop opening mm "
+        "| envelope excess N m "
         "| solve ms: median, p95, max | real-time factor |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name in EPISODES:
         path = out / f"{name}.json"
@@ -45,7 +65,8 @@ def table(out: Path) -> str:
         record = json.loads(path.read_text())
         r, cfg = record["result"], record["config"]
         lines.append(
-            f"| {name} | {cfg['task']['robot']} | {r['duration_s']:.2f} "
+            f"| {name} | {cfg['task']['robot']} | {cfg['task']['actuation']} on {cfg['plant']} "
+            f"| {r['duration_s']:.2f} "
             f"| {'yes' if r['fell'] else 'no'} "
             f"| {r['speed_mps']:.3f} ({r['reference_speed_mps']:.3f}) "
             f"| {r['peak_torque_ratio']:.2f} | {r['peak_speed_ratio']:.2f} "

@@ -77,11 +77,26 @@ def test_a_short_horizon_mpc_keeps_the_robot_standing_through_a_push(complete, s
     assert sim.loop_opening() < 1e-3
 
 
-def test_an_mpc_episode_refuses_a_commanded_speed() -> None:
+def test_an_mpc_episode_refuses_what_it_cannot_run() -> None:
     from parawalk.envs import TASKS
+    from parawalk.envs.config import TaskCfg
 
     with pytest.raises(ValueError, match="commanded-speed task"):
         MpcRunCfg(task=TASKS["WalkCommand"].config)
+    with pytest.raises(ValueError, match="no motors to drive on the simplified robot"):
+        MpcRunCfg(task=TaskCfg(actuation="complete"), plant="simplified")
+
+
+def test_a_simplified_controller_drives_the_complete_robot_through_the_transmission() -> None:
+    from parawalk.envs.config import TaskCfg
+    from parawalk.mpc.run import run_mpc
+
+    cfg = MpcRunCfg(
+        task=TaskCfg(actuation="simplified"), duration=0.3, mpc=MpcCfg(horizon=6, max_iter=1)
+    )
+    result = run_mpc(cfg)
+    assert not result.fell and result.duration_s == pytest.approx(0.3, abs=0.02)
+    assert result.closure_pos_m < 1e-3 and result.envelope_excess_nm < 1e-6
 
 
 def test_the_mpc_command_walks_and_writes_its_scores(tmp_path) -> None:

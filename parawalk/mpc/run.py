@@ -1,7 +1,14 @@
 """An MPC episode: the complete robot in MuJoCo walking a task's reference under
 :class:`~parawalk.mpc.RecedingHorizon`, with its scores (``parawalk mpc``).
 
-The reference is the task's complete-model OCP gait (:meth:`parawalk.envs.config.TaskCfg.
+The controller's model is the task's actuation (``TaskCfg.actuation``): the complete
+closed-loop model, or the simplified serial model, the baseline a practitioner would build.
+The plant is the complete robot (``plant``), or the simplified one. A simplified controller on
+the complete robot reads the serial joints of its state and sends its serial torques through
+the transmission, ``tau_motor = T^T tau_serial`` with ``T = d q_serial / d q_motor`` at the
+current configuration (virtual power, as :mod:`parawalk.gaits.conversion` converts a gait).
+
+The reference is the model's OCP gait (:meth:`parawalk.envs.config.TaskCfg.
 gait_files`), lengthened by steady gait cycles to the episode's length and one horizon more
 (:func:`parawalk.gaits.extend.extend_gait`), and the walking problem is the gait's own
 (:meth:`parawalk.ocp.OcpCfg.from_gait`) with as many steps: the same contact schedule and
@@ -35,7 +42,7 @@ from parawalk.mpc.controller import MpcCfg, RecedingHorizon
 from parawalk.mpc.simulation import TorqueSim
 from parawalk.ocp.config import OcpCfg
 from parawalk.ocp.problem import WalkingProblem
-from parawalk.robots import Robot, load
+from parawalk.robots import Robot, Variant, load
 
 
 @dataclass(frozen=True)
@@ -52,8 +59,11 @@ class PushCfg:
 class MpcRunCfg:
     """An MPC episode."""
 
-    #: the task whose complete reference gait is walked (its robot, gait, stairs)
+    #: the task whose reference gait is walked (its robot, gait, stairs); its actuation is the
+    #: controller's model
     task: TaskCfg = field(default_factory=TaskCfg)
+    #: the robot simulated: ``"complete"`` (the default) or ``"simplified"``
+    plant: Variant = "complete"
     #: episode length (s)
     duration: float = 10.0
     #: the receding horizon
@@ -70,6 +80,10 @@ class MpcRunCfg:
             raise ValueError(
                 "MPC walks one reference gait: a commanded-speed task (command.speed_range) "
                 "has a library of them; give the task of one speed"
+            )
+        if (self.task.actuation, self.plant) == ("complete", "simplified"):
+            raise ValueError(
+                "a complete-model controller has no motors to drive on the simplified robot"
             )
         if not self.trunk_mass_scale > 0.0:
             raise ValueError(f"trunk_mass_scale must be positive, not {self.trunk_mass_scale}")
@@ -115,10 +129,10 @@ class MpcResult:
 def reference(
     task: TaskCfg, robot: Robot, duration: float, extra_nodes: int = 0
 ) -> tuple[WalkingProblem, list[np.ndarray], list[np.ndarray], ReferenceGait]:
-    """The walking problem and reference trajectory (states, controls) of ``task``'s complete
-    gait, lengthened to ``duration`` and ``extra_nodes`` more when it walks on flat ground; the
-    gait itself."""
-    (path,) = task.gait_files("complete") or (None,)
+    """The walking problem and reference trajectory (states, controls) of ``task``'s gait on
+    ``robot``'s model, lengthened to ``duration`` and ``extra_nodes`` more when it walks on flat
+    ground; the gait itself."""
+    (path,) = task.gait_files(robot.variant) or (None,)
     if path is None:
         raise ValueError("the task has no reference gait (standing): give a gait file")
     gait = ReferenceGait.load(path)
@@ -135,6 +149,49 @@ def reference(
     return problem, xs, list(gait.tau[:n]), gait
 
 
+class _Interface:
+    """Between the controller's model and the plant's robot: the identity on one robot; for a
+    simplified controller on the complete robot, the serial joints of the state and the
+    transmission for the torques."""
+
+    def __init__(self, model: Robot, robot: Robot) -> None:
+        self.model, self.robot = model, robot
+        self.through = model.variant != robot.variant
+        if self.through:
+            self._serial_q = robot.q_index(robot.serial_joints)
+            self._serial_v = robot.serial_v
+            self._nq = robot.model.nq
+
+    def model_state(self, x: np.ndarray) -> np.ndarray:
+        """The controller's state of the plant's state ``x``."""
+        if not self.through:
+            return x
+        q, v = x[: self._nq], x[self._nq :]
+        return np.concatenate([q[:7], q[self._serial_q], v[:6], v[self._serial_v]])
+
+    def plant_state(self, x: np.ndarray) -> np.ndarray:
+        """The plant's state of a state ``x`` of the controller's model: the complete robot's
+        closed configuration at the same serial joints (closed-loop inverse kinematics) and
+        the velocity of the linkages that moves them as ``x`` does."""
+        if not self.through:
+            return x
+        nq = self.model.model.nq
+        q_s, v_s = x[:nq], x[nq:]
+        guess = self.robot.q0.copy()
+        guess[:7] = q_s[:7]
+        q = self.robot.inverse_kinematics(q_s[7:], q_guess=guess)
+        v = np.zeros(self.robot.model.nv)
+        v[:6], v[self._serial_v] = v_s[:6], v_s[6:]
+        v = self.robot.project_velocity(q, v, hold="serial")
+        return np.concatenate([q, v])
+
+    def torques(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The plant's actuator torques of the controller's ``u`` at the plant's state ``x``."""
+        if not self.through:
+            return u
+        return self.robot.transmission_jacobian(x[: self._nq]).T @ u
+
+
 def run_mpc(
     cfg: MpcRunCfg,
     progress: Callable[[float, dict[str, float]], None] | None = None,
@@ -142,15 +199,17 @@ def run_mpc(
 ) -> MpcResult:
     """Run the episode of ``cfg``; ``progress(t, scores)`` is called after every tick; with
     ``video`` (height, width) every other tick is rendered, by a camera following the base."""
-    robot = load(cfg.task.robot, "complete")
-    problem, xs, us, gait = reference(cfg.task, robot, cfg.duration, cfg.mpc.horizon)
+    model = load(cfg.task.robot, cfg.task.actuation)
+    robot = model if cfg.plant == cfg.task.actuation else load(cfg.task.robot, cfg.plant)
+    problem, xs, us, gait = reference(cfg.task, model, cfg.duration, cfg.mpc.horizon)
     dt = problem.gait.dt
-    stairs = Stairs.of_reference(from_gait(gait, robot)) if problem.gait.step_heights else None
+    stairs = Stairs.of_reference(from_gait(gait, model)) if problem.gait.step_heights else None
     sim = TorqueSim(robot, dt / cfg.mpc.substeps, stairs)
+    plant = _Interface(model, robot)
     if cfg.trunk_mass_scale != 1.0:
         sim.model.body_mass[sim.model.body(robot.cfg.base_body).id] *= cfg.trunk_mass_scale
     mpc = RecedingHorizon(problem, xs, us, cfg.mpc)
-    sim.reset(xs[0])
+    sim.reset(plant.plant_state(xs[0]))
     renderer = None if video is None else offscreen_renderer(sim.model, *video)
     base = sim.model.body(robot.cfg.base_body).id
     frames: list[np.ndarray] = []
@@ -171,10 +230,11 @@ def run_mpc(
         if any(cfg.push.force) and abs(tick * dt - cfg.push.start) < 0.5 * dt:
             sim.push(np.asarray(cfg.push.force), cfg.push.duration)
         begun = time.perf_counter()
-        plan = mpc.tick(sim.state())
+        plan = mpc.tick(plant.model_state(sim.state()))
         solve_s.append(time.perf_counter() - begun)
         for s in range(cfg.mpc.substeps):
-            sim.apply(plan.control(sim.state(), s / cfg.mpc.substeps))
+            x = sim.state()
+            sim.apply(plant.torques(x, plan.control(plant.model_state(x), s / cfg.mpc.substeps)))
             sim.step()
             # the step's sensors: its forces (with this control) and speeds, of one state
             torque = max(torque, float(np.max(np.abs(sim.data.actuator_force) / limits)))

@@ -1,7 +1,8 @@
-"""The complete robot in MuJoCo driven by motor torques: the model-based controllers' plant.
+"""A robot in MuJoCo driven by its actuators' torques: the model-based controllers' plant.
 
-It is the environments' robot (:func:`parawalk.envs.scene.build_model`: the same robot file,
-welds, floor and sensors) with one change: each motor's position servo becomes a torque
+It is the environments' robot (the complete one, or the simplified one, whose fictive
+actuators are its serial joints) (:func:`parawalk.envs.scene.build_model`: the same robot
+file, welds, floor and sensors) with one change: each motor's position servo becomes a torque
 command on the same DC motor (:mod:`parawalk.envs.motors`). The drive's command is clamped to
 the peak torque and the back-EMF ``b = tau_peak / omega_0`` stays the actuator's damping, which
 MuJoCo integrates implicitly; :meth:`TorqueSim.apply` adds ``b omega`` to the commanded torque,
@@ -26,10 +27,10 @@ from parawalk.robots import Robot
 
 
 class TorqueSim:
-    """One MuJoCo world of ``robot`` (complete) actuated by motor torques.
+    """One MuJoCo world of ``robot`` actuated by its actuators' torques.
 
     Args:
-        robot: the complete model.
+        robot: the robot model (complete: the motors; simplified: the serial joints).
         timestep: the physics step (s).
         stairs: the stairs of the scene, if any.
 
@@ -40,8 +41,6 @@ class TorqueSim:
     """
 
     def __init__(self, robot: Robot, timestep: float, stairs: Stairs | None = None) -> None:
-        if robot.variant != "complete":
-            raise ValueError(f"the torque plant is the complete robot, not the {robot.variant}")
         self.robot = robot
         sim = dataclasses.replace(SimCfg(), timestep=timestep, frame_skip=1)
         model = build_model(robot, sim, stairs)
