@@ -65,7 +65,8 @@ def table(out: Path) -> str:
         record = json.loads(path.read_text())
         r, cfg = record["result"], record["config"]
         lines.append(
-            f"| {name} | {cfg['task']['robot']} | {cfg['task']['actuation']} on {cfg.get('plant', 'complete')} "
+            f"| {name} | {cfg['task']['robot']} "
+            f"| {cfg['task']['actuation']} on {cfg.get('plant', 'complete')} "
             f"| {r['duration_s']:.2f} "
             f"| {'yes' if r['fell'] else 'no'} "
             f"| {r['speed_mps']:.3f} ({r['reference_speed_mps']:.3f}) "
