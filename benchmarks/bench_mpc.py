@@ -27,7 +27,7 @@ from parawalk.mpc import MpcCfg, RecedingHorizon
 from parawalk.mpc.run import reference
 from parawalk.ocp.fddp import openmp_threads
 from parawalk.robots import load
-from parawalk.utils.io import versions, write_json
+from parawalk.utils.io import atomic_open, versions, write_json
 
 START_NODE = 100
 
@@ -89,19 +89,28 @@ def main() -> None:
     parser.add_argument("--json", type=Path, help="also write the rows here")
     args = parser.parse_args()
     rows = [measure(h, t, args.repeat) for h in args.horizons for t in args.threads]
-    print(
+    text = table(rows)
+    print(text)
+    if args.json:
+        write_json(args.json, {"rows": rows, "versions": versions()})
+        with atomic_open(args.json.with_suffix(".md")) as f:
+            f.write(text + "\n")
+
+
+def table(rows: list[dict[str, float]]) -> str:
+    """The rows in Markdown."""
+    lines = [
         "| horizon s (nodes) | threads | calc ms | calcDiff ms | backward pass ms "
-        "| forward pass ms | tick (1 iteration) ms | tick / node |"
-    )
-    print("|---|---|---|---|---|---|---|---|")
+        "| forward pass ms | tick (1 iteration) ms | tick / node |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
-        print(
+        lines.append(
             f"| {r['horizon_s']:g} ({r['nodes']}) | {r['threads']} | {r['calc_ms']:.1f} "
             f"| {r['calc_diff_ms']:.1f} | {r['backward_ms']:.1f} | {r['forward_ms']:.1f} "
             f"| {r['tick_ms']:.1f} | {r['tick_over_node']:.1f} |"
         )
-    if args.json:
-        write_json(args.json, {"rows": rows, "versions": versions()})
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":
