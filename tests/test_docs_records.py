@@ -4,7 +4,8 @@ cell records."""
 
 from __future__ import annotations
 
-import re
+import importlib.util
+import sys
 from pathlib import Path
 
 import pytest
@@ -25,27 +26,41 @@ def results() -> dict:
     return read_results(DOCS / "compare" / "results.json.gz")
 
 
-def _block(text: str, name: str) -> str:
-    """The text between ``<!-- NAME: begin -->`` and ``<!-- NAME: end -->``."""
-    match = re.search(
-        rf"<!-- {re.escape(name)}: begin -->\n?(.*?)\n?<!-- {re.escape(name)}: end -->", text, re.S
-    )
-    assert match, f"no {name} block"
-    return match.group(1).strip()
-
-
 def test_the_findings_file_is_the_records(results: dict) -> None:
     found = findings(results["cases"], results["robot"])
     generated = findings_markdown(found) + "\n\n" + verdicts_line(found)
     assert (DOCS / "compare" / "findings.md").read_text().strip() == generated
 
 
-def test_the_ocp_page_and_the_readme_quote_the_findings(results: dict) -> None:
-    found = findings(results["cases"], results["robot"])
-    ocp = (DOCS / "ocp.md").read_text()
-    assert _block(ocp, "findings.md") == findings_markdown(found)
-    readme = (ROOT / "README.md").read_text()
-    assert _block(readme, "verdicts") == verdicts_line(found)
+def _docs_blocks():
+    """``benchmarks/docs_blocks.py`` (a script, not a package)."""
+    path = ROOT / "benchmarks" / "docs_blocks.py"
+    spec = importlib.util.spec_from_file_location("docs_blocks", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["docs_blocks"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_generated_block_of_the_docs_is_its_records() -> None:
+    """The findings (docs/ocp.md, README), the replays (docs/env.md), the attribution bench
+    and the MPC episodes and tick (docs/benchmark.md): ``python benchmarks/docs_blocks.py``
+    rewrites them."""
+    blocks = _docs_blocks()
+    assert not blocks.differences()
+    assert len(blocks.BLOCKS) == 6
+
+
+def test_a_changed_block_is_found(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    blocks = _docs_blocks()
+    text = (ROOT / "README.md").read_text()
+    (tmp_path / "README.md").write_text(
+        text.replace("finding 2 does not reproduce", "finding 2 reproduces")
+    )
+    verdicts = blocks.BLOCKS[("README.md", "verdicts")]
+    monkeypatch.setattr(blocks, "ROOT", tmp_path)
+    monkeypatch.setattr(blocks, "BLOCKS", {("README.md", "verdicts"): verdicts})
+    assert blocks.differences() == ["README.md: verdicts"]
 
 
 def _case(results: dict, study: str, variant: str, **case: float) -> dict:

@@ -288,17 +288,15 @@ def task_name(task: dict[str, Any]) -> str:
     return "a custom task"
 
 
-def format_table(result: dict[str, Any]) -> str:
-    """The bench tables in Markdown: the per-control summary (means and 95 % intervals across
-    seeds), then every cell and robot (a pair of columns per linkage with dead centres)."""
-    from parawalk.training.evaluate import LINKAGE_MIN, LINKAGE_PEAKS
-
+def summary_table(summary: list[dict[str, Any]]) -> str:
+    """The per-control summary in Markdown: means and 95 % intervals across seeds (none for a
+    single seed) and whether the time walked separates from the complete policy's."""
     lines = [
         "| control | init | evaluated on | seeds | walked s (95 % interval) "
         "| success (95 % interval) | contrast with the complete policy |",
         "|---|---|---|---|---|---|---|",
     ]
-    for g in result["summary"]:
+    for g in summary:
         (d_low, d_high), (s_low, s_high) = g["duration_s_ci95"], g["success_rate_ci95"]
         single = math.isnan(d_low)  # one seed: no interval
         walked = f"{g['duration_s']:.2f}" + ("" if single else f" ({d_low:.2f} to {d_high:.2f})")
@@ -309,6 +307,15 @@ def format_table(result: dict[str, Any]) -> str:
             f"| {g['control']} | {g['init']} | {g['robot']} | {g['seeds']} | {walked} "
             f"| {success} | {'yes' if g['contrast_with_complete'] else '-'} |"
         )
+    return "\n".join(lines)
+
+
+def format_table(result: dict[str, Any]) -> str:
+    """The bench tables in Markdown: the per-control summary (means and 95 % intervals across
+    seeds), then every cell and robot (a pair of columns per linkage with dead centres)."""
+    from parawalk.training.evaluate import LINKAGE_MIN, LINKAGE_PEAKS
+
+    lines = [summary_table(result["summary"])]
     torque, speed = LINKAGE_PEAKS
     names = [link.name for link in robot_cfg(result["bench"]["task"]["robot"]).singular_linkages]
     head = (
