@@ -123,6 +123,8 @@ def _configs() -> list:
     """One non-default instance of every top-level configuration of the package."""
     from parawalk.envs.config import RandomizationCfg, RewardsCfg, RewardTermCfg, SimCfg, TaskCfg
     from parawalk.gaits.pattern import Gait
+    from parawalk.mpc import MpcCfg
+    from parawalk.mpc.run import MpcRunCfg, PushCfg
     from parawalk.ocp import CostWeights, ModelOptions, OcpCfg
     from parawalk.training.bench import BenchCfg
     from parawalk.training.config import RunCfg, preset
@@ -149,6 +151,13 @@ def _configs() -> list:
         ocp,
         RunCfg(task=task, train=warm),
         BenchCfg(steps=4096, controls=("complete",), task=task, warm=warm),
+        MpcRunCfg(
+            task=dataclasses.replace(task, actuation="complete", gait="walk.npz"),
+            duration=3.0,
+            mpc=MpcCfg(horizon=20, max_iter=2, substeps=4),
+            push=PushCfg(force=(10.0, 20.0, 0.0), start=0.5, duration=0.2),
+            trunk_mass_scale=1.1,
+        ),
     ]
 
 
