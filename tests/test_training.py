@@ -368,6 +368,7 @@ def test_bench_intervals_and_contrasts() -> None:
             "seed": seed,
             "duration_s": duration,
             "success_rate": float(duration >= 10.0),
+            "speed_mps": 0.05 * duration,
         }
 
     rows = [row("complete", k, 10.0) for k in range(3)]

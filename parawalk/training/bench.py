@@ -240,8 +240,8 @@ def run_cell(cfg: BenchCfg, control: str, init: Init, seed: int, out: Path) -> d
 
 
 def summarize(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Per control, start and evaluation robot: the seeds' mean time walked and success rate
-    with their 95 % intervals (Student t across seeds)."""
+    """Per control, start and evaluation robot: the seeds' mean time walked, success rate and
+    forward speed with their 95 % intervals (Student t across seeds)."""
     groups: dict[tuple[str, str, str], list[dict[str, Any]]] = {}
     for r in rows:
         groups.setdefault((r["control"], r["init"], r["robot"]), []).append(r)
@@ -253,7 +253,7 @@ def summarize(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
             "robot": robot,
             "seeds": len(group),
         }
-        for key in ("duration_s", "success_rate"):
+        for key in ("duration_s", "success_rate", "speed_mps"):
             mean, low, high = interval([r[key] for r in group])
             entry[key] = mean
             entry[f"{key}_ci95"] = [low, high]
@@ -290,22 +290,37 @@ def task_name(task: dict[str, Any]) -> str:
 
 def summary_table(summary: list[dict[str, Any]]) -> str:
     """The per-control summary in Markdown: means and 95 % intervals across seeds (none for a
-    single seed) and whether the time walked separates from the complete policy's."""
+    single seed; shown within the quantity's range, a time and a speed from 0, a success rate
+    up to 100 %) and whether the time walked separates from the complete policy's."""
     lines = [
         "| control | init | evaluated on | seeds | walked s (95 % interval) "
-        "| success (95 % interval) | contrast with the complete policy |",
-        "|---|---|---|---|---|---|---|",
+        "| success (95 % interval) | speed m/s (95 % interval) "
+        "| contrast with the complete policy |",
+        "|---|---|---|---|---|---|---|---|",
     ]
+
+    def cell(
+        g: dict[str, Any],
+        key: str,
+        scale: float,
+        digits: int,
+        unit: str = "",
+        top: float = math.inf,
+    ) -> str:
+        """A mean and its interval, shown within the quantity's range [0, ``top``]."""
+        low, high = g[f"{key}_ci95"]
+        value = f"{scale * g[key]:.{digits}f}{unit}"
+        if math.isnan(low):  # one seed: no interval
+            return value
+        low, high = max(low, 0.0), min(high, top)
+        return f"{value} ({scale * low:.{digits}f} to {scale * high:.{digits}f})"
+
     for g in summary:
-        (d_low, d_high), (s_low, s_high) = g["duration_s_ci95"], g["success_rate_ci95"]
-        single = math.isnan(d_low)  # one seed: no interval
-        walked = f"{g['duration_s']:.2f}" + ("" if single else f" ({d_low:.2f} to {d_high:.2f})")
-        success = f"{100 * g['success_rate']:.0f} %" + (
-            "" if single else f" ({100 * s_low:.0f} to {100 * s_high:.0f})"
-        )
         lines.append(
-            f"| {g['control']} | {g['init']} | {g['robot']} | {g['seeds']} | {walked} "
-            f"| {success} | {'yes' if g['contrast_with_complete'] else '-'} |"
+            f"| {g['control']} | {g['init']} | {g['robot']} | {g['seeds']} "
+            f"| {cell(g, 'duration_s', 1.0, 2)} | {cell(g, 'success_rate', 100.0, 0, ' %', 1.0)} "
+            f"| {cell(g, 'speed_mps', 1.0, 3)} "
+            f"| {'yes' if g['contrast_with_complete'] else '-'} |"
         )
     return "\n".join(lines)
 
