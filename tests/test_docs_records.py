@@ -5,6 +5,7 @@ cell records."""
 from __future__ import annotations
 
 import importlib.util
+import json
 import sys
 from pathlib import Path
 
@@ -109,3 +110,91 @@ def test_every_attribution_cell_record_is_complete() -> None:
         assert [r["robot"] for r in record["rows"]] == list(CONTROLS[control].evaluated_on)
         assert all(r["envelope_excess_nm"] < 1e-6 for r in record["rows"])
         assert record["curve"], path
+
+
+def _replay(name: str) -> str:
+    """A replay's mean time up as the docs quote it."""
+    rows = json.loads((DOCS / "bench" / "replay" / "walk.json").read_text())["rows"]
+    return f"{rows[name]['duration_s']:.2f}"
+
+
+def test_the_numbers_the_prose_quotes_are_the_records() -> None:
+    """The records' numbers that the README, the env, benchmark and training pages and the
+    CHANGELOG write in their prose (the tables beside them are generated blocks)."""
+    replay = json.loads((DOCS / "bench" / "replay" / "walk.json").read_text())["rows"]
+    rule, gains, complete = (
+        replay["simplified"],
+        replay["simplified_motor_gains"],
+        replay["complete"],
+    )
+    tick = json.loads((DOCS / "bench" / "mpc" / "tick.json").read_text())["rows"][0]
+    walk = json.loads((DOCS / "bench" / "mpc" / "walk.json").read_text())["result"]
+    shipped = json.loads(
+        (
+            ROOT / "parawalk" / "assets" / "policies" / "battobot_complete_walk" / "evaluation.json"
+        ).read_text()
+    )["summary"]
+
+    def ci(row: dict) -> str:
+        low, high = row["duration_ci95_s"]
+        return f"{row['duration_s']:.2f} s (95 % interval {low:.2f} to {high:.2f})"
+
+    quotes = {
+        "README.md": [
+            f"stays up {ci(rule)} instead of {gains['duration_s']:.2f} s",
+            f"the complete robot's {complete['duration_s']:.2f} s",
+            f"an iteration over the window {tick['tick_ms']:.1f} ms",
+            f"at {shipped['speed_mps']:.3f} m/s against the reference's "
+            f"{shipped['reference_speed_mps']:.3f}",
+        ],
+        "docs/env.md": [
+            f"it stayed up {gains['duration_s']:.2f} s; with the reflected gains, "
+            f"{rule['duration_s']:.2f} s",
+            f"stays short ({_replay('simplified_on_complete')} s)",
+        ],
+        "docs/benchmark.md": [
+            f"from {gains['duration_s']:.2f} to {rule['duration_s']:.2f} s, as long as the "
+            f"complete robot's {complete['duration_s']:.2f} s",
+            f"takes {tick['tick_ms']:.1f} ms here",
+            f"(calcDiff, {tick['calc_diff_ms']:.1f} ms)",
+            f"state ({tick['backward_ms']:.1f} ms)",
+        ],
+        "docs/training.md": [
+            f"at {shipped['speed_mps']:.3f} m/s against the reference's "
+            f"{shipped['reference_speed_mps']:.3f} m/s",
+            f"{1e3 * shipped['closure_pos_m']:.3f} mm",
+            f"{shipped['peak_speed_ratio']:.2f}",
+        ],
+        "CHANGELOG.md": [f"{rule['duration_s']:.2f} s instead of {gains['duration_s']:.2f} s"],
+    }
+    assert walk["duration_s"] >= 10.0 and not walk["fell"]  # the README's "walks 10 s"
+    for doc, phrases in quotes.items():
+        text = " ".join((ROOT / doc).read_text().split())  # line breaks as spaces
+        for phrase in phrases:
+            assert phrase in text, f"{doc}: {phrase!r}"
+
+
+def test_the_envelope_and_wallaby_numbers_are_the_records() -> None:
+    """docs/env.md's fast walk against the envelope (task_references.md's second table) and
+    docs/wallaby.md's evaluations on the new physics (the policies' evaluation.json)."""
+    refs = (DOCS / "bench" / "task_references.md").read_text()
+    # the second table (against the envelope) is the file's last WalkFast row
+    row = [line for line in refs.splitlines() if line.startswith("| WalkFast |")][-1]
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    simplified_speed, simplified_excess = cells[2].split()[0], cells[3].lstrip("-")
+    complete_speed, complete_excess = cells[5].split()[0], cells[6].lstrip("+")
+    env = " ".join((DOCS / "env.md").read_text().split())
+    assert (
+        f"{complete_speed} times its no-load speed and leaves the envelope by {complete_excess} N m"
+        in env
+    )
+    assert (
+        f"peaks at {simplified_speed} of its knee's no-load speed, {simplified_excess} N m inside"
+        in env
+    )
+    wallaby = " ".join((DOCS / "wallaby.md").read_text().split())
+    policies = ROOT / "parawalk" / "assets" / "policies"
+    for name, speed in (("wallaby_complete_walk_slow", "0.3"), ("wallaby_complete_walk", "0.5")):
+        episodes = json.loads((policies / name / "evaluation.json").read_text())["episodes"]
+        walked = sum(e["success"] for e in episodes)
+        assert f"the {speed} m/s" in wallaby and f"{walked} of {len(episodes)}" in wallaby

@@ -55,6 +55,7 @@ class Plan:
         u: the first control (motor torques).
         K: its Riccati feedback gain (``nu x ndx``).
         x: the planned states at the start and at the end of the node.
+        state: the model's state space (its ``diff`` and ``integrate``).
     """
 
     u: np.ndarray
