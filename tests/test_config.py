@@ -121,7 +121,9 @@ def test_robot_cfg_checks_its_own_consistency():
 
 def _configs() -> list:
     """One non-default instance of every top-level configuration of the package."""
-    from parawalk.envs.config import RandomizationCfg, RewardsCfg, RewardTermCfg, SimCfg, TaskCfg
+    from parawalk.envs import rewards
+    from parawalk.envs.config import RandomizationCfg, SimCfg, TaskCfg
+    from parawalk.envs.rewards import RewardsCfg, RewardTermCfg
     from parawalk.gaits.pattern import Gait
     from parawalk.mpc import MpcCfg
     from parawalk.mpc.run import MpcRunCfg, PushCfg
@@ -133,7 +135,7 @@ def _configs() -> list:
         actuation="simplified",
         gait="walk.npz",
         action_scale=0.1,
-        rewards=RewardsCfg(com=RewardTermCfg(0.3, 0.02)),
+        rewards=RewardsCfg(com=RewardTermCfg(rewards.com, "imitation", 0.3, 0.02)),
         sim=SimCfg(timestep=0.0005, closure_solref=(0.001, 0.7)),
         randomization=RandomizationCfg(enabled=True, friction_range=(0.5, 0.9)),
     )

@@ -14,14 +14,9 @@ import pinocchio as pin
 import pytest
 
 from parawalk.envs import ENV_ID, TASKS, env_id, observations, rewards
-from parawalk.envs.config import (
-    RandomizationCfg,
-    RewardsCfg,
-    RewardTermCfg,
-    TaskCfg,
-    TerminationCfg,
-)
+from parawalk.envs.config import RandomizationCfg, TaskCfg, TerminationCfg
 from parawalk.envs.reference import standing
+from parawalk.envs.rewards import RewardsCfg, RewardTermCfg
 from parawalk.envs.walk_env import WalkEnv
 from parawalk.gaits.feasibility import InfeasibleGaitError, gait_feasibility
 from parawalk.gaits.reference_gait import ReferenceGait, default_gait_path
@@ -201,7 +196,9 @@ def test_task_config_round_trip_builds_the_same_env() -> None:
         action_scale=0.2,
         observation="critic",
         reset_noise_scale=0.02,
-        rewards=dataclasses.replace(RewardsCfg(), com=RewardTermCfg(0.2, 0.1)),
+        rewards=dataclasses.replace(
+            RewardsCfg(), com=RewardTermCfg(rewards.com, "imitation", 0.2, 0.1)
+        ),
         termination=TerminationCfg(max_episode_s=2.0),
         randomization=RandomizationCfg(enabled=True, obs_noise_scale=0.5, max_latency_steps=2),
     )
@@ -240,7 +237,7 @@ def test_reward_is_the_sum_of_its_terms(actuation: str) -> None:
             env.reset()
     assert (
         names
-        == {name for name, *_ in rewards.TERMS}
+        == {f.name for f in dataclasses.fields(RewardsCfg)}
         == {
             "joint_pos",
             "joint_vel",
@@ -624,16 +621,38 @@ def test_reward_term(term: str, context: rewards.RewardContext, expected: float)
 
 
 def test_reward_table_uses_the_config() -> None:
-    cfg = dataclasses.replace(RewardsCfg(), com=RewardTermCfg(0.7, 0.1))
+    cfg = dataclasses.replace(RewardsCfg(), com=RewardTermCfg(rewards.com, "imitation", 0.7, 0.1))
     table = rewards.reward_table(cfg)
-    assert [entry.name for entry in table] == [f.name for f in dataclasses.fields(RewardsCfg)]
-    com = next(entry for entry in table if entry.name == "com")
-    assert (com.weight, com.scale) == (0.7, 0.1)
+    assert [name for name, _ in table] == [f.name for f in dataclasses.fields(RewardsCfg)]
+    com = dict(table)["com"]
+    assert (com.func, com.kernel, com.weight, com.scale) == (rewards.com, "imitation", 0.7, 0.1)
     assert com(_context()) == pytest.approx(0.7)  # no error: the full weight
     terms = rewards.evaluate(table, _context(action=[1.0, 1.0]))
     assert terms["action_rate"] == pytest.approx(-cfg.action_rate.weight)
     with pytest.raises(ValueError, match="scale"):
-        rewards.reward_table(dataclasses.replace(cfg, com=RewardTermCfg(0.1)))
+        rewards.reward_table(
+            dataclasses.replace(cfg, com=RewardTermCfg(rewards.com, "imitation", 0.1))
+        )
+    with pytest.raises(ValueError, match="unknown kernel 'gauss'"):
+        rewards.reward_table(dataclasses.replace(cfg, com=RewardTermCfg(rewards.com, "gauss", 0.1)))
+
+
+def test_a_reward_term_read_from_a_file_keeps_its_function() -> None:
+    """A configuration file holds a term's kernel, weight and scale, not its function: read
+    back, the term is the default's function with the file's numbers, and a term given only
+    its weight keeps the rest of its default."""
+    from parawalk.utils.config import from_dict, to_dict
+
+    cfg = TaskCfg(
+        rewards=dataclasses.replace(
+            RewardsCfg(), com=dataclasses.replace(RewardsCfg().com, weight=0.7)
+        )
+    )
+    data = to_dict(cfg)
+    assert data["rewards"]["com"] == {"kernel": "imitation", "weight": 0.7, "scale": 0.05}
+    assert from_dict(TaskCfg, data) == cfg
+    partial = from_dict(TaskCfg, {"rewards": {"joint_pos": {"weight": 0.5}}})
+    assert partial.rewards.joint_pos == dataclasses.replace(RewardsCfg().joint_pos, weight=0.5)
 
 
 def test_a_gait_marked_infeasible_is_refused_unless_allowed(tmp_path) -> None:

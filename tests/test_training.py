@@ -463,7 +463,9 @@ def _tensors_equal(a: object, b: object) -> bool:
 def test_run_config_file_rebuilds_the_same_env_and_learner(algo: str, tmp_path: Path) -> None:
     """config.json holds the whole run: read back, it makes the same environment and learner."""
     pytest.importorskip("parawalk.envs.walk_env")
-    from parawalk.envs.config import RandomizationCfg, RewardsCfg, RewardTermCfg
+    from parawalk.envs import rewards
+    from parawalk.envs.config import RandomizationCfg
+    from parawalk.envs.rewards import RewardsCfg, RewardTermCfg
     from parawalk.training.envs import ObsNormalizer, make_env
     from parawalk.training.run import make_learner
 
@@ -472,7 +474,7 @@ def test_run_config_file_rebuilds_the_same_env_and_learner(algo: str, tmp_path: 
         gait="standing",
         action_scale=0.2,
         reset_noise_scale=0.01,
-        rewards=RewardsCfg(com=RewardTermCfg(0.2, 0.1)),
+        rewards=RewardsCfg(com=RewardTermCfg(rewards.com, "imitation", 0.2, 0.1)),
         termination=TerminationCfg(max_episode_s=2.0, reset_at_start_prob=0.5),
         randomization=RandomizationCfg(enabled=True, obs_noise_scale=0.5),
     )

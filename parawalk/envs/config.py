@@ -15,58 +15,10 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from parawalk.envs.observations import group_terms
+from parawalk.envs.rewards import RewardsCfg
 from parawalk.gaits.preparation import shipped_gait, shipped_library
 from parawalk.gaits.reference_gait import Motion
 from parawalk.robots import DEFAULT_ROBOT, Variant, robot_cfg
-
-
-@dataclass(frozen=True)
-class RewardTermCfg:
-    """Weight and kernel width of one reward term (the kernel is the term's, see
-    :mod:`parawalk.envs.rewards`): an imitation term is ``weight * exp(-err / scale²)`` in
-    [0, weight], a regularisation term ``-weight * penalty`` and has no scale."""
-
-    #: largest contribution of the term to the reward per step
-    weight: float
-    #: error at which an imitation term has fallen to ``weight / e`` (unit of the error's root);
-    #: ``None`` for a regularisation term
-    scale: float | None = None
-
-
-@dataclass(frozen=True)
-class RewardsCfg:
-    """Weights and widths of the reward terms, one field per term of
-    :data:`parawalk.envs.rewards.TERMS` (same names), each with its error and why its values."""
-
-    #: serial-joint positions against the reference (mean squared error, rad²): the imitated
-    #: motion, with the base position the largest weight
-    joint_pos: RewardTermCfg = RewardTermCfg(0.3, 0.15)
-    #: serial-joint velocities (mean squared error, (rad/s)²): the motion's timing, a third of
-    #: the position weight
-    joint_vel: RewardTermCfg = RewardTermCfg(0.1, 2.0)
-    #: sole positions relative to the base (mean squared distance over the feet, m²): foot
-    #: placement; relative, so that it still scores the feet when the base is off the path
-    feet_pos: RewardTermCfg = RewardTermCfg(0.2, 0.05)
-    #: centre of mass position (squared distance, m²)
-    com: RewardTermCfg = RewardTermCfg(0.1, 0.05)
-    #: base orientation (squared rotation angle between base and reference base, rad²)
-    base_orientation: RewardTermCfg = RewardTermCfg(0.15, 0.3)
-    #: base height (squared error, m²)
-    base_height: RewardTermCfg = RewardTermCfg(0.15, 0.05)
-    #: base horizontal position (squared distance, m²): the integral of the speed error, so the
-    #: term that holds the walking speed over a whole episode. Scale 0.25 m still reaches the
-    #: off-path termination (0.5 m, where the term is 2 % of its weight). With scale 0.5 m and
-    #: weight 0.2, being 0.2 m behind cost 0.03 per step, and a policy 3 % slower than the
-    #: reference ended 0.5 m behind after 9 to 10 s
-    base_position: RewardTermCfg = RewardTermCfg(0.3, 0.25)
-    #: base horizontal velocity, world frame (squared error, (m/s)²): the speed within the gait
-    #: cycle, which the position term sees only once it has accumulated
-    base_velocity: RewardTermCfg = RewardTermCfg(0.1, 0.25)
-    #: actuator effort: mean of (actuator force / torque limit)², about 1 at the limits
-    torque: RewardTermCfg = RewardTermCfg(0.05)
-    #: action smoothness: mean of (a_t - a_{t-1})² over the actions, at most 4
-    action_rate: RewardTermCfg = RewardTermCfg(0.05)
-
 
 #: MuJoCo integrators a task can run on, by their MJCF names
 Integrator = Literal["discrete", "implicitfast", "implicit", "euler", "rk4"]

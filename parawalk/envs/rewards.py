@@ -1,24 +1,26 @@
-"""Reward terms as a table: one error function per term, one kernel per entry.
+"""Reward terms: one error function per term, and one entry per term in :class:`RewardsCfg`.
 
 Each term function computes a raw error or penalty from a :class:`RewardContext` (the
 simulation's and the reference's :class:`TrackedState` and the actuator quantities), without
-weights. :data:`TERMS` lists the terms in order with their kernel: :func:`imitation`
-(``weight * exp(-err / scale²)`` on a squared error, in [0, weight]) or :func:`penalty`
-(``-weight * penalty``). :func:`reward_table` pairs each term with its weight and scale from a
-:class:`~parawalk.envs.config.RewardsCfg` (a field per term, same name), and :func:`evaluate`
-gives every weighted term of a step, the reward being their sum.
+weights. A term's entry, a :class:`RewardTermCfg`, holds all of it in one place: the function,
+its kernel (:func:`imitation`, ``weight * exp(-err / scale²)`` on a squared error, in
+[0, weight], or :func:`penalty`, ``-weight * penalty``), its weight and its scale.
+:class:`RewardsCfg` is the table, a field per term in order; :func:`reward_table` checks it and
+:func:`evaluate` gives every weighted term of a step, the reward being their sum.
 
 Imitation terms use the serial joints for both models, so the two are scored alike.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
-from parawalk.envs.config import RewardsCfg
+from parawalk.utils.config import CODE
 
 
 @dataclass(frozen=True)
@@ -145,52 +147,87 @@ def action_rate(c: RewardContext) -> np.ndarray:
 
 #: a kernel: (error, weight, scale) -> weighted term
 Kernel = Callable[[np.ndarray, float, float | None], np.ndarray]
-
-#: the reward terms, in order: name (also the :class:`RewardsCfg` field), error function, kernel
-TERMS: tuple[tuple[str, Callable[[RewardContext], np.ndarray], Kernel], ...] = (
-    ("joint_pos", joint_pos, imitation),
-    ("joint_vel", joint_vel, imitation),
-    ("feet_pos", feet_pos, imitation),
-    ("com", com, imitation),
-    ("base_orientation", base_orientation, imitation),
-    ("base_height", base_height, imitation),
-    ("base_position", base_position, imitation),
-    ("base_velocity", base_velocity, imitation),
-    ("torque", torque, penalty),
-    ("action_rate", action_rate, penalty),
-)
+#: the kernels by name
+KERNELS: dict[str, Kernel] = {"imitation": imitation, "penalty": penalty}
 
 
 @dataclass(frozen=True)
-class RewardEntry:
-    """One row of the reward table: a term, its kernel and its weight and scale."""
+class RewardTermCfg:
+    """One reward term: its error function, its kernel, its weight and its kernel width. An
+    imitation term is ``weight * exp(-err / scale²)`` in [0, weight], a regularisation term
+    ``-weight * penalty`` and has no scale. The function is code, not data: a configuration
+    file holds the rest, and the function comes back from the default term."""
 
-    name: str
-    function: Callable[[RewardContext], np.ndarray]
-    kernel: Kernel
+    #: the error or penalty of a step, one value per world
+    func: Callable[[RewardContext], np.ndarray] = field(metadata=CODE)
+    #: how the error is scored: ``"imitation"`` or ``"penalty"`` (:data:`KERNELS`)
+    kernel: Literal["imitation", "penalty"]
+    #: largest contribution of the term to the reward per step
     weight: float
-    scale: float | None
+    #: error at which an imitation term has fallen to ``weight / e`` (unit of the error's root);
+    #: ``None`` for a regularisation term
+    scale: float | None = None
 
     def __call__(self, c: RewardContext) -> np.ndarray:
         """The weighted term (one value per world)."""
-        return self.kernel(self.function(c), self.weight, self.scale)
+        return KERNELS[self.kernel](self.func(c), self.weight, self.scale)
 
 
-def reward_table(cfg: RewardsCfg) -> list[RewardEntry]:
-    """The entries of :data:`TERMS` with the weights and scales of ``cfg``.
+@dataclass(frozen=True)
+class RewardsCfg:
+    """The reward terms, in order: one field per term, its entry holding the error function,
+    the kernel, the weight and the width, each with what it measures and why its values."""
+
+    #: serial-joint positions against the reference (mean squared error, rad²): the imitated
+    #: motion, with the base position the largest weight
+    joint_pos: RewardTermCfg = RewardTermCfg(joint_pos, "imitation", 0.3, 0.15)
+    #: serial-joint velocities (mean squared error, (rad/s)²): the motion's timing, a third of
+    #: the position weight
+    joint_vel: RewardTermCfg = RewardTermCfg(joint_vel, "imitation", 0.1, 2.0)
+    #: sole positions relative to the base (mean squared distance over the feet, m²): foot
+    #: placement; relative, so that it still scores the feet when the base is off the path
+    feet_pos: RewardTermCfg = RewardTermCfg(feet_pos, "imitation", 0.2, 0.05)
+    #: centre of mass position (squared distance, m²)
+    com: RewardTermCfg = RewardTermCfg(com, "imitation", 0.1, 0.05)
+    #: base orientation (squared rotation angle between base and reference base, rad²)
+    base_orientation: RewardTermCfg = RewardTermCfg(base_orientation, "imitation", 0.15, 0.3)
+    #: base height (squared error, m²)
+    base_height: RewardTermCfg = RewardTermCfg(base_height, "imitation", 0.15, 0.05)
+    #: base horizontal position (squared distance, m²): the integral of the speed error, so the
+    #: term that holds the walking speed over a whole episode. Scale 0.25 m still reaches the
+    #: off-path termination (0.5 m, where the term is 2 % of its weight). With scale 0.5 m and
+    #: weight 0.2, being 0.2 m behind cost 0.03 per step, and a policy 3 % slower than the
+    #: reference ended 0.5 m behind after 9 to 10 s
+    base_position: RewardTermCfg = RewardTermCfg(base_position, "imitation", 0.3, 0.25)
+    #: base horizontal velocity, world frame (squared error, (m/s)²): the speed within the gait
+    #: cycle, which the position term sees only once it has accumulated
+    base_velocity: RewardTermCfg = RewardTermCfg(base_velocity, "imitation", 0.1, 0.25)
+    #: actuator effort: mean of (actuator force / torque limit)², about 1 at the limits
+    torque: RewardTermCfg = RewardTermCfg(torque, "penalty", 0.05)
+    #: action smoothness: mean of (a_t - a_{t-1})² over the actions, at most 4
+    action_rate: RewardTermCfg = RewardTermCfg(action_rate, "penalty", 0.05)
+
+
+def reward_table(cfg: RewardsCfg) -> list[tuple[str, RewardTermCfg]]:
+    """The terms of ``cfg`` by name, in order.
 
     Raises:
-        ValueError: an imitation term without a scale.
+        ValueError: an unknown kernel, or an imitation term without a scale.
     """
     table = []
-    for name, function, kernel in TERMS:
-        term = getattr(cfg, name)
-        if kernel is imitation and not term.scale:
-            raise ValueError(f"reward term {name!r} is an imitation term: give it a scale > 0")
-        table.append(RewardEntry(name, function, kernel, term.weight, term.scale))
+    for f in dataclasses.fields(cfg):
+        term = getattr(cfg, f.name)
+        if term.kernel not in KERNELS:
+            raise ValueError(
+                f"reward term {f.name!r}: unknown kernel {term.kernel!r}; the kernels: "
+                f"{', '.join(KERNELS)}"
+            )
+        if term.kernel == "imitation" and not term.scale:
+            raise ValueError(f"reward term {f.name!r} is an imitation term: give it a scale > 0")
+        table.append((f.name, term))
     return table
 
 
-def evaluate(table: list[RewardEntry], c: RewardContext) -> dict[str, np.ndarray]:
+def evaluate(table: list[tuple[str, RewardTermCfg]], c: RewardContext) -> dict[str, np.ndarray]:
     """Every weighted term of ``table`` on ``c``, by name (the reward is their sum)."""
-    return {entry.name: entry(c) for entry in table}
+    return {name: term(c) for name, term in table}

@@ -4,7 +4,9 @@ Every configuration of the package (``RobotCfg``, ``TaskCfg``, ``OcpCfg``, ``Tra
 trees that hold them) is a dataclass of numbers, strings, booleans, tuples, ``None`` and other
 such dataclasses. :func:`to_dict` writes one as plain data; :func:`from_dict` rebuilds it from
 the field types, so ``from_dict(type(cfg), to_dict(cfg)) == cfg`` for every configuration, and a
-key that no field has is an error that names it (a typo never passes silently).
+key that no field has is an error that names it (a typo never passes silently). A field that
+holds code rather than data (a reward term's function, marked :data:`CODE`) is left out of the
+file form and read back from the default it was written with.
 """
 
 from __future__ import annotations
@@ -18,16 +20,46 @@ from typing import Any, TypeVar
 
 T = TypeVar("T")
 
+#: the metadata of a field that holds code, not data: ``field(metadata=CODE)``
+CODE = {"file": False}
+
 
 def to_dict(cfg: Any) -> dict[str, Any]:
-    """Plain data of a configuration dataclass (tuples become lists in JSON)."""
+    """Plain data of a configuration dataclass (tuples become lists in JSON), without its
+    :data:`CODE` fields."""
     if not dataclasses.is_dataclass(cfg) or isinstance(cfg, type):
         raise TypeError(f"not a configuration dataclass: {cfg!r}")
-    return dataclasses.asdict(cfg)
+    return _plain(cfg)
 
 
-def from_dict(cls: type[T], data: dict[str, Any], where: str = "") -> T:
-    """Rebuild a ``cls`` from :func:`to_dict`'s data (fields left out keep their defaults).
+def _plain(value: Any) -> Any:
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {
+            f.name: _plain(getattr(value, f.name))
+            for f in dataclasses.fields(value)
+            if f.metadata.get("file", True)
+        }
+    if isinstance(value, list | tuple):
+        return type(value)(_plain(v) for v in value)
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    return value
+
+
+def _default(f: dataclasses.Field) -> Any:
+    """A field's default value (``None`` when it has none)."""
+    if f.default is not dataclasses.MISSING:
+        return f.default
+    if f.default_factory is not dataclasses.MISSING:
+        return f.default_factory()
+    return None
+
+
+def from_dict(cls: type[T], data: dict[str, Any], where: str = "", base: Any = None) -> T:
+    """Rebuild a ``cls`` from :func:`to_dict`'s data. Fields left out keep their defaults: those
+    of ``base`` when given, else the field's default, so that a nested configuration left out
+    in part keeps the rest of its parent's default (a reward term given only its weight keeps
+    its function, kernel and scale).
 
     Raises:
         ValueError: a key that is not a field of ``cls`` (the message gives its path), or a
@@ -43,11 +75,19 @@ def from_dict(cls: type[T], data: dict[str, Any], where: str = "") -> T:
             f"unknown option(s) {', '.join(f'{where}{k}' for k in unknown)} of {cls.__name__}; "
             f"its options: {', '.join(fields)}"
         )
-    kwargs = {k: _value(hints[k], v, f"{where}{k}") for k, v in data.items()}
-    return cls(**kwargs)
+    kwargs = {
+        k: _value(
+            hints[k],
+            v,
+            f"{where}{k}",
+            getattr(base, k) if base is not None else _default(fields[k]),
+        )
+        for k, v in data.items()
+    }
+    return dataclasses.replace(base, **kwargs) if base is not None else cls(**kwargs)
 
 
-def _value(hint: Any, value: Any, where: str) -> Any:
+def _value(hint: Any, value: Any, where: str, default: Any = None) -> Any:
     origin = typing.get_origin(hint)
     if origin in (typing.Union, types.UnionType):
         args = typing.get_args(hint)
@@ -58,12 +98,15 @@ def _value(hint: Any, value: Any, where: str) -> Any:
             if arg is type(None):
                 continue
             try:
-                return _value(arg, value, where)
+                return _value(arg, value, where, default)
             except (TypeError, ValueError) as exc:
                 errors.append(str(exc))
         raise ValueError(f"{where}: {value!r} fits none of {hint} ({'; '.join(errors)})")
     if dataclasses.is_dataclass(hint):
-        return value if isinstance(value, hint) else from_dict(hint, value, f"{where}.")
+        if isinstance(value, hint):
+            return value
+        base = default if isinstance(default, hint) else None
+        return from_dict(hint, value, f"{where}.", base)
     if origin is tuple:
         if not isinstance(value, list | tuple):
             raise ValueError(f"{where}: expected a sequence, not {value!r}")
