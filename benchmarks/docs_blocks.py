@@ -27,9 +27,9 @@ from collections.abc import Callable
 from pathlib import Path
 
 from parawalk.experiments.paper_comparison.report import (
-    findings,
     findings_markdown,
     read_results,
+    setup_findings,
     verdicts_line,
 )
 from parawalk.training.bench import summarize, summary_table
@@ -49,7 +49,7 @@ def _benchmark(name: str):
 
 def _findings() -> list:
     results = read_results(DOCS / "compare" / "results.json.gz")
-    return findings(results["cases"], results["robot"])
+    return setup_findings(results["cases"], results["robot"])
 
 
 def _attribution(task: str) -> str:

@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 
 from parawalk.experiments.paper_comparison.report import (
-    findings,
     findings_markdown,
     read_results,
+    setup_findings,
     verdicts_line,
 )
 
@@ -28,7 +28,7 @@ def results() -> dict:
 
 
 def test_the_findings_file_is_the_records(results: dict) -> None:
-    found = findings(results["cases"], results["robot"])
+    found = setup_findings(results["cases"], results["robot"])
     generated = findings_markdown(found) + "\n\n" + verdicts_line(found)
     assert (DOCS / "compare" / "findings.md").read_text().strip() == generated
 

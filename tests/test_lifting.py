@@ -105,3 +105,24 @@ def test_a_serial_walk_out_of_the_linkages_range_converts_to_the_nearest_closed_
     index = robot.q_index(robot.serial_joints)
     reached = np.delete(np.arange(len(gait.t)), 200)
     np.testing.assert_allclose(gait.q[reached][:, index], serial.serial_q[reached], atol=1e-8)
+
+
+def test_a_complete_walk_projects_onto_the_serial_model_it_came_from(robots) -> None:
+    """The projection onto the serial model (a start of the simplified OCP) inverts the
+    conversion by closed-loop inverse kinematics: the simplified walk converted to the complete
+    model and projected back is the simplified walk, states and torques (the serial torques
+    do the motors' virtual work at the same configuration)."""
+    from parawalk.gaits import default_gait_path
+    from parawalk.gaits.conversion import complete_gait_from_serial, serial_states_from_complete
+
+    complete, serial = robots("complete"), robots("simplified")
+    walk = ReferenceGait.load(default_gait_path("simplified"))
+    xs, us = serial_states_from_complete(
+        complete_gait_from_serial(walk, complete), serial, complete
+    )
+    index = serial.q_index(serial.serial_joints)
+    np.testing.assert_allclose(np.array(xs)[:, index], walk.serial_q, atol=1e-12)
+    np.testing.assert_allclose(np.array(xs)[:, :7], walk.q[:, :7], atol=1e-12)
+    np.testing.assert_allclose(np.array(us), walk.tau, atol=1e-6)
+    with pytest.raises(ValueError, match="complete-model gait"):
+        serial_states_from_complete(walk, serial, complete)

@@ -298,6 +298,37 @@ def test_the_stairs_finding_names_each_valid_climb_by_its_height() -> None:
     assert "**partly reproduces**" in line  # the complete model did not use a higher ratio
 
 
+def _starts(com: dict[str, tuple[float, float, float]]) -> list[dict]:
+    """The reference walks of both models from the three starts, with the mean CoM heights
+    ``com[variant]`` (quasi-static, perturbed, mapped)."""
+    records = []
+    for variant, heights in com.items():
+        other = "simplified" if variant == "complete" else "complete"
+        source = Case("reference", other)
+        for start, h in zip(("quasi_static", "perturbed", "mapped"), heights, strict=True):
+            src = {"source": source} if start == "mapped" else {}
+            records.append(_record("reference", variant, com=h, start=start, **src))
+    return records
+
+
+def test_a_difference_within_the_spread_of_the_optima_is_no_finding() -> None:
+    """Finding 1 from each start alone, and across the starts: the models' mean CoM heights
+    must separate by more than the spread of each model's optima."""
+    from parawalk.experiments.paper_comparison.report import setup_findings
+
+    apart = _starts({"complete": (0.440, 0.442, 0.441), "simplified": (0.460, 0.458, 0.462)})
+    (sf,) = setup_findings(apart)
+    assert sf.setup == "project" and set(sf.by_start) == {"quasi_static", "own_reference", "mapped"}
+    (f1,) = sf.across
+    assert f1.claims[0].holds and f1.claims[0].numbers()
+    assert "0.458 to 0.462 vs complete's + 5 mm 0.445 to 0.447" in f1.measured
+    # each start alone finds it; across the starts the spread swallows it
+    overlap = _starts({"complete": (0.440, 0.449, 0.452), "simplified": (0.460, 0.455, 0.462)})
+    (sf,) = setup_findings(overlap)
+    assert all(f[0].claims[0].holds for f in sf.by_start.values())
+    assert not sf.across[0].claims[0].holds
+
+
 def test_ocp_cfg_round_trips_and_rebuilds_the_problem(robots, tiny_gait: Gait) -> None:
     """A configuration with non-default fields survives its file form, and the problem built
     from the copy is the same: as many nodes, the same cost at the initial guess."""

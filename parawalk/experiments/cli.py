@@ -8,7 +8,7 @@ from typing import Annotated
 
 import tyro
 
-from parawalk.experiments.paper_comparison.cases import STUDIES, Study
+from parawalk.experiments.paper_comparison.cases import SETUPS, STUDIES, Setup, Study
 from parawalk.robots import DEFAULT_ROBOT
 
 
@@ -19,7 +19,7 @@ class Compare:
     output: Annotated[Path, tyro.conf.arg(aliases=("-o",))] = Path("results/compare")
     """output folder (figures, results.json, summary.md, one record per case)"""
     quick: bool = False
-    """a reduced set: 4-step walks, 12 cases"""
+    """a reduced set: 4-step walks, the CoM weight 0, 2 speeds, 1 stair height"""
     jobs: int | None = None
     """parallel processes (default: the cores); with --ray local, the local Ray's CPUs"""
     ray: str | None = None
@@ -35,6 +35,8 @@ class Compare:
     """the studies to run; the reference walks of both models are always solved"""
     n_steps: int | None = None
     """steps of every walk (default: 8, or 4 with --quick)"""
+    setups: tuple[Setup, ...] = SETUPS
+    """the cost set-ups: the project's weights, the paper's runs' weights (and stair climb)"""
 
     def run(self) -> int:
         """Solve the cases and write the report."""
@@ -49,6 +51,7 @@ class Compare:
             studies=self.studies,
             n_steps=self.n_steps,
             ray=self.ray,
+            setups=self.setups,
         )
         return 0
 

@@ -7,6 +7,10 @@ and virtual power for the torques, ``tau_motor = J^T tau_serial`` with
 ``J = d q_serial / d q_motor`` the transmission Jacobian. The complete robot then tracks the
 *same* motion as the simplified one, so policies trained on either model are compared on the
 same task; :func:`complete_gait_path` converts a file once.
+
+:func:`serial_states_from_complete` goes the other way: it projects a complete-model motion onto
+the serial model (the serial joints kept, the motor torques mapped by the same virtual power),
+for instance to start the simplified OCP from the complete model's solution.
 """
 
 from __future__ import annotations
@@ -91,3 +95,42 @@ def complete_gait_path(serial_gait: str | Path, out_dir: str | Path, robot: str)
         gait = ReferenceGait.load(serial_gait)
         complete_gait_from_serial(gait, load(robot, "complete")).save(out)
     return out
+
+
+def serial_states_from_complete(
+    gait: ReferenceGait, serial: Robot, complete: Robot
+) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """The states and torques of the serial model ``serial`` that ``gait`` (a motion of the
+    complete model ``complete``) projects onto: the base and the serial joints as they are, the
+    loop joints and motors dropped, and the serial torques that do the motors' virtual work,
+    ``tau_serial = J^-T tau_motor`` (least squares where ``J`` is near singular).
+
+    Raises:
+        ValueError: ``gait`` is not a complete-model gait, or the robots are not the serial and
+            complete models of one robot.
+    """
+    if gait.variant != "complete":
+        raise ValueError(f"expected a complete-model gait, got variant {gait.variant!r}")
+    if serial.variant != "simplified" or complete.variant != "complete":
+        raise ValueError(
+            f"expected the simplified and complete models, got {serial.variant!r} and "
+            f"{complete.variant!r}"
+        )
+    if serial.serial_joints != complete.serial_joints:
+        raise ValueError(f"{serial.name} and {complete.name} do not share their serial joints")
+    nq, nv = serial.model.nq, serial.model.nv
+    q_index, v_index = serial.q_index(serial.serial_joints), serial.serial_v
+    xs = []
+    for k in range(len(gait.t)):
+        x = np.zeros(nq + nv)
+        x[:7], x[nq : nq + 6] = gait.q[k, :7], gait.v[k, :6]
+        x[q_index], x[nq + v_index] = gait.serial_q[k], gait.serial_v[k]
+        xs.append(x)
+    motors = [complete.actuated_joints.index(m) for m in complete.motor_joints]
+    to_actuators = [complete.serial_joints.index(j) for j in serial.actuated_joints]
+    us = []
+    for k in range(len(gait.tau)):
+        jac = complete.transmission_jacobian(gait.q[k])
+        tau_serial = np.linalg.lstsq(jac.T, gait.tau[k][motors], rcond=1e-8)[0]
+        us.append(tau_serial[to_actuators])
+    return xs, us

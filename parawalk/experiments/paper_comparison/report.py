@@ -16,12 +16,18 @@ from typing import Any
 
 import numpy as np
 
-from parawalk.experiments.paper_comparison.cases import PAPER_PEAK_MOTORS
+from parawalk.experiments.paper_comparison.cases import (
+    PAPER_PEAK_MOTORS,
+    REFERENCE_SPEED,
+    SETUPS,
+    STARTS,
+)
 from parawalk.gaits.feasibility import CLOSURE_TOL
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS, Linkage, RobotCfg, robot_cfg
 from parawalk.utils.io import atomic_open
 
-#: the figures of the report, in the order the summary lists them
+#: the figures of the report, in the order the summary lists them (one of each per cost set-up,
+#: ``<setup>_<name>.png``)
 FIGURES = (
     "reference_feet_com",
     "reference_knee",
@@ -48,11 +54,16 @@ def write_report(results: dict[str, Any], folder: str | Path, plot: bool = True)
     if plot:
         figures = make_figures(results["cases"], folder)
     else:
-        figures = {n: f"{n}.png" for n in FIGURES if (folder / f"{n}.png").is_file()}
+        figures = {
+            f"{setup}_{n}": f"{setup}_{n}.png"
+            for setup in setups(results["cases"])
+            for n in FIGURES
+            if (folder / f"{setup}_{n}.png").is_file()
+        }
     path = folder / "summary.md"
     with atomic_open(path) as f:
         f.write(summary_markdown(results, figures))
-    found = findings(results["cases"], results["robot"])
+    found = setup_findings(results["cases"], results["robot"])
     with atomic_open(folder / "findings.md") as f:
         f.write(findings_markdown(found) + "\n\n" + verdicts_line(found) + "\n")
     return path
@@ -87,11 +98,19 @@ def _select(records: list[dict], study: str, variant: str) -> list[dict]:
 
 
 def _sweep(records: list[dict], study: str, variant: str, key: str) -> list[dict]:
-    """Records of a sweep including the reference case at its place, sorted by ``key``."""
+    """Records of a sweep, sorted by ``key``; the CoM-weight sweep includes the designs it
+    shares with the other studies (the reference walk; the speed study's walk at the
+    reference speed, solved once)."""
     out = _select(records, study, variant)
-    ref = _select(records, "reference", variant)
     if study == "com_weight":
-        out += ref
+        weights = {r["case"]["com_weight"] for r in out}
+        for r in _select(records, "reference", variant) + _select(records, "speed", variant):
+            if (
+                abs(r["case"]["speed"] - REFERENCE_SPEED) < 1e-9
+                and r["case"]["com_weight"] not in weights
+            ):
+                out.append(r)
+                weights.add(r["case"]["com_weight"])
     return sorted(out, key=lambda r: r["case"][key])
 
 
@@ -111,13 +130,30 @@ def _ratio_max(record: dict) -> float:
     return float(ratio.max()) if ratio.size else float("nan")
 
 
+def _ratio_at_peak(record: dict) -> float:
+    """The knee ratio at the node and leg of the knee-motor torque peak: the ratio the linkage
+    works at when the most torque is needed."""
+    torque = np.abs(np.asarray(record["knee_torque"], dtype=float))
+    ratio = np.asarray(record["knee_ratio"], dtype=float)
+    if not torque.size or not ratio.size:
+        return float("nan")
+    node, leg = np.unravel_index(int(np.argmax(torque)), torque.shape)
+    return float(ratio[min(node, len(ratio) - 1), leg])
+
+
 def _lift_ok(record: dict) -> bool:
     return bool(record.get("lifting", {}).get("feasible", False))
 
 
+#: the marker of each start in the sweeps' figures
+START_MARKERS = {"quasi_static": "o", "own_reference": "s", "perturbed": "D", "mapped": "^"}
+
+
 def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
-    """PNG figures of the comparison; returns name -> file name (in ``folder``). The reference
-    walks' figures need their gait files, the sweeps only the records."""
+    """PNG figures of the comparison, for each cost set-up; returns name -> file name (in
+    ``folder``). The sweeps draw every start's optimum and, per model, the band between the
+    lowest and the highest (the spread of the optima); the reference walks' figures need the
+    quasi-static starts' gait files."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -135,104 +171,198 @@ def make_figures(records: list[dict], folder: Path) -> dict[str, str]:
         plt.close(fig)
         figures[name] = path.name
 
-    refs = {v: _select(records, "reference", v) for v in colors}
-    if all(refs.values()) and all(Path(r[0]["file"]).is_file() for r in refs.values()):
-        gaits = {v: ReferenceGait.load(refs[v][0]["file"]) for v in colors}
-        fig, axes = plt.subplots(2, 1, figsize=(8, 6))
-        for v, g in gaits.items():
-            for i, ls in ((0, "-"), (1, "--")):
-                axes[0].plot(
-                    g.feet[:, i, 0],
-                    g.feet[:, i, 2],
-                    ls,
-                    color=colors[v],
-                    label=f"{v} {'left' if i == 0 else 'right'} foot",
-                )
-            axes[1].plot(g.t, g.com[:, 2], color=colors[v], label=f"{v} CoM height")
-        axes[0].set(xlabel="x (m)", ylabel="foot z (m)", title="Feet trajectories (Fig. 4)")
-        axes[1].set(xlabel="t (s)", ylabel="CoM z (m)", title="CoM height (Fig. 5)")
-        for ax in axes:
-            ax.legend(fontsize=7)
-            ax.grid(alpha=0.3)
-        save(fig, "reference_feet_com")
-
-        fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-        for v in colors:
-            rec = refs[v][0]
-            tau = np.asarray(rec["knee_torque"])
-            ratio = np.asarray(rec["knee_ratio"])
-            label = "complete" if v == "complete" else "simplified, lifted"
-            if tau.size:
-                axes[0].plot(gaits[v].t[: tau.shape[0]], tau[:, 0], color=colors[v], label=label)
-            axes[1].plot(gaits[v].t[: ratio.shape[0]], ratio[:, 0], color=colors[v], label=label)
-        axes[0].set(ylabel="left knee motor (Nm)", title="Knee-motor torque, reference walk")
-        axes[1].set(xlabel="t (s)", ylabel="knee reduction ratio", title="Reduction ratio used")
-        for ax in axes:
-            ax.legend(fontsize=7)
-            ax.grid(alpha=0.3)
-        save(fig, "reference_knee")
-
-    for study, key, xlabel, log in (
-        ("com_weight", "com_weight", "CoM-height weight", True),
-        ("speed", "speed", "commanded speed (m/s)", False),
-        ("stairs", "stair_height", "stair height (m)", False),
-    ):
-        data = {v: _sweep(records, study, v, key) for v in colors}
-        results = {id(r) for r in _results(records)}
-        left_out = {
-            v: [
-                r
-                for r in _ok(records)
-                if r["case"]["study"] == study
-                and r["case"]["variant"] == v
-                and id(r) not in results
-            ]
-            for v in colors
-        }
-        if not any(data.values()) and not any(left_out.values()):
-            continue
-        fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-        for v, recs in data.items():
-            if not recs:
-                continue
-            x = np.array([r["case"][key] for r in recs], dtype=float)
-            xp = np.where(x > 0, x, 1.0) if log else x
-            mean = [r["metrics"]["com_height_mean"] for r in recs]
-            top = [r["metrics"]["com_height_max"] for r in recs]
-            axes[0].plot(xp, mean, "o-", color=colors[v], label=f"{v} mean")
-            axes[0].plot(xp, top, "^:", color=colors[v], label=f"{v} max")
-            knee = [_knee_peak(r) for r in recs]
-            label = v if v == "complete" else "simplified, lifted"
-            axes[1].plot(xp, knee, "o-", color=colors[v], label=label)
-            bad = [xp[i] for i, r in enumerate(recs) if v == "simplified" and not _lift_ok(r)]
-            if bad:
-                axes[1].plot(
-                    bad, [0.0] * len(bad), "x", color="red", ms=10, label="lifting infeasible"
-                )
-        for v, recs in left_out.items():
-            if recs:  # marked where they would be, never drawn as results
-                x = np.array([r["case"][key] for r in recs], dtype=float)
-                xp = np.where(x > 0, x, 1.0) if log else x
-                for ax in axes:
-                    ax.plot(
-                        xp,
-                        [ax.get_ylim()[0]] * len(xp),
-                        "s",
-                        mfc="none",
+    for setup in setups(records):
+        mine = [r for r in records if _case(r)["setup"] == setup and _case(r)["baumgarte"]]
+        quasi = start_sets(records, setup)["quasi_static"]
+        title = f" ({setup} set-up)"
+        refs = {v: _select(quasi, "reference", v) for v in colors}
+        if all(refs.values()) and all(Path(r[0]["file"]).is_file() for r in refs.values()):
+            gaits = {v: ReferenceGait.load(refs[v][0]["file"]) for v in colors}
+            fig, axes = plt.subplots(2, 1, figsize=(8, 6))
+            for v, g in gaits.items():
+                for i, ls in ((0, "-"), (1, "--")):
+                    axes[0].plot(
+                        g.feet[:, i, 0],
+                        g.feet[:, i, 2],
+                        ls,
                         color=colors[v],
-                        ms=9,
-                        label=f"{v}: not converged or loops open",
+                        label=f"{v} {'left' if i == 0 else 'right'} foot",
                     )
-        for ax in axes:
-            if log:
-                ax.set_xscale("log")
-            ax.set_xlabel(xlabel + (" (0 drawn at 1)" if log else ""))
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
-        axes[0].set(ylabel="CoM height (m)", title=f"CoM height per {xlabel}")
-        axes[1].set(ylabel="peak knee-motor torque (Nm)", title="Knee-motor effort")
-        save(fig, f"{study}_sweep")
+                axes[1].plot(g.t, g.com[:, 2], color=colors[v], label=f"{v} CoM height")
+            axes[0].set(
+                xlabel="x (m)", ylabel="foot z (m)", title="Feet trajectories (Fig. 4)" + title
+            )
+            axes[1].set(
+                xlabel="t (s)", ylabel="CoM z (m)", title="CoM height (Fig. 5), quasi-static starts"
+            )
+            for ax in axes:
+                ax.legend(fontsize=7)
+                ax.grid(alpha=0.3)
+            save(fig, f"{setup}_reference_feet_com")
+
+            fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+            for v in colors:
+                rec = refs[v][0]
+                tau = np.asarray(rec["knee_torque"])
+                ratio = np.asarray(rec["knee_ratio"])
+                label = "complete" if v == "complete" else "simplified, lifted"
+                if tau.size:
+                    axes[0].plot(
+                        gaits[v].t[: tau.shape[0]], tau[:, 0], color=colors[v], label=label
+                    )
+                axes[1].plot(
+                    gaits[v].t[: ratio.shape[0]], ratio[:, 0], color=colors[v], label=label
+                )
+            axes[0].set(
+                ylabel="left knee motor (Nm)", title="Knee-motor torque, reference walk" + title
+            )
+            axes[1].set(xlabel="t (s)", ylabel="knee reduction ratio", title="Reduction ratio used")
+            for ax in axes:
+                ax.legend(fontsize=7)
+                ax.grid(alpha=0.3)
+            save(fig, f"{setup}_reference_knee")
+
+        valid = {id(r) for r in _results(mine)}
+        for study, key, xlabel, log in (
+            ("com_weight", "com_weight", "CoM-height weight", True),
+            ("speed", "speed", "commanded speed (m/s)", False),
+            ("stairs", "stair_height", "stair height (m)", False),
+        ):
+            by_start = {
+                start: {v: _sweep(recs, study, v, key) for v in colors}
+                for start, recs in (
+                    (s, [r for r in mine if _case(r)["start"] == s]) for s in STARTS
+                )
+            }
+            left_out = {
+                v: [
+                    r
+                    for r in _ok(mine)
+                    if r["case"]["study"] == study
+                    and r["case"]["variant"] == v
+                    and id(r) not in valid
+                ]
+                for v in colors
+            }
+            drawn = [r for runs in by_start.values() for recs in runs.values() for r in recs]
+            if not drawn and not any(left_out.values()):
+                continue
+            fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+
+            def x_of(recs: list[dict], key: str = key, log: bool = log) -> np.ndarray:
+                x = np.array([r["case"][key] for r in recs], dtype=float)
+                return np.where(x > 0, x, 1.0) if log else x
+
+            for v in colors:
+                label = v if v == "complete" else "simplified, lifted"
+                points: dict[float, list[tuple[float, float]]] = {}
+                for start, runs in by_start.items():
+                    recs = runs[v]
+                    if not recs:
+                        continue
+                    xp = x_of(recs)
+                    mean = [r["metrics"]["com_height_mean"] for r in recs]
+                    knee = [_knee_peak(r) for r in recs]
+                    marker = START_MARKERS[start]
+                    axes[0].plot(
+                        xp,
+                        mean,
+                        marker,
+                        color=colors[v],
+                        mfc="none",
+                        label=f"{v}, {SET_LABELS.get(start, start)}",
+                    )
+                    axes[1].plot(
+                        xp,
+                        knee,
+                        marker,
+                        color=colors[v],
+                        mfc="none",
+                        label=f"{label}, {SET_LABELS.get(start, start)}",
+                    )
+                    for x, m, k in zip(xp, mean, knee, strict=True):
+                        points.setdefault(float(x), []).append((m, k))
+                    bad = [
+                        xp[i] for i, r in enumerate(recs) if v == "simplified" and not _lift_ok(r)
+                    ]
+                    if bad:
+                        axes[1].plot(bad, [0.0] * len(bad), "x", color="red", ms=10)
+                xs = sorted(points)
+                if xs:
+                    for i, ax in enumerate(axes):
+                        low = [min(p[i] for p in points[x]) for x in xs]
+                        high = [max(p[i] for p in points[x]) for x in xs]
+                        ax.fill_between(xs, low, high, color=colors[v], alpha=0.25, lw=0)
+                        ax.plot(
+                            xs,
+                            [(lo + hi) / 2 for lo, hi in zip(low, high, strict=True)],
+                            "-",
+                            color=colors[v],
+                            lw=0.8,
+                        )
+            for v, recs in left_out.items():
+                if recs:  # marked where they would be, never drawn as results
+                    xp = x_of(recs)
+                    for ax in axes:
+                        ax.plot(
+                            xp,
+                            [ax.get_ylim()[0]] * len(xp),
+                            "s",
+                            mfc="none",
+                            color=colors[v],
+                            ms=9,
+                            label=f"{v}: not converged or loops open",
+                        )
+            for ax in axes:
+                if log:
+                    ax.set_xscale("log")
+                ax.set_xlabel(xlabel + (" (0 drawn at 1)" if log else ""))
+                ax.grid(alpha=0.3)
+                ax.legend(fontsize=6)
+            axes[0].set(ylabel="mean CoM height (m)", title=f"CoM height per {xlabel}" + title)
+            axes[1].set(
+                ylabel="peak knee-motor torque (Nm)",
+                title="Knee-motor effort (band: spread of the optima)",
+            )
+            save(fig, f"{setup}_{study}_sweep")
     return figures
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One claim of a finding and the rule that decides it: ``left > right`` for a comparison
+    (the quantities named by the labels; across starts, every ``left`` must exceed every
+    ``right``: the models differ by more than the spread of their optima), or a plain truth
+    value (across starts, true from every start).
+
+    Attributes:
+        text: the claim, with its rule.
+        holds: whether it holds.
+        left: the quantity that must be the larger (a comparison), else ``None``.
+        right: the quantity it must exceed.
+        labels: what ``left`` and ``right`` are.
+        fmt: the format of their values.
+    """
+
+    text: str
+    holds: bool
+    left: float | None = None
+    right: float | None = None
+    labels: tuple[str, str] = ("", "")
+    fmt: str = ".3f"
+
+    @classmethod
+    def exceeds(
+        cls, text: str, left: float, right: float, labels: tuple[str, str], fmt: str = ".3f"
+    ) -> Claim:
+        """The claim ``left > right``."""
+        return cls(text, bool(left > right), float(left), float(right), labels, fmt)
+
+    def numbers(self) -> str:
+        """Its quantities, ``left vs right`` (empty for a plain truth value)."""
+        if self.left is None:
+            return ""
+        return _versus(self.labels, f"{self.left:{self.fmt}}", f"{self.right:{self.fmt}}")
 
 
 @dataclass(frozen=True)
@@ -243,33 +373,33 @@ class Finding:
         number: the finding's number (1 to 6, ``docs/ocp.md``'s order).
         paper: what the paper reports.
         measured: this run's numbers.
-        claims: (the claim and the rule that decides it, whether it holds) for each part of the
-            finding.
+        claims: the claims that make up the finding.
     """
 
     number: int
     paper: str
     measured: str
-    claims: tuple[tuple[str, bool], ...]
+    claims: tuple[Claim, ...]
 
     @property
     def verdict(self) -> str:
         """``"reproduces"`` when every claim holds, ``"does not reproduce"`` when none does,
         else ``"partly reproduces"``."""
-        held = [ok for _, ok in self.claims]
+        held = [c.holds for c in self.claims]
         if all(held):
             return "reproduces"
         return "partly reproduces" if any(held) else "does not reproduce"
 
     def line(self) -> str:
         """The finding as a line of the summary."""
-        claims = "; ".join(f"{text}: {'holds' if ok else 'fails'}" for text, ok in self.claims)
+        claims = "; ".join(f"{c.text}: {'holds' if c.holds else 'fails'}" for c in self.claims)
         return f"{self.number}. {self.measured} {claims}. Finding {self.number} **{self.verdict}**."
 
 
 def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
-    """The paper's findings 1-6 that this run's results measure, each with the numbers of this
-    run on ``robot``, its claims and the rules that decide them (:attr:`Finding.verdict`)."""
+    """The paper's findings 1-6 that ``records`` measure (one record per model and design: the
+    optima of one start, :func:`start_sets`), each with its numbers on ``robot``, its claims
+    and the rules that decide them (:attr:`Finding.verdict`)."""
     cfg = robot_cfg(robot)
     link = _watched(cfg)
     lowest = f"{link.name}_min"
@@ -289,13 +419,17 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
                 f"(complete), max {ms:.3f} vs {mc:.3f} m; distance walked {dist[1]:.2f} vs "
                 f"{dist[0]:.2f} m.",
                 (
-                    (
+                    Claim.exceeds(
                         "the simplified mean CoM is more than 5 mm above the complete one",
-                        hs > hc + 0.005,
+                        hs,
+                        hc + 0.005,
+                        ("simplified mean CoM (m)", "complete's + 5 mm"),
                     ),
-                    (
+                    Claim.exceeds(
                         "the feet walk alike (distances within 5 %)",
-                        abs(dist[1] - dist[0]) <= 0.05 * dist[0],
+                        0.05 * dist[0],
+                        abs(dist[1] - dist[0]),
+                        ("5 % of the complete distance (m)", "difference"),
                     ),
                 ),
             )
@@ -315,9 +449,12 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
                 f"{1e3 * span['complete']:.1f} mm (complete) over weights "
                 f"{[r['case']['com_weight'] for r in sweeps['complete']]}.",
                 (
-                    (
+                    Claim.exceeds(
                         "the simplified span is more than twice the complete one",
-                        bool(span["simplified"] > 2 * span["complete"]),
+                        1e3 * span["simplified"],
+                        2e3 * span["complete"],
+                        ("simplified span (mm)", "twice the complete one"),
+                        ".1f",
                     ),
                 ),
             )
@@ -339,13 +476,25 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
                 f"straightest knee {flex_s:.3f} vs {flex_c:.3f} rad (dead centre "
                 f"{link.dead_centres[0]:.3f}).",
                 (
-                    (
-                        "the simplified model straightens the knee further, at a larger ratio",
-                        bool(flex_s < flex_c and ratio_s > ratio_c),
+                    Claim.exceeds(
+                        "the simplified model straightens the knee further",
+                        flex_c,
+                        flex_s,
+                        ("straightest complete knee (rad)", "simplified"),
                     ),
-                    (
+                    Claim.exceeds(
+                        "at a larger knee ratio",
+                        ratio_s,
+                        ratio_c,
+                        ("largest simplified ratio", "complete"),
+                        ".2f",
+                    ),
+                    Claim.exceeds(
                         "its lifted knee-motor peak exceeds the complete one's by more than 10 %",
-                        bool(np.nanmax(knee_s) > 1.1 * np.nanmax(knee_c)),
+                        float(np.nanmax(knee_s)),
+                        1.1 * float(np.nanmax(knee_c)),
+                        ("lifted simplified peak (Nm)", "complete + 10 %"),
+                        ".1f",
                     ),
                 ),
             )
@@ -363,8 +512,8 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
             for r in speeds["simplified"]
             if r["case"]["speed"] in by_speed
         ]
-        higher = [
-            s["metrics"]["com_height_mean"] > c["metrics"]["com_height_mean"] for s, c in pairs
+        above = [
+            s["metrics"]["com_height_mean"] - c["metrics"]["com_height_mean"] for s, c in pairs
         ]
         infeasible = [r["case"]["speed"] for r in speeds["simplified"] if not _lift_ok(r)]
         excess = {
@@ -376,6 +525,7 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
         # Fig. 9: the knee-motor peaks at each speed, lifted simplified against complete
         knee = [(s["case"]["speed"], _knee_peak(s), _knee_peak(c)) for s, c in pairs if _lift_ok(s)]
         knee_text = ", ".join(f"{v:g} m/s {ks:.1f} vs {kc:.1f}" for v, ks, kc in knee)
+        slopes = {v: 1e3 * slope(speeds[v]) for v in VARIANTS}
         out.append(
             Finding(
                 4,
@@ -383,28 +533,53 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
                 "the simplified solution leaves the feasible range and cannot be lifted; the "
                 "complete model keeps motor effort reasonable, below the lifted simplified "
                 "knee-motor peaks (Fig. 9)",
-                f"Speed sweep: CoM height slope {1e3 * slope(speeds['simplified']):.1f} mm "
-                f"per m/s (simplified) and {1e3 * slope(speeds['complete']):.1f} (complete); "
-                f"simplified higher at {sum(higher)}/{len(higher)} speeds; lifting infeasible "
-                f"at speeds {infeasible} (past the linkage's range by "
+                f"Speed sweep: CoM height slope {slopes['simplified']:.1f} mm per m/s "
+                f"(simplified) and {slopes['complete']:.1f} (complete); simplified higher at "
+                f"{sum(a > 0 for a in above)}/{len(above)} speeds; lifting infeasible at speeds "
+                f"{infeasible} (past the linkage's range by "
                 f"{ {k: round(v, 3) for k, v in excess.items()} } rad); complete peak motor "
                 f"torque at most {100 * effort:.0f} % of a limit; knee-motor peak, lifted "
                 f"simplified vs complete (Nm): {knee_text}.",
                 (
-                    (
-                        "both models walk lower when faster",
-                        slope(speeds["complete"]) < 0 and slope(speeds["simplified"]) < 0,
+                    Claim.exceeds(
+                        "the complete model walks lower when faster",
+                        0.0,
+                        slopes["complete"],
+                        ("", "complete CoM slope (mm per m/s)"),
+                        ".1f",
                     ),
-                    ("the simplified CoM is higher at every speed", all(higher)),
-                    (
+                    Claim.exceeds(
+                        "the simplified model walks lower when faster",
+                        0.0,
+                        slopes["simplified"],
+                        ("", "simplified CoM slope (mm per m/s)"),
+                        ".1f",
+                    ),
+                    Claim.exceeds(
+                        "the simplified CoM is higher at every speed",
+                        1e3 * min(above),
+                        0.0,
+                        ("smallest simplified-minus-complete CoM (mm)", ""),
+                        ".1f",
+                    ),
+                    Claim(
                         "the simplified walk fails to lift from 0.6 m/s up, and only there",
                         bool(infeasible) and min(infeasible) >= 0.6,
                     ),
-                    ("the complete motors stay within their limits at every speed", effort <= 1.0),
-                    (
+                    Claim.exceeds(
+                        "the complete motors stay within their limits at every speed",
+                        1.0,
+                        effort,
+                        ("", "complete peak torque over its limit"),
+                        ".2f",
+                    ),
+                    Claim.exceeds(
                         "the lifted simplified knee-motor peak exceeds the complete one at "
                         "every lifted speed",
-                        bool(knee) and all(ks > kc for _, ks, kc in knee),
+                        min((ks - kc for _, ks, kc in knee), default=float("nan")),
+                        0.0,
+                        ("smallest lifted-minus-complete knee peak (Nm)", ""),
+                        ".1f",
                     ),
                 ),
             )
@@ -412,14 +587,31 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
     stairs = {v: _sweep(records, "stairs", v, "stair_height") for v in VARIANTS}
     if all(stairs.values()):
         infeasible = [r["case"]["stair_height"] for r in stairs["simplified"] if not _lift_ok(r)]
-        ratio_c = {r["case"]["stair_height"]: _ratio_max(r) for r in stairs["complete"]}
-        both = [r for r in stairs["simplified"] if r["case"]["stair_height"] in ratio_c]
+        complete = {r["case"]["stair_height"]: r for r in stairs["complete"]}
+        both = [
+            (r, complete[r["case"]["stair_height"]])
+            for r in stairs["simplified"]
+            if r["case"]["stair_height"] in complete and _lift_ok(r)
+        ]
 
         def per_height(rows: list[dict]) -> str:
             return ", ".join(f"{r['case']['stair_height']:g} m: {_ratio_max(r):.2f}" for r in rows)
 
+        def at_peak(rows: list[tuple[dict, dict]]) -> str:
+            return ", ".join(
+                f"{s['case']['stair_height']:g} m: {_ratio_at_peak(c):.2f} vs "
+                f"{_ratio_at_peak(s):.2f}"
+                for s, c in rows
+            )
+
+        margins = {
+            r["case"]["stair_height"]: r["lifting"].get("max_range_excess", 0.0)
+            for r in stairs["simplified"]
+            if not _lift_ok(r)
+        }
         lifts = (
-            f"lift onto the linkages except at {', '.join(f'{h:g}' for h in infeasible)} m"
+            "lift onto the linkages except at "
+            + ", ".join(f"{h:g} m ({m:.3f} rad past the range)" for h, m in margins.items())
             if infeasible
             else "all lift onto the linkages"
         )
@@ -431,17 +623,25 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
                 "infeasibility",
                 f"Stairs: largest knee ratio used per stair height, complete "
                 f"{per_height(stairs['complete'])}; simplified "
-                f"{per_height(stairs['simplified'])}; the simplified climbs {lifts}.",
+                f"{per_height(stairs['simplified'])}; knee ratio at the knee-motor torque "
+                f"peak, complete vs lifted simplified, "
+                f"{at_peak(both) or 'no height valid for both'}; "
+                f"the simplified climbs {lifts}.",
                 (
-                    (
+                    Claim(
                         "a simplified climb fails to lift onto the linkages",
                         bool(infeasible),
                     ),
-                    (
-                        "the complete model's largest knee ratio is higher at every height "
-                        "where both climbs are valid",
-                        bool(both)
-                        and all(ratio_c[r["case"]["stair_height"]] > _ratio_max(r) for r in both),
+                    Claim.exceeds(
+                        "at the knee-motor torque peak, the complete model's knee ratio is "
+                        "higher at every height where both climbs are valid",
+                        min(
+                            (_ratio_at_peak(c) - _ratio_at_peak(s) for s, c in both),
+                            default=float("nan"),
+                        ),
+                        0.0,
+                        ("smallest complete-minus-simplified ratio", ""),
+                        ".2f",
                     ),
                 ),
             )
@@ -470,10 +670,19 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
                 f"project's scaling); lifted peak torques {hip:.1f} Nm (hip pitch), "
                 f"{ankle:.1f} Nm (ankle motors).",
                 (
-                    ("the lifted control cost is more than 5 % higher", bool(change > 5)),
-                    (
+                    Claim.exceeds(
+                        "the lifted control cost is more than 5 % higher",
+                        change,
+                        5.0,
+                        ("lifted control cost change (%)", ""),
+                        ".1f",
+                    ),
+                    Claim.exceeds(
                         "the lifted CoP cost is more than 100 times higher",
-                        bool(cop_l > 100 * cop_c),
+                        cop_l,
+                        100 * cop_c,
+                        ("lifted CoP cost", "100 times the complete one"),
+                        ".3g",
                     ),
                 ),
             )
@@ -481,21 +690,205 @@ def findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[Finding]:
     return out
 
 
-def findings_markdown(found: list[Finding]) -> str:
-    """The findings table: the paper, this run, each claim with its rule, the verdict."""
-    lines = [
-        "| # | the paper | this run | claims (rule: holds or fails) | verdict |",
-        "|---|---|---|---|---|",
-    ]
-    for f in found:
-        claims = "; ".join(f"{text}: **{'holds' if ok else 'fails'}**" for text, ok in f.claims)
-        lines.append(f"| {f.number} | {f.paper} | {f.measured} | {claims} | {f.verdict} |")
-    return "\n".join(lines)
+#: the start sets the findings are computed on, in the tables' order: the quasi-static guess;
+#: each model's own reference (the perturbed guess for the reference walk and the lowest climb,
+#: which have none); the other model's solution mapped across
+START_SETS = ("quasi_static", "own_reference", "mapped")
+SET_LABELS = {
+    "quasi_static": "quasi-static",
+    "own_reference": "own reference",
+    "mapped": "mapped across",
+}
 
 
-def verdicts_line(found: list[Finding]) -> str:
-    """The verdicts in one line, finding by finding (the README's)."""
-    return "; ".join(f"finding {f.number} {f.verdict}" for f in found)
+def _case(record: dict) -> dict:
+    """A record's case, with the set-up and start of records written before they existed
+    (the project's weights; the complete flat cases from the complete reference)."""
+    start = "own_reference" if record.get("warm_start") else "quasi_static"
+    return {"setup": "project", "start": start, "baumgarte": True, **record["case"]}
+
+
+def setups(records: list[dict]) -> list[str]:
+    """The cost set-ups of ``records``, in :data:`SETUPS`' order."""
+    present = {_case(r)["setup"] for r in records}
+    return [s for s in SETUPS if s in present]
+
+
+def start_sets(records: list[dict], setup: str) -> dict[str, list[dict]]:
+    """The records of ``setup`` by start set (:data:`START_SETS`), one per model and design:
+    the own-reference set takes the perturbed start where a design has no own reference."""
+    mine = [r for r in records if _case(r)["setup"] == setup and _case(r)["baumgarte"]]
+    starts = {s: [r for r in mine if _case(r)["start"] == s] for s in STARTS}
+    return {
+        "quasi_static": starts["quasi_static"],
+        "own_reference": starts["own_reference"] + starts["perturbed"],
+        "mapped": starts["mapped"],
+    }
+
+
+@dataclass(frozen=True)
+class SetupFindings:
+    """The findings of one cost set-up: on each start set, and across them.
+
+    Attributes:
+        setup: the cost set-up.
+        by_start: the findings on each start set (:data:`START_SETS`).
+        across: each finding measured on every start set, its claims decided across them
+            (:func:`across_starts`).
+        probes: what the set-up's probes found (:func:`probe_line`): the loops left
+            uncorrected.
+    """
+
+    setup: str
+    by_start: dict[str, list[Finding]]
+    across: list[Finding]
+    probes: tuple[str, ...] = ()
+
+
+def across_starts(by_start: dict[str, list[Finding]]) -> list[Finding]:
+    """The findings measured on every start set, each claim decided across the sets: a
+    comparison holds when its smaller ``left`` exceeds its larger ``right`` (the models differ
+    by more than the spread of their optima), a truth value when it holds on every set. A
+    finding some set cannot measure is decided on the sets that do."""
+    numbers = sorted({f.number for found in by_start.values() for f in found})
+    out = []
+    for n in numbers:
+        per = {
+            s: next(f for f in found if f.number == n)
+            for s, found in by_start.items()
+            if any(f.number == n for f in found)
+        }
+        first = next(iter(per.values()))
+        claims = []
+        for i, claim in enumerate(first.claims):
+            each = [f.claims[i] for f in per.values()]
+            if claim.left is None:
+                claims.append(Claim(claim.text, all(c.holds for c in each)))
+                continue
+            lefts = [c.left for c in each if not np.isnan(c.left)]
+            rights = [c.right for c in each if not np.isnan(c.right)]
+            holds = bool(lefts and rights and min(lefts) > max(rights))
+            claims.append(
+                Claim(
+                    claim.text,
+                    holds,
+                    min(lefts, default=float("nan")),
+                    max(rights, default=float("nan")),
+                    claim.labels,
+                    claim.fmt,
+                )
+            )
+        spread = "; ".join(
+            _versus(
+                c.labels,
+                _range([f.claims[i].left for f in per.values()], c.fmt),
+                _range([f.claims[i].right for f in per.values()], c.fmt),
+            )
+            for i, c in enumerate(first.claims)
+            if c.left is not None
+        )
+        measured = (
+            f"Over the {len(per)} start sets ({', '.join(SET_LABELS[s] for s in per)}): {spread}."
+        )
+        out.append(Finding(n, first.paper, measured, tuple(claims)))
+    return out
+
+
+def _versus(labels: tuple[str, str], left: str, right: str) -> str:
+    """``label left vs label right``, a side without a label as its bare value."""
+    return " vs ".join(
+        " ".join(p for p in side if p) for side in zip(labels, (left, right), strict=True)
+    )
+
+
+def _range(values: list[float | None], fmt: str) -> str:
+    """``low to high`` of the finite ``values`` (one value when they agree)."""
+    finite = [v for v in values if v is not None and not np.isnan(v)]
+    if not finite:
+        return "n/a"
+    low, high = min(finite), max(finite)
+    if f"{low:{fmt}}" == f"{high:{fmt}}":
+        return f"{low:{fmt}}"
+    return f"{low:{fmt}} to {high:{fmt}}"
+
+
+def setup_findings(records: list[dict], robot: str = DEFAULT_ROBOT) -> list[SetupFindings]:
+    """The findings of every cost set-up of ``records``."""
+    out = []
+    for setup in setups(records):
+        sets = start_sets(records, setup)
+        by_start = {s: findings(recs, robot) for s, recs in sets.items() if recs}
+        probes = tuple(
+            probe_line(r)
+            for r in records
+            if _case(r)["setup"] == setup and not _case(r)["baumgarte"]
+        )
+        out.append(SetupFindings(setup, by_start, across_starts(by_start), probes))
+    return out
+
+
+def probe_line(record: dict) -> str:
+    """What a probe with the loops left uncorrected (the paper's OCP) found."""
+    c = _case(record)
+    what = (
+        f"The {c['variant']} {c['study']} walk with the loops uncorrected (no Baumgarte "
+        f"gains, as the paper's OCP), from the quasi-static guess"
+    )
+    if "error" in record:
+        return f"{what}: error {record['error']}."
+    s, m = record["solver"], record["metrics"]
+    solved = (
+        f"converges in {s['iterations']} iterations"
+        if s["converged"]
+        else f"does not converge in {s['iterations']} iterations (stop {s['stop']:.1e})"
+    )
+    return (
+        f"{what}: FDDP {solved}; its loops open to {m['closure_residual_max']:.3g} "
+        f"(largest closure residual; a result needs at most {CLOSURE_TOL:g})."
+    )
+
+
+SETUP_TITLES = {
+    "project": "the project's cost set-up",
+    "paper": "the paper's cost set-up (CoP 10, friction 0, base y and yaw free; "
+    "the authors' 8-step climb at 0.3 m/s)",
+}
+
+
+def findings_markdown(found: list[SetupFindings]) -> str:
+    """The findings tables, one per cost set-up: the paper, this run across the starts (the
+    spread of the optima), each claim with its rule decided across the starts, the verdict
+    across the starts and the verdict from each start alone."""
+    lines: list[str] = []
+    for sf in found:
+        lines += [
+            f"**{SETUP_TITLES[sf.setup][0].upper()}{SETUP_TITLES[sf.setup][1:]}.**",
+            "",
+            "| # | the paper | this run, across starts | claims (rule, decided across the "
+            "starts: holds or fails) | verdict | from each start ("
+            + " / ".join(SET_LABELS[s] for s in START_SETS)
+            + ") |",
+            "|---|---|---|---|---|---|",
+        ]
+        for f in sf.across:
+            claims = "; ".join(f"{c.text}: **{'holds' if c.holds else 'fails'}**" for c in f.claims)
+            each = " / ".join(
+                next((g.verdict for g in sf.by_start.get(s, []) if g.number == f.number), "n/a")
+                for s in START_SETS
+            )
+            lines.append(
+                f"| {f.number} | {f.paper} | {f.measured} | {claims} | {f.verdict} | {each} |"
+            )
+        lines += ["", *sf.probes, ""] if sf.probes else [""]
+    return "\n".join(lines).rstrip()
+
+
+def verdicts_line(found: list[SetupFindings]) -> str:
+    """The verdicts across the starts in one line, set-up by set-up (the README's)."""
+    return "; ".join(
+        f"{sf.setup} set-up: " + ", ".join(f"finding {f.number} {f.verdict}" for f in sf.across)
+        for sf in found
+    )
 
 
 def summary_markdown(results: dict, figures: dict[str, str]) -> str:
@@ -516,17 +909,19 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
         + " and ".join(f"{a:.3f}" for a in link.dead_centres)
         + " rad.",
         "",
-        f"| case | variant | CoM mean (m) | CoM max (m) | {name} min (rad) | peak motor / limit "
-        f"| {name} ratio max | cost | feasible | converged | iterations | solve time (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        f"| set-up | case | variant | start | CoM mean (m) | CoM max (m) | {name} min (rad) "
+        f"| peak motor / limit | {name} ratio max | cost | feasible | converged | iterations "
+        f"| solve time (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in records:
-        c = r["case"]
+        c = _case(r)
         label = f"{c['study']} v={c['speed']:.2f} w={c['com_weight']:g}" + (
             f" h={c['stair_height']:.3f}" if c["stair_height"] else ""
         )
+        first = f"| {c['setup']} | {label} | {c['variant']} | {c['start']}"
         if "error" in r:
-            lines.append(f"| {label} | {c['variant']} | error: {r['error']} ||||||||||")
+            lines.append(f"{first} | error: {r['error']} ||||||||||")
             continue
         m, s = r["metrics"], r["solver"]
         if c["variant"] == "simplified":
@@ -537,7 +932,7 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
             feasible = "yes" if m["torque_ratio"] <= 1.0 else "torque > limit"
         converged = "yes" if s["converged"] else f"**no** (stop {s['stop']:.1e})"
         lines.append(
-            f"| {label} | {c['variant']} | {m['com_height_mean']:.3f} | {m['com_height_max']:.3f}"
+            f"{first} | {m['com_height_mean']:.3f} | {m['com_height_max']:.3f}"
             f" | {m[f'{name}_min']:.3f} | {_peak_motor(r):.2f} | {_ratio_max(r):.2f} | "
             f"{s['cost']:.2f} | {feasible} | {converged} | {s['iterations']} | "
             f"{s['solve_time']:.0f} |"
@@ -552,7 +947,14 @@ def summary_markdown(results: dict, figures: dict[str, str]) -> str:
         "## Paper findings",
         "",
     ]
-    lines += [f.line() for f in findings(records, results["robot"])]
+    for sf in setup_findings(records, results["robot"]):
+        lines += [f"### {SETUP_TITLES[sf.setup][0].upper()}{SETUP_TITLES[sf.setup][1:]}", ""]
+        lines += ["Across the starts:", ""] + [f.line() for f in sf.across]
+        lines += ["", *sf.probes] if sf.probes else []
+        for start, found in sf.by_start.items():
+            lines += ["", f"From the {SET_LABELS[start]} starts:", ""]
+            lines += [f.line() for f in found]
+        lines.append("")
     lines += ["", "## Figures", ""] + [f"- {name}: `{path}`" for name, path in figures.items()]
     lifted = [r for r in _ok(records) if "lifting_report" in r]
     if lifted:
