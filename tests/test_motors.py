@@ -126,6 +126,41 @@ def test_both_models_have_one_joint_space_impedance() -> None:
     assert kp[simplified.serial_joints.index("left_knee")] == pytest.approx(276.7, abs=0.1)
 
 
+def test_the_motor_gains_ablation_puts_each_motors_gains_on_its_joint() -> None:
+    """``SimCfg.serial_impedance="motor"``: the simplified robot's serial actuators get the PD
+    gains of the motors that drive them (the knee the knee motor's 150, the ankle joints the
+    first ankle motor's), keep their back-EMF and torque limits; the complete robot ignores
+    it."""
+    import dataclasses
+
+    from parawalk.envs.config import SimCfg
+
+    sim = SimCfg(serial_impedance="motor")
+    edited = WalkEnv(config=TaskCfg(actuation="simplified", sim=sim)).model
+    shipped = WalkEnv(config=TaskCfg(actuation="simplified")).model
+    complete = load("battobot", "complete").mj_model
+    serial = load("battobot", "simplified")
+    for joint, motor in (
+        ("left_knee", "left_knee_motor"),
+        ("left_ankle_pitch", "left_ankle_motor_a"),
+        ("right_hip_pitch", "right_hip_pitch"),
+    ):
+        a, s, m = edited.actuator(joint), shipped.actuator(joint), complete.actuator(motor)
+        assert a.gainprm[0] == m.gainprm[0] == -a.biasprm[1]
+        total = complete.actuator_damping[m.id] - m.biasprm[2]
+        assert edited.actuator_damping[a.id] - a.biasprm[2] == pytest.approx(
+            max(total, edited.actuator_damping[a.id])
+        )
+        assert edited.actuator_damping[a.id] == shipped.actuator_damping[s.id]
+        np.testing.assert_array_equal(a.forcerange, s.forcerange)
+    assert edited.actuator("left_knee").gainprm[0] == 150.0
+    assert shipped.actuator("left_knee").gainprm[0] == pytest.approx(276.7, abs=0.1)
+    on_complete = WalkEnv(config=TaskCfg(actuation="complete", sim=sim)).model
+    np.testing.assert_array_equal(on_complete.actuator_gainprm, complete.actuator_gainprm)
+    assert len(serial.serial_joints) == edited.nu
+    assert dataclasses.replace(sim, serial_impedance="reflected") == SimCfg()
+
+
 def test_the_documented_impedance_table_is_the_models() -> None:
     text = (DOCS / "env.md").read_text()
     rows = dict(re.findall(r"^\| (knee|ankle pitch|ankle roll) \| (.+) \|$", text, re.M))

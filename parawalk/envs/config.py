@@ -29,7 +29,7 @@ Jacobian = Literal["sparse", "dense", "auto"]
 @dataclass(frozen=True)
 class SimCfg:
     """Physics settings (they override the robot file's ``<option>``; the actuators are the
-    robot file's).
+    robot file's, but for the ablation ``serial_impedance``).
 
     Chosen from the largest loop opening at every substep over random-action steps of the
     complete robot, the physics cost and the zero-residual replay of both models (the
@@ -55,6 +55,12 @@ class SimCfg:
     closure_solimp: tuple[float, float, float] = (0.99, 0.999, 1e-4)
     #: sliding friction of the floor (the feet boxes have 1.0 and priority, see randomization)
     floor_friction: float = 1.0
+    #: the simplified robot's serial actuators' stiffness and damping: ``"reflected"``, the
+    #: robot file's (the motors' reflected through the transmission at the nominal pose, the
+    #: complete robot's joint-space impedance), or ``"motor"``, the gains of the motor that
+    #: drives each joint put on the joint as they are (the rule before, an ablation; the
+    #: back-EMF and the torque limits stay the file's). The complete robot ignores it
+    serial_impedance: Literal["reflected", "motor"] = "reflected"
 
     @property
     def dt(self) -> float:

@@ -47,10 +47,12 @@ def deploys_through_ik(trained: str, robot: str) -> bool:
     )
 
 
-def deployment_task(task: TaskCfg) -> TaskCfg:
+def deployment_task(task: TaskCfg, action_bound: float = math.inf) -> TaskCfg:
     """The complete robot's task for a deployed serial policy: ``task`` with no bound on the
-    motor residuals (:class:`SerialPolicyOnComplete` clips its serial actions itself)."""
-    return dataclasses.replace(task, action_bound=math.inf)
+    motor residuals (:class:`SerialPolicyOnComplete` clips its serial actions itself), or
+    ``action_bound`` (1.0, the complete policies' own bound, clips a motor's residual to what
+    a complete policy may ask: an ablation of the deployment)."""
+    return dataclasses.replace(task, action_bound=action_bound)
 
 
 #: the simplified model's observation terms that are the actuators' (its serial joints'), and the

@@ -32,7 +32,7 @@ import mujoco
 import numpy as np
 
 from parawalk.envs.config import SimCfg
-from parawalk.robots import Robot
+from parawalk.robots import Robot, load
 
 if TYPE_CHECKING:
     from parawalk.envs.reference import ReferenceMotion
@@ -246,6 +246,8 @@ def build_model(robot: Robot, sim: SimCfg, stairs: Stairs | None = None) -> mujo
     )
     for act in spec.actuators:
         act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+    if sim.serial_impedance == "motor" and robot.variant == "simplified":
+        serial_motor_gains(spec, robot)
     for eq in spec.equalities:
         if eq.type not in _CLOSURES:
             continue
@@ -253,6 +255,23 @@ def build_model(robot: Robot, sim: SimCfg, stairs: Stairs | None = None) -> mujo
         eq.solimp = [*sim.closure_solimp, 0.5, 2.0]
     _add_sensors(spec, spec.compile(), robot)
     return spec.compile()
+
+
+def serial_motor_gains(spec: mujoco.MjSpec, robot: Robot) -> None:
+    """Give the serial actuators of ``spec`` (the simplified ``robot``'s) the PD gains of the
+    motor that drives each joint (its own, or its linkage's first motor), as they are on the
+    motor: stiffness ``kp``, and damping the motor's in all (its ``kd`` or its back-EMF); the
+    serial actuator keeps its back-EMF, the servo's velocity gain being what it leaves of
+    that damping (:class:`~parawalk.robots.mjcf_writer.Actuator`)."""
+    cfg = robot.cfg
+    complete = load(robot.name, "complete").mj_model
+    for act in spec.actuators:
+        leg, joint = act.name.split("_", 1)
+        motor = joint if joint in cfg.motors else cfg.linkage_of(joint).motors[0]
+        m = complete.actuator(f"{leg}_{motor}")
+        kp, kd = m.gainprm[0], complete.actuator_damping[m.id] - m.biasprm[2]
+        act.gainprm[0], act.biasprm[1] = kp, -kp
+        act.biasprm[2] = -max(kd - act.damping[0], 0.0)
 
 
 def _add_sensors(spec: mujoco.MjSpec, model: mujoco.MjModel, robot: Robot) -> None:

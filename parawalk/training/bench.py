@@ -12,7 +12,10 @@ between the two actuations can be attributed:
   model;
 * ``simplified_randomized``: a simplified policy trained with domain randomisation of its
   dynamics (masses, PD gains, friction, action latency of up to 4 substeps): what a practitioner
-  does to cross a model gap.
+  does to cross a model gap;
+* ``simplified_motor_gains``: a simplified policy trained on the simplified robot with the
+  motors' own gains on its serial joints (``SimCfg.serial_impedance = "motor"``, the impedance
+  rule before the reflected one): what the impedance rule changes in RL.
 
 Every cell trains one PPO run with the same budget of environment steps and then evaluates it
 (``eval_seeds`` episodes from randomised starts) on each robot of its control. The table
@@ -72,12 +75,16 @@ class Control:
         reference: ``"own"`` (the model's reference gaits) or ``"simplified"`` (the simplified
             model's, converted by closed-loop inverse kinematics for the complete model).
         randomized: train with the domain randomisation of :data:`CONTROL_RANDOMIZATION`.
+        serial_impedance: the simplified robot's impedance rule
+            (:attr:`~parawalk.envs.config.SimCfg.serial_impedance`), in training and in the
+            evaluation on the simplified robot.
         evaluated_on: the robot models the policy is evaluated on.
     """
 
     actuation: Variant
     reference: str = "own"
     randomized: bool = False
+    serial_impedance: str = "reflected"
     evaluated_on: tuple[Variant, ...] = ("complete",)
 
 
@@ -88,6 +95,9 @@ CONTROLS = {
     "complete_on_simplified_reference": Control("complete", reference="simplified"),
     "simplified_randomized": Control(
         "simplified", randomized=True, evaluated_on=("complete", "simplified")
+    ),
+    "simplified_motor_gains": Control(
+        "simplified", serial_impedance="motor", evaluated_on=("complete", "simplified")
     ),
 }
 #: the randomisation of the ``simplified_randomized`` control: the task's ranges (masses and PD
@@ -143,6 +153,9 @@ class BenchCfg:
             task = _on_converted_references(task, out / "references")
         if spec.randomized:
             task = dataclasses.replace(task, randomization=CONTROL_RANDOMIZATION)
+        if spec.serial_impedance != task.sim.serial_impedance:
+            sim = dataclasses.replace(task.sim, serial_impedance=spec.serial_impedance)
+            task = dataclasses.replace(task, sim=sim)
         train = getattr(self, init)
         return RunCfg(
             task=task,

@@ -43,6 +43,7 @@ otherwise the video is skipped with a message.
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 from typing import Any
 
@@ -77,11 +78,13 @@ def make_eval_env(
     reset_noise: float,
     randomize: bool,
     render_mode: str | None = None,
+    deployment_bound: float = math.inf,
 ) -> gym.Env:
     """The environment a policy of ``run`` is evaluated in, on the ``robot`` model (a variant):
     the run's task with ``reset_noise`` and the randomisation on or off; a simplified policy on
     the complete robot tracks its references converted by closed-loop inverse kinematics
-    (converted once into ``work_dir``)."""
+    (converted once into ``work_dir``), its motor residuals bounded by ``deployment_bound``
+    (:func:`~parawalk.envs.deployment.deployment_task`: none by default)."""
     task = run.task
     transfer = deploys_through_ik(task.actuation, robot)
     eval_task = dataclasses.replace(
@@ -91,7 +94,7 @@ def make_eval_env(
         randomization=dataclasses.replace(task.randomization, enabled=randomize),
     )
     if transfer:
-        eval_task = deployment_task(eval_task)
+        eval_task = deployment_task(eval_task, deployment_bound)
         converted = tuple(
             str(complete_gait_path(path, work_dir, task.robot))
             for path in task.gait_files("simplified")
