@@ -7,11 +7,15 @@ A block is the text between ``<!-- NAME: begin -->`` and ``<!-- NAME: end -->`` 
 :data:`BLOCKS` says which record makes each one:
 
 - ``findings.md`` (``docs/ocp.md``) and ``verdicts`` (``README.md``): the comparison's findings
-  table and verdicts, from ``docs/compare/results.json.gz``;
+  tables and verdicts, from ``docs/compare/results.json.gz``;
+- ``compare-runs`` (``docs/ocp.md``): what the full and the quick comparison solved, from their
+  ``results.json.gz``;
 - ``replay-walk`` (``docs/env.md``): the zero-residual replays, from
   ``docs/bench/replay/walk.json``;
 - ``attribution-walk`` (``docs/benchmark.md``): the attribution bench's summary, from the cell
   records of ``docs/bench/attribution/walk/cells/``;
+- ``deployment-walk`` (``docs/benchmark.md``): its policies with the deployment's and the
+  envelope's changes undone, from ``docs/bench/attribution/walk/deployment.json``;
 - ``mpc-tasks`` and ``mpc-tick`` (``docs/benchmark.md``): the MPC episodes and the tick's cost,
   from ``docs/bench/mpc/``.
 """
@@ -29,6 +33,7 @@ from pathlib import Path
 from parawalk.experiments.paper_comparison.report import (
     findings_markdown,
     read_results,
+    run_table,
     setup_findings,
     verdicts_line,
 )
@@ -52,6 +57,20 @@ def _findings() -> list:
     return setup_findings(results["cases"], results["robot"])
 
 
+def _compare_runs() -> str:
+    return run_table(
+        {
+            "full": read_results(DOCS / "compare" / "results.json.gz"),
+            "quick": read_results(DOCS / "compare" / "quick" / "results.json.gz"),
+        }
+    )
+
+
+def _deployment(task: str) -> str:
+    rows = json.loads((DOCS / "bench" / "attribution" / task / "deployment.json").read_text())
+    return _benchmark("deployment_attribution").table(rows["rows"])
+
+
 def _attribution(task: str) -> str:
     cells = sorted((DOCS / "bench" / "attribution" / task / "cells").glob("*.json"))
     rows = [row for path in cells for row in json.loads(path.read_text())["rows"]]
@@ -72,6 +91,8 @@ def _mpc_tick() -> str:
 BLOCKS: dict[tuple[str, str], Callable[[], str]] = {
     ("docs/ocp.md", "findings.md"): lambda: findings_markdown(_findings()),
     ("README.md", "verdicts"): lambda: verdicts_line(_findings()),
+    ("docs/ocp.md", "compare-runs"): _compare_runs,
+    ("docs/benchmark.md", "deployment-walk"): lambda: _deployment("walk"),
     ("docs/env.md", "replay-walk"): _replay,
     ("docs/benchmark.md", "attribution-walk"): lambda: _attribution("walk"),
     ("docs/benchmark.md", "mpc-tasks"): lambda: _benchmark("mpc_tasks").table(

@@ -49,7 +49,7 @@ def test_every_generated_block_of_the_docs_is_its_records() -> None:
     rewrites them."""
     blocks = _docs_blocks()
     assert not blocks.differences()
-    assert len(blocks.BLOCKS) == 6
+    assert len(blocks.BLOCKS) == 8
 
 
 def test_a_changed_block_is_found(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -64,38 +64,69 @@ def test_a_changed_block_is_found(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     assert blocks.differences() == ["README.md: verdicts"]
 
 
-def _case(results: dict, study: str, variant: str, **case: float) -> dict:
-    (record,) = [
+def _valid(results: dict, **case: object) -> list[dict]:
+    """The solved records whose case has these fields (``baumgarte`` true unless asked for:
+    the probe of the uncorrected loops is left out)."""
+    case = {"baumgarte": True, **case}
+    return [
         r
         for r in results["cases"]
-        if r["case"]["study"] == study
-        and r["case"]["variant"] == variant
-        and all(abs(r["case"][k] - v) < 1e-9 for k, v in case.items())
+        if "error" not in r and all(r["case"].get(k) == v for k, v in case.items())
     ]
-    return record
 
 
 def test_the_numbers_the_ocp_page_quotes_are_the_records(results: dict) -> None:
-    ocp = (DOCS / "ocp.md").read_text()
-    # the open loops of the complete climbs above 0.02 m
-    for height in (0.05, 0.08, 0.11):
-        residual = _case(results, "stairs", "complete", stair_height=height)["metrics"]
-        assert f"{residual['closure_residual_max']:.3f}" in ocp
-    # the flat walks' largest closure residual
-    flat = max(
-        r["metrics"]["closure_residual_max"]
-        for r in results["cases"]
-        if r["case"]["variant"] == "complete" and r["case"]["study"] != "stairs"
+    from parawalk.experiments.paper_comparison.report import _lift_ok, _loops_open
+
+    ocp = " ".join((DOCS / "ocp.md").read_text().split())
+    # the complete climbs: the paper set-up's loops, the project set-up's opened ones
+    climbs = _valid(results, study="stairs", variant="complete")
+    paper = max(
+        r["metrics"]["closure_residual_max"] for r in climbs if r["case"]["setup"] == "paper"
     )
-    assert f"The flat walks keep the loops within {flat:.1e}".replace("e-0", "e-") in ocp
-    # the simplified climbs' first node out of the rods' range and their largest excess
-    for height in (0.05, 0.08):
-        lifting = _case(results, "stairs", "simplified", stair_height=height)["lifting"]
-        first = min(v["node"] for v in lifting["range_violations"])
-        assert f"node {first}" in ocp and f"{lifting['max_range_excess']:.3f}" in ocp
+    assert f"keep their loops within {paper:.1e} at every height" in ocp
+    opened = sorted(
+        (r for r in climbs if r["case"]["setup"] == "project" and _loops_open(r)),
+        key=lambda r: r["case"]["stair_height"],
+    )
+    residuals = ", ".join(f"{r['metrics']['closure_residual_max']:.3f}" for r in opened)
+    knee = min(r["metrics"]["knee_min"] for r in opened)
+    assert f"open them, to {residuals}, putting the knee at {knee:.3f} rad" in ocp
+    # the speeds: where the simplified walks stop lifting, where the complete ones open
+    unlifted, opens = {}, {}
+    for setup in ("project", "paper"):
+        speeds = _valid(results, study="speed", setup=setup)
+        unlifted[setup] = min(
+            r["case"]["speed"]
+            for r in speeds
+            if r["case"]["variant"] == "simplified" and not _lift_ok(r)
+        )
+        opens[setup] = min(
+            r["case"]["speed"]
+            for r in speeds
+            if r["case"]["variant"] == "complete" and _loops_open(r)
+        )
+    assert (
+        f"from {unlifted['project']:g} m/s in the project's set-up and from "
+        f"{unlifted['paper']:g} m/s in the paper's" in ocp
+    )
+    assert (
+        f"from {opens['project']:g} m/s in the project's set-up, from {opens['paper']:g} m/s "
+        "in the paper's" in ocp
+    )
+    flat = [r for r in _valid(results, variant="complete") if r["case"]["study"] != "stairs"]
+    assert f"up to {max(r['metrics']['closure_residual_max'] for r in flat):.3f})" in ocp
+    # the paper's loops uncorrected, and its reference walk with the gains
+    (probe,) = _valid(results, baumgarte=False)
+    assert f"lets the loops open to {probe['metrics']['closure_residual_max']:.3f}" in ocp
+    ref = _valid(results, study="reference", variant="complete", setup="paper")
+    assert f"within {max(r['metrics']['closure_residual_max'] for r in ref):.1e} from every" in ocp
     # the current code's simplified reference walk
-    ref = _case(results, "reference", "simplified")["solver"]
-    assert f"{ref['iterations']} iterations to a cost of {ref['cost']:.3f}" in ocp
+    (walk,) = _valid(
+        results, study="reference", variant="simplified", setup="project", start="quasi_static"
+    )
+    solver = walk["solver"]
+    assert f"{solver['iterations']} iterations to a cost of {solver['cost']:.3f}" in ocp
 
 
 def test_every_attribution_cell_record_is_complete() -> None:
@@ -198,3 +229,27 @@ def test_the_envelope_and_wallaby_numbers_are_the_records() -> None:
         episodes = json.loads((policies / name / "evaluation.json").read_text())["episodes"]
         walked = sum(e["success"] for e in episodes)
         assert f"the {speed} m/s" in wallaby and f"{walked} of {len(episodes)}" in wallaby
+
+
+def test_the_deployment_ablations_say_what_the_benchmark_page_says() -> None:
+    """docs/benchmark.md: undoing the deployment's bound or the envelope leaves every deployed
+    simplified policy's episodes as benched (to the hundredth of a second), whose motors reach
+    about half their no-load speed at most; the as-benched rows are the bench's cells."""
+    record = json.loads((DOCS / "bench" / "attribution" / "walk" / "deployment.json").read_text())
+    rows = record["rows"]
+    serial = [r for r in rows if r["control"].startswith("simplified")]
+    for r in serial:
+        (benched,) = [
+            b
+            for b in serial
+            if (b["control"], b["seed"], b["condition"]) == (r["control"], r["seed"], "as_benched")
+        ]
+        assert abs(r["duration_s"] - benched["duration_s"]) < 0.01
+        assert r["success_rate"] == benched["success_rate"]
+    assert max(r["peak_speed_ratio"] for r in serial) < 0.55
+    cells = DOCS / "bench" / "attribution" / "walk" / "cells"
+    for r in rows:
+        if r["condition"] == "as_benched":
+            cell = json.loads((cells / f"{r['control']}-warm-s{r['seed']}.json").read_text())
+            (on_complete,) = [c for c in cell["rows"] if c["robot"] == "complete"]
+            assert r["duration_s"] == pytest.approx(on_complete["duration_s"])

@@ -891,6 +891,36 @@ def verdicts_line(found: list[SetupFindings]) -> str:
     )
 
 
+def run_table(runs: dict[str, dict]) -> str:
+    """What each run of ``runs`` (label -> its ``results``) solved, per cost set-up: its
+    cases, how many converged, the complete solutions whose loops opened, the simplified ones
+    that do not lift onto the linkages, the cases without a start (their source failed or
+    does not map), the solves' time added up, and the run's wall time."""
+    lines = [
+        "| run | set-up | cases | converged | complete, loops open | simplified, not lifted "
+        "| not solved (no start) | solves (CPU s) | wall time |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for label, results in runs.items():
+        records = results["cases"]
+        wall = results["wall_time"]
+        for setup in setups(records):
+            mine = [r for r in records if _case(r)["setup"] == setup]
+            ok = _ok(mine)
+            complete = [r for r in ok if r["case"]["variant"] == "complete"]
+            simplified = [r for r in ok if r["case"]["variant"] == "simplified"]
+            lines.append(
+                f"| {label} | {setup} | {len(mine)} "
+                f"| {sum(r['solver']['converged'] for r in ok)} "
+                f"| {sum(_loops_open(r) for r in complete)} "
+                f"| {sum(not _lift_ok(r) for r in simplified)} "
+                f"| {len(mine) - len(ok)} "
+                f"| {sum(r.get('wall_time', 0.0) for r in mine):.0f} "
+                f"| {int(wall // 60)} min {wall % 60:.0f} s ({results['workers']}) |"
+            )
+    return "\n".join(lines)
+
+
 def summary_markdown(results: dict, figures: dict[str, str]) -> str:
     """The Markdown summary: table of cases, findings, figures, versions."""
     records = results["cases"]
