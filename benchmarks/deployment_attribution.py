@@ -139,6 +139,8 @@ def table(rows: list[dict[str, Any]]) -> str:
         cells = []
         for key, fmt in SCORES.items():
             mean, low, high = interval([r[key] for r in group])
+            if key == "success_rate":  # a share: its interval within [0, 1]
+                low, high = max(low, 0.0), min(high, 1.0)
             cells.append(
                 f"{mean:{fmt}}" + ("" if np.isnan(low) else f" ({low:{fmt}} to {high:{fmt}})")
             )
