@@ -198,3 +198,14 @@ def test_the_round_trip_covers_every_configuration_class():
             ):
                 defined.add(obj)
     assert defined <= covered, f"configurations without a round-trip test: {defined - covered}"
+
+
+def test_a_renamed_field_still_reads_from_older_files() -> None:
+    """``TrainCfg.select_variant`` was ``select_robot``: files written before still read, and a
+    file that has both names is refused rather than one silently winning."""
+    from parawalk.training.config import TrainCfg
+
+    assert from_dict(TrainCfg, {"select_robot": "simplified"}).select_variant == "simplified"
+    assert "select_robot" not in to_dict(TrainCfg())
+    with pytest.raises(ValueError, match="select_robot and select_variant"):
+        from_dict(TrainCfg, {"select_robot": "simplified", "select_variant": "complete"})

@@ -484,7 +484,7 @@ def test_run_config_file_rebuilds_the_same_env_and_learner(algo: str, tmp_path: 
         algo=algo,
         seed=3,
         num_envs=2,
-        select_robot="simplified",
+        select_variant="simplified",
         ppo=dataclasses.replace(warm.ppo, n_steps=8, gamma=0.98, reward_scale=0.2),
         policy=PolicyCfg(hidden=(8,), activation="tanh", init_log_std=-1.0),
         warm=WarmStartCfg(episodes=3),
@@ -532,11 +532,11 @@ def test_selection_walks_the_deployment_robot(tmp_path: Path) -> None:
     from parawalk.training.evaluate import PolicySelector
 
     for robot in VARIANTS:
-        selector = PolicySelector(tiny_walk(steps=16, select_robot=robot), tmp_path, episodes=1)
+        selector = PolicySelector(tiny_walk(steps=16, select_variant=robot), tmp_path, episodes=1)
         assert selector.env.unwrapped.cfg.actuation == robot
         selector.close()
     with pytest.raises(ValueError, match="cannot be selected on"):
-        RunCfg(task=TaskCfg(actuation="complete"), train=TrainCfg(select_robot="simplified"))
+        RunCfg(task=TaskCfg(actuation="complete"), train=TrainCfg(select_variant="simplified"))
 
 
 def test_rsl_rl_critic_keeps_its_own_learning_rate(tmp_path: Path) -> None:

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import ClassVar, Literal
 
 from parawalk.envs import ENV_ID
 from parawalk.envs.config import TaskCfg
@@ -152,6 +152,9 @@ class WarmStartCfg:
 class TrainCfg:
     """The learner of a run: which PPO, how it starts, its budget, and where it runs."""
 
+    #: fields renamed since files were written (old -> new; :func:`parawalk.utils.config.from_dict`)
+    RENAMED: ClassVar[dict[str, str]] = {"select_robot": "select_variant"}
+
     #: ``"sb3"`` (Stable-Baselines3 PPO) or ``"rsl-rl"`` (rsl-rl's PPO with a privileged critic
     #: when the environment provides one)
     algo: Algo = "sb3"
@@ -182,7 +185,7 @@ class TrainCfg:
     #: PPO iterations between atomic checkpoints (``--resume`` loses at most this many)
     checkpoint_every: int = 2
     #: PPO iterations between evaluations of the deterministic policy on ``select_episodes``
-    #: episodes from the start of the reference, on the ``select_robot`` model (at the next
+    #: episodes from the start of the reference, on the ``select_variant`` model (at the next
     #: checkpoint); the best policy so far (longest time walked, then smallest distance to the
     #: reference base) is kept in ``<run>/best``, since PPO's last policy is not its best. 0 turns
     #: the selection off; it needs the walking environment, whose time walked it measures
@@ -190,11 +193,11 @@ class TrainCfg:
     #: episodes of each selection evaluation (seeds distinct from ``parawalk eval``'s, so the
     #: reported evaluation is not the one that chose)
     select_episodes: int = 3
-    #: robot model the selection walks the policy on: ``"complete"``, the one every policy is
+    #: the robot's model the selection walks the policy on: ``"complete"``, the one every policy is
     #: deployed on (a simplified-model policy through closed-loop inverse kinematics, as
     #: ``parawalk eval`` runs it), or ``"simplified"`` for a simplified run scored on its own
     #: model
-    select_robot: Variant = "complete"
+    select_variant: Variant = "complete"
     #: reference rollouts used to fix the observation normalisation (scratch runs; warm runs
     #: reuse their cloning data)
     norm_episodes: int = 32
@@ -209,7 +212,7 @@ class TrainCfg:
         _check_choice("algo", self.algo, Algo)
         _check_choice("init", self.init, Init)
         _check_choice("vector_env", self.vector_env, VectorEnvKind)
-        _check_choice("select_robot", self.select_robot, VARIANTS)
+        _check_choice("select_variant", self.select_variant, VARIANTS)
         _check_positive(
             "train",
             steps=self.steps,
@@ -285,8 +288,8 @@ class RunCfg:
         _check_choice("task.actuation", self.task.actuation, VARIANTS)
         robot_cfg(self.task.robot).check_variant(self.task.actuation)
         selectable = VARIANTS if self.task.actuation == "simplified" else ("complete",)
-        if self.train.select_robot not in selectable:
+        if self.train.select_variant not in selectable:
             raise ValueError(
                 f"a {self.task.actuation} policy cannot be selected on the "
-                f"{self.train.select_robot!r} robot"
+                f"{self.train.select_variant!r} robot"
             )

@@ -73,23 +73,23 @@ LINKAGE_PEAKS = ("_motor_torque_peak_nm", "_motor_speed_peak_radps")
 
 def make_eval_env(
     run: RunCfg,
-    robot: str,
+    variant: str,
     work_dir: Path,
     reset_noise: float,
     randomize: bool,
     render_mode: str | None = None,
     deployment_bound: float = math.inf,
 ) -> gym.Env:
-    """The environment a policy of ``run`` is evaluated in, on the ``robot`` model (a variant):
+    """The environment a policy of ``run`` is evaluated in, on the robot's ``variant`` model:
     the run's task with ``reset_noise`` and the randomisation on or off; a simplified policy on
     the complete robot tracks its references converted by closed-loop inverse kinematics
     (converted once into ``work_dir``), its motor residuals bounded by ``deployment_bound``
     (:func:`~parawalk.envs.deployment.deployment_task`: none by default)."""
     task = run.task
-    transfer = deploys_through_ik(task.actuation, robot)
+    transfer = deploys_through_ik(task.actuation, variant)
     eval_task = dataclasses.replace(
         task,
-        actuation=robot,
+        actuation=variant,
         reset_noise_scale=reset_noise,
         randomization=dataclasses.replace(task.randomization, enabled=randomize),
     )
@@ -226,7 +226,7 @@ SELECTION_SEED = 1000
 
 
 class PolicySelector:
-    """Scores policies during training, on ``select_robot``, from the start of the reference.
+    """Scores policies during training, on ``select_variant``, from the start of the reference.
 
     A policy's score is ``(mean time walked, -mean distance to the reference base at the end)``
     over ``episodes`` episodes (seeds from :data:`SELECTION_SEED`, joint noise ``reset_noise``):
@@ -236,8 +236,9 @@ class PolicySelector:
     def __init__(
         self, run: RunCfg, work_dir: Path, episodes: int, reset_noise: float = 0.02
     ) -> None:
-        robot = run.train.select_robot
-        self.env = make_eval_env(run, robot, work_dir, reset_noise, randomize=False)
+        self.env = make_eval_env(
+            run, run.train.select_variant, work_dir, reset_noise, randomize=False
+        )
         self.episodes = episodes
         self.speeds = commands(run.task, episodes)
 

@@ -13,8 +13,8 @@
 4. every ``train.checkpoint_every`` iterations, atomically writes the learner state, the deployable
    policy and one learning-curve point;
 5. every ``train.select_every`` iterations (at a checkpoint), scores the deterministic policy from
-   the start of the reference on ``select_robot`` (the complete model by default) and keeps the best
-   so far in ``<run>/best``
+   the start of the reference on ``select_variant`` (the complete model by default) and keeps
+   the best so far in ``<run>/best``
    (:class:`~parawalk.training.evaluate.PolicySelector`; scores in ``selection.csv``).
 
 Wall time in ``progress.csv`` includes the preparation (rollouts, cloning), so warm and scratch

@@ -6,7 +6,9 @@ such dataclasses. :func:`to_dict` writes one as plain data; :func:`from_dict` re
 the field types, so ``from_dict(type(cfg), to_dict(cfg)) == cfg`` for every configuration, and a
 key that no field has is an error that names it (a typo never passes silently). A field that
 holds code rather than data (a reward term's function, marked :data:`CODE`) is left out of the
-file form and read back from the default it was written with.
+file form and read back from the default it was written with. A configuration that renamed a
+field lists the old names in a ``RENAMED`` class attribute (old -> new), so that the files
+written before still read.
 """
 
 from __future__ import annotations
@@ -67,6 +69,15 @@ def from_dict(cls: type[T], data: dict[str, Any], where: str = "", base: Any = N
     """
     if not isinstance(data, dict):
         raise ValueError(f"{where or cls.__name__}: expected a mapping, not {type(data).__name__}")
+    renamed = getattr(cls, "RENAMED", {})
+    both = sorted(
+        f"{where}{old} and {where}{new}"
+        for old, new in renamed.items()
+        if old in data and new in data
+    )
+    if both:
+        raise ValueError(f"{cls.__name__}: {', '.join(both)} name one option; give only the second")
+    data = {renamed.get(k, k): v for k, v in data.items()}
     hints = typing.get_type_hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
     unknown = sorted(set(data) - set(fields))
