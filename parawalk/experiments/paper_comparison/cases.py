@@ -43,7 +43,7 @@ SETUP_WEIGHTS: dict[str, dict[str, typing.Any]] = {
 STAIRS = {"project": (0.5, 6), "paper": (0.3, 8)}
 #: weight of the loops' opening on every stair climb of both set-ups: without it the complete
 #: climbs from 0.05 m open their loops to pass the knee's dead centre (the shipped climbs use
-#: the same weight, which keeps their loops within 1e-3)
+#: the same weight; ``docs/ocp.md`` gives what it does)
 STAIRS_CLOSURE_WEIGHT = 1000.0
 #: the perturbed start: the quasi-static guess with its posture changed, every joint of every
 #: node but the first moved by one offset per joint, uniform within this much (rad), from a
