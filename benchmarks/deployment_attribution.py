@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import subprocess
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -44,7 +43,7 @@ from parawalk.policies import load_policy
 from parawalk.robots import ROBOTS
 from parawalk.training import checkpoints as ck
 from parawalk.training.evaluate import make_eval_env, run_episode, summarize
-from parawalk.utils.io import atomic_open, versions, write_json
+from parawalk.utils.io import write_record
 from parawalk.utils.stats import interval
 
 #: the conditions: (the deployed motor residuals' bound, the motors' back-EMF)
@@ -171,21 +170,9 @@ def main() -> None:
     text = table(rows)
     print(text)
     if args.json:
-        commit = subprocess.run(
-            ["git", "describe", "--always", "--dirty"], capture_output=True, text=True, check=False
-        ).stdout.strip()
-        write_json(
-            args.json,
-            {
-                "bench": str(args.bench),
-                "episodes": args.episodes,
-                "rows": rows,
-                "commit": commit,
-                "versions": versions(),
-            },
+        write_record(
+            args.json, {"bench": str(args.bench), "episodes": args.episodes, "rows": rows}, text
         )
-        with atomic_open(args.json.with_suffix(".md")) as f:
-            f.write(text + "\n")
 
 
 if __name__ == "__main__":

@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import subprocess
 import tempfile
 from pathlib import Path
 
@@ -49,7 +48,7 @@ import parawalk  # noqa: F401  (registers the environments)
 from parawalk.envs import TASKS, env_id
 from parawalk.gaits.conversion import complete_gait_path
 from parawalk.robots import ROBOTS, load
-from parawalk.utils.io import atomic_open, versions, write_json
+from parawalk.utils.io import write_record
 from parawalk.utils.stats import interval
 
 #: the ablations of the simplified robot's actuators: (the motors' gains, the back-EMF, the
@@ -181,15 +180,7 @@ def main() -> None:
     table = format_table(args.task, rows)
     print(table)
     if args.json:
-        commit = subprocess.run(
-            ["git", "describe", "--always", "--dirty"], capture_output=True, text=True, check=False
-        ).stdout.strip()
-        write_json(
-            args.json,
-            {"task": args.task, "rows": rows, "commit": commit, "versions": versions()},
-        )
-        with atomic_open(args.json.with_suffix(".md")) as f:
-            f.write(table + "\n")
+        write_record(args.json, {"task": args.task, "rows": rows}, table)
 
 
 if __name__ == "__main__":

@@ -178,16 +178,18 @@ def solve_gait(
     verbose: bool = False,
     command: str = "",
     init: tuple[Sequence[np.ndarray], Sequence[np.ndarray]] | None = None,
+    problem: WalkingProblem | None = None,
 ) -> tuple[ReferenceGait, SolveResult, str]:
     """Build, solve and package the walk of ``cfg``: returns (gait, solver result, summary).
 
-    ``robot`` is ``cfg``'s robot when already loaded; ``init`` a warm start (xs, us), default
+    ``robot`` is ``cfg``'s robot when already loaded, ``problem`` its problem when already
+    built (``WalkingProblem.from_cfg(cfg, robot)``); ``init`` a warm start (xs, us), default
     the quasi-static guess; ``command`` is recorded in the metadata (how the file was made).
     The gait's metadata holds the whole configuration (``ocp_cfg``, read back by
     :meth:`OcpCfg.from_gait`), the robot's spec, the solver's status, the cost terms, the
     physical checks of :func:`gait_metrics` and the verdict on them (``feasibility``, see
     :mod:`parawalk.gaits.feasibility`): the environment refuses a gait marked infeasible."""
-    wp = WalkingProblem.from_cfg(cfg, robot)
+    wp = WalkingProblem.from_cfg(cfg, robot) if problem is None else problem
     robot = wp.robot
     used, why = ("warm start", "") if init is not None else ("quasi_static", "")
     if init is None and cfg.initial_guess == "lifted":

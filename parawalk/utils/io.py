@@ -7,6 +7,7 @@ import contextlib
 import json
 import os
 import platform
+import subprocess
 import tempfile
 from collections.abc import Callable, Iterator
 from importlib import metadata
@@ -59,6 +60,29 @@ def write_json(path: str | Path, obj: Any, default: Callable[[Any], Any] = str) 
     with atomic_open(path) as f:
         json.dump(obj, f, indent=2, sort_keys=True, default=default)
         f.write("\n")
+
+
+def source_commit() -> str:
+    """The source's commit (``git describe --always --dirty``), or ``""`` outside a checkout."""
+    try:
+        return subprocess.run(
+            ["git", "describe", "--always", "--dirty"],
+            capture_output=True,
+            text=True,
+            check=False,
+            cwd=Path(__file__).parent,
+        ).stdout.strip()
+    except OSError:  # no git
+        return ""
+
+
+def write_record(path: str | Path, record: dict[str, Any], table: str) -> None:
+    """Write a benchmark's ``record`` to ``path`` (JSON, with the source's commit and the
+    versions added) and its ``table`` beside it (``path`` with ``.md``), each atomically."""
+    path = Path(path)
+    write_json(path, {**record, "commit": source_commit(), "versions": versions()})
+    with atomic_open(path.with_suffix(".md")) as f:
+        f.write(table + "\n")
 
 
 def read_json(path: str | Path, what: str) -> dict[str, Any]:

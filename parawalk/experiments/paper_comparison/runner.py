@@ -123,7 +123,7 @@ def run_case(case: Case, folder: str, source: dict[str, Any] | None = None) -> d
     wp = WalkingProblem.from_cfg(cfg, robot)
     init = _start(case, wp, source)
     gait_file, result, _ = solve_gait(
-        cfg, robot, command=f"parawalk compare ({case.name})", init=init
+        cfg, robot, command=f"parawalk compare ({case.name})", init=init, problem=wp
     )
     path = gait_file.save(Path(folder) / "cases" / f"{case.name}.npz")
     record = {
