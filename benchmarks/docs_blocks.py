@@ -12,8 +12,9 @@ A block is the text between ``<!-- NAME: begin -->`` and ``<!-- NAME: end -->`` 
   ``results.json.gz``;
 - ``replay-walk`` (``docs/env.md``): the zero-residual replays, from
   ``docs/bench/replay/walk.json``;
-- ``attribution-walk`` (``docs/benchmark.md``): the attribution bench's summary, from the cell
-  records of ``docs/bench/attribution/walk/cells/``;
+- ``attribution-walk``, ``attribution-walk_fast`` and ``attribution-stairs_80mm``
+  (``docs/benchmark.md``): each attribution bench's summary and the effects its controls
+  isolate, from the cell records of ``docs/bench/attribution/<task>/cells/``;
 - ``deployment-walk`` (``docs/benchmark.md``): its policies with the deployment's and the
   envelope's changes undone, from ``docs/bench/attribution/walk/deployment.json``;
 - ``mpc-tasks`` and ``mpc-tick`` (``docs/benchmark.md``): the MPC episodes and the tick's cost,
@@ -37,7 +38,7 @@ from parawalk.experiments.paper_comparison.report import (
     setup_findings,
     verdicts_line,
 )
-from parawalk.training.bench import summarize, summary_table
+from parawalk.training.bench import attribution, attribution_table, summarize, summary_table
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -74,7 +75,8 @@ def _deployment(task: str) -> str:
 def _attribution(task: str) -> str:
     cells = sorted((DOCS / "bench" / "attribution" / task / "cells").glob("*.json"))
     rows = [row for path in cells for row in json.loads(path.read_text())["rows"]]
-    return summary_table(summarize(rows))
+    summary = summarize(rows)
+    return summary_table(summary) + "\n\n" + attribution_table(attribution(summary))
 
 
 def _replay() -> str:

@@ -383,6 +383,39 @@ def test_bench_intervals_and_contrasts() -> None:
     assert separated(summary["simplified"], summary["complete"])
 
 
+def test_bench_attribution_pairs_the_controls() -> None:
+    from parawalk.training.bench import attribution, attribution_table, summarize
+
+    def row(control: str, robot: str, seed: int, duration: float) -> dict:
+        return {
+            "control": control,
+            "init": "warm",
+            "robot": robot,
+            "seed": seed,
+            "duration_s": duration,
+            "success_rate": float(duration >= 10.0),
+            "speed_mps": 0.05 * duration,
+        }
+
+    rows = [row("complete", "complete", k, 10.0) for k in range(3)]
+    rows += [row("simplified", "complete", k, d) for k, d in enumerate((3.0, 3.5, 4.0))]
+    rows += [row("simplified", "simplified", k, d) for k, d in enumerate((2.0, 10.0, 6.0))]
+    effects = {e["effect"]: e for e in attribution(summarize(rows))}
+    # only the effects whose two sides were benched
+    assert set(effects) == {
+        "the whole gap",
+        "the deployment through the linkages (model against robot)",
+    }
+    gap = effects["the whole gap"]
+    assert gap["duration_s_difference"] == pytest.approx(6.5)
+    assert gap["duration_separated"] and gap["seeds"] == [3, 3]
+    deployment = effects["the deployment through the linkages (model against robot)"]
+    assert deployment["duration_s_difference"] == pytest.approx(2.5)
+    assert not deployment["duration_separated"]  # 6 +- 9.9 against 3.5 +- 1.2
+    table = attribution_table(list(effects.values()))
+    assert "| +6.50 | yes |" in table and "| +2.50 | no |" in table
+
+
 def test_bench_controls_are_validated() -> None:
     from parawalk.training.bench import BenchCfg
 

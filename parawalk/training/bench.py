@@ -287,6 +287,79 @@ def separated(a: dict[str, Any], b: dict[str, Any], key: str = "duration_s") -> 
     return bool(a_high < b_low or b_high < a_low)
 
 
+#: what each pair of summaries isolates: (effect, (control, evaluated on) minus (control,
+#: evaluated on)), in the order of :func:`attribution_table`
+EFFECTS: tuple[tuple[str, tuple[str, str], tuple[str, str]], ...] = (
+    ("the whole gap", ("complete", "complete"), ("simplified", "complete")),
+    (
+        "the deployment through the linkages (model against robot)",
+        ("simplified", "simplified"),
+        ("simplified", "complete"),
+    ),
+    (
+        "the reference, apart from the model",
+        ("complete", "complete"),
+        ("complete_on_simplified_reference", "complete"),
+    ),
+    (
+        "domain randomisation of the serial dynamics",
+        ("simplified_randomized", "complete"),
+        ("simplified", "complete"),
+    ),
+    (
+        "the impedance rule (reflected against the motors' gains)",
+        ("simplified", "complete"),
+        ("simplified_motor_gains", "complete"),
+    ),
+)
+
+
+def attribution(summary: list[dict[str, Any]], init: str = "warm") -> list[dict[str, Any]]:
+    """The effects of :data:`EFFECTS` that ``summary`` (of :func:`summarize`) has both sides
+    of, for the ``init`` cells: the differences of the seeds' mean time walked and speed, and
+    whether the two intervals of each separate (a contrast)."""
+    by = {(g["control"], g["robot"]): g for g in summary if g["init"] == init}
+    out = []
+    for effect, left, right in EFFECTS:
+        if left not in by or right not in by:
+            continue
+        a, b = by[left], by[right]
+        out.append(
+            {
+                "effect": effect,
+                "left": left,
+                "right": right,
+                "seeds": [a["seeds"], b["seeds"]],
+                **{
+                    f"{key}_difference": a[key] - b[key]
+                    for key in ("duration_s", "success_rate", "speed_mps")
+                },
+                "duration_separated": separated(a, b),
+                "speed_separated": separated(a, b, "speed_mps"),
+            }
+        )
+    return out
+
+
+def attribution_table(effects: list[dict[str, Any]]) -> str:
+    """The effects of :func:`attribution` in Markdown: each difference of means (left minus
+    right), and whether the intervals separate."""
+    lines = [
+        "| effect | left | right | seeds | time walked: left - right (s) | separates "
+        "| success: left - right | speed: left - right (m/s) | separates |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for e in effects:
+        (lc, lr), (rc, rr) = e["left"], e["right"]
+        lines.append(
+            f"| {e['effect']} | {lc} on {lr} | {rc} on {rr} | {e['seeds'][0]}, {e['seeds'][1]} "
+            f"| {e['duration_s_difference']:+.2f} | {'yes' if e['duration_separated'] else 'no'} "
+            f"| {100 * e['success_rate_difference']:+.0f} % "
+            f"| {e['speed_mps_difference']:+.3f} | {'yes' if e['speed_separated'] else 'no'} |"
+        )
+    return "\n".join(lines)
+
+
 def task_name(task: dict[str, Any]) -> str:
     """The registered task a bench's task configuration (a dict) is, by its reference, or
     ``"a custom task"``."""
