@@ -7,20 +7,33 @@ STAMP   = $(VENV)/.installed
 
 .PHONY: demo test lint venv clean render-deps
 
-# The compiled action model (parawalk/ocp/native, ~4 min to build on 2 cores) is rebuilt when
-# its sources change.
+# The compiled action model (parawalk/ocp/native) is rebuilt when its sources change; its
+# objects are kept in build/native, so only the changed units recompile.
 NATIVE  = setup.py $(wildcard parawalk/ocp/native/*.cpp parawalk/ocp/native/*.hpp)
 BUILD_REQUIRES = "setuptools>=69" "pin==4.0.0" "crocoddyl==3.2.1" "cmeel-eigen==3.4.1"
+EXTRAS  = train dev warp ray
+# the dependencies' modules are byte-compiled when first imported rather than all at install,
+# which leaves the cores to the C++ compile running beside
+PIP_FAST = --quiet --no-compile
 
 $(STAMP): pyproject.toml $(NATIVE)
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	# A CPU build of torch first, so the training extra does not pull a CUDA build.
-	$(PY) -m pip install --quiet "torch==2.13.0" || $(PY) -m pip install --quiet "torch>=2.8"
 	# The C++ extension builds against the Pinocchio and Crocoddyl wheels of the environment
-	# itself (pyproject's build-system lists the same for an isolated `pip install .`).
+	# itself (pyproject's build-system lists the same for an isolated `pip install .`). It
+	# compiles (about 2 minutes on 2 cores) while pip installs the other dependencies: a CPU
+	# build of torch first, so that the training extra does not pull a CUDA build.
 	$(PY) -m pip install --quiet $(BUILD_REQUIRES)
-	$(PY) -m pip install --quiet --no-build-isolation -e ".[train,dev,warp,ray]"
+	$(PY) -c 'import tomllib; p = tomllib.load(open("pyproject.toml", "rb"))["project"]; \
+		extras = p["optional-dependencies"]; \
+		print("\n".join(p["dependencies"] + [d for e in "$(EXTRAS)".split() for d in extras[e]]))' \
+		> $(VENV)/requirements.txt
+	$(PY) setup.py --quiet build_ext > $(VENV)/native-build.log 2>&1 & build=$$!; \
+	{ $(PY) -m pip install $(PIP_FAST) "torch==2.13.0" || $(PY) -m pip install $(PIP_FAST) "torch>=2.8"; } && \
+	$(PY) -m pip install $(PIP_FAST) -r $(VENV)/requirements.txt; installed=$$?; \
+	wait $$build || { cat $(VENV)/native-build.log; exit 1; }; exit $$installed
+	# only links: the objects are those just compiled
+	$(PY) -m pip install --quiet --no-build-isolation --no-deps -e .
 	touch $(STAMP)
 
 venv: $(STAMP)

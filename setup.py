@@ -9,6 +9,7 @@ module is built by ``pip install .`` (or ``-e .``) like any extension; everythin
 
 from __future__ import annotations
 
+import hashlib
 import os
 import sys
 import sysconfig
@@ -73,19 +74,52 @@ native = Extension(
 )
 
 
+#: the compiled objects, kept between builds (one folder per compiler set-up)
+OBJECTS = Path("build/native")
+#: the translation units, longest to compile first (measured on 2 cores), then any other
+LONGEST_FIRST = ("closed_loop_action_model.cpp", "closed_loop_dynamics.cpp", "module.cpp")
+
+
 class ParallelBuildExt(build_ext):
-    """``build_ext`` that compiles the extension's translation units on every core: each takes
-    about a minute (Pinocchio's and Crocoddyl's templates), and setuptools compiles them one by
-    one."""
+    """``build_ext`` that compiles the extension's translation units on every core, longest
+    first (each takes from 15 s to 2 min: Pinocchio's and Crocoddyl's templates; setuptools
+    compiles them one by one), and keeps the objects in :data:`OBJECTS`: a build recompiles only
+    the units whose source, or any header of the module, changed since. So ``python setup.py
+    build_ext`` can compile while the dependencies install, and ``pip install -e .`` then only
+    links (an editable install builds in a fresh temporary folder every time)."""
 
     def build_extension(self, ext: Extension) -> None:
         """Build ``ext`` with its sources compiled in parallel threads, then linked."""
         serial = self.compiler.compile
 
         def parallel(sources: list[str], **kwargs: object) -> list[str]:
+            setup_key = repr(
+                (
+                    self.compiler.compiler_so,
+                    kwargs.get("macros"),
+                    kwargs.get("include_dirs"),
+                    kwargs.get("extra_postargs"),
+                    sys.version,
+                )
+            )
+            kwargs["output_dir"] = str(
+                OBJECTS / hashlib.sha256(setup_key.encode()).hexdigest()[:16]
+            )
+            newest_header = max((os.path.getmtime(h) for h in HEADERS), default=0.0)
+
+            def compiled(source: str) -> list[str]:
+                (obj,) = self.compiler.object_filenames([source], output_dir=kwargs["output_dir"])
+                if os.path.exists(obj) and os.path.getmtime(obj) >= max(
+                    os.path.getmtime(source), newest_header
+                ):
+                    return [obj]
+                return serial([source], **kwargs)
+
+            rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
+            ordered = sorted(sources, key=lambda s: rank.get(Path(s).name, len(rank)))
             with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-                objects = pool.map(lambda source: serial([source], **kwargs), sources)
-                return [o for group in objects for o in group]
+                objects = dict(zip(ordered, pool.map(compiled, ordered), strict=True))
+            return [o for source in sources for o in objects[source]]
 
         self.compiler.compile = parallel
         try:
