@@ -1,13 +1,13 @@
 """``parawalk demo``: the main job of the README, end to end on the embedded robot and defaults.
 
 1. the robot and its linkages' reduction ratios (``parawalk model --plot``);
-2. a short walking OCP of both models, the simplified solution lifted onto the complete robot,
-   and the side-by-side table of the paper's comparison (``parawalk compare --quick --studies
-   reference --n-steps 2``);
+2. a short walking OCP of both models in the paper's cost set-up, the simplified solution lifted
+   onto the complete robot, and the side-by-side table of the paper's comparison (``parawalk
+   compare --quick --studies reference --n-steps 2 --setups paper``);
 3. the shipped policy walking the complete robot in MuJoCo (``parawalk play``), as a video.
 
 Everything is written under ``--out`` (default ``results/demo``); the paths are printed, then
-the commands of the full comparison and of a training. About 90 s on two cores.
+the commands of the full comparison and of a training, with the time each step took.
 """
 
 from __future__ import annotations
@@ -20,10 +20,10 @@ from typing import Annotated
 import tyro
 
 NEXT_STEPS = """\
-Next:
-  parawalk compare -o results/compare              the paper's whole comparison (15 min on 2 cores)
+Next (their times on two cores: docs/ocp.md and docs/training.md):
+  parawalk compare -o results/compare              the paper's whole comparison
   parawalk train --preset warm --task.actuation complete --train.algo rsl-rl --train.steps 600000
-                                                   a warm-started PPO run (13 min on 2 cores)
+                                                   a warm-started PPO run
   parawalk COMMAND --help                          every option of a command, with its default"""
 
 
@@ -46,6 +46,8 @@ class Demo:
                 "reference",
                 "--n-steps",
                 "2",
+                "--setups",
+                "paper",
                 "-o",
                 str(out / "compare"),
             ],
@@ -60,9 +62,11 @@ class Demo:
         self.out.mkdir(parents=True, exist_ok=True)
         for argv in self.steps():
             print(f"\n$ parawalk {' '.join(argv)}", flush=True)
+            step_start = time.perf_counter()
             status = main(argv)
             if status:
                 return status
+            print(f"({time.perf_counter() - step_start:.0f} s)", flush=True)
         print(f"\nDemo done in {time.perf_counter() - start:.0f} s; results in {self.out}:")
         for path in sorted(self.out.rglob("*")):
             if path.suffix in {".png", ".md", ".mp4"}:
