@@ -53,6 +53,7 @@ def timed(command: list[str], cwd: Path, env: dict[str, str], log: Path) -> floa
 
 def measure(source: Path) -> dict:
     """The parts' times of a fresh clone of ``source``."""
+    load = os.getloadavg()[0]  # other work on the machine slows the build
     with tempfile.TemporaryDirectory(prefix="parawalk-build-") as tmp:
         tmp_path = Path(tmp)
         clone = tmp_path / "parawalk"
@@ -81,6 +82,7 @@ def measure(source: Path) -> dict:
     return {
         "source_commit": commit,
         "machine": f"{os.cpu_count()} CPUs, {platform.processor() or platform.machine()}",
+        "load_average_before": load,
         "make_venv_s": venv_s,
         "make_demo_in_ready_venv_s": demo_s,
         "fresh_clone_to_demo_s": venv_s + demo_s,
@@ -103,6 +105,20 @@ def table(record: dict) -> str:
         f"(budget {record['budget_s']:.0f}) |",
     ]
     return "\n".join(lines)
+
+
+def summary(record: dict) -> str:
+    """The record in one sentence, for the README."""
+    units = {k: v for k, v in record["units_s"].items() if k != "link"}
+    longest = max(units, key=units.get)
+    return (
+        f"From a fresh clone on a {record['machine'].split(',')[0].replace('CPUs', 'CPU')} "
+        f"machine (load average {record['load_average_before']:.1f} at the start), `make venv` "
+        f"took {record['make_venv_s']:.0f} s, the longest compile being `{longest}`'s "
+        f"{units[longest]:.0f} s, and the demo {record['make_demo_in_ready_venv_s']:.0f} s: "
+        f"{record['fresh_clone_to_demo_s']:.0f} s in all (`benchmarks/bench_build.py`, "
+        "[docs/bench/build/](docs/bench/build/fresh_clone.md))."
+    )
 
 
 def main() -> None:

@@ -18,7 +18,9 @@ A block is the text between ``<!-- NAME: begin -->`` and ``<!-- NAME: end -->`` 
 - ``deployment-walk`` (``docs/benchmark.md``): its policies with the deployment's and the
   envelope's changes undone, from ``docs/bench/attribution/walk/deployment.json``;
 - ``mpc-tasks`` and ``mpc-tick`` (``docs/benchmark.md``): the MPC episodes and the tick's cost,
-  from ``docs/bench/mpc/``.
+  from ``docs/bench/mpc/``;
+- ``build`` (``README.md``): a fresh clone's set-up and demo times, from
+  ``docs/bench/build/fresh_clone.json``.
 """
 
 from __future__ import annotations
@@ -101,6 +103,9 @@ BLOCKS: dict[tuple[str, str], Callable[[], str]] = {
         DOCS / "bench" / "mpc"
     ),
     ("docs/benchmark.md", "mpc-tick"): _mpc_tick,
+    ("README.md", "build"): lambda: _benchmark("bench_build").summary(
+        json.loads((DOCS / "bench" / "build" / "fresh_clone.json").read_text())
+    ),
 }
 
 
