@@ -1,6 +1,6 @@
 """The set-up from a fresh clone, part by part: what ``make demo`` costs a new user.
 
-Run: ``python benchmarks/bench_build.py [--source .] [--json out.json]``
+Run: ``python benchmarks/bench_build.py [--source .] [--json docs/bench/setup/fresh_clone.json]``
 
 Clones ``--source`` (its committed ``HEAD``) into a temporary folder and there, with pip's
 cache disabled (as on a new machine):
@@ -117,7 +117,7 @@ def summary(record: dict) -> str:
         f"took {record['make_venv_s']:.0f} s, the longest compile being `{longest}`'s "
         f"{units[longest]:.0f} s, and the demo {record['make_demo_in_ready_venv_s']:.0f} s: "
         f"{record['fresh_clone_to_demo_s']:.0f} s in all (`benchmarks/bench_build.py`, "
-        "[docs/bench/build/](docs/bench/build/fresh_clone.md))."
+        "[docs/bench/setup/](docs/bench/setup/fresh_clone.md))."
     )
 
 

@@ -20,7 +20,7 @@ A block is the text between ``<!-- NAME: begin -->`` and ``<!-- NAME: end -->`` 
 - ``mpc-tasks`` and ``mpc-tick`` (``docs/benchmark.md``): the MPC episodes and the tick's cost,
   from ``docs/bench/mpc/``;
 - ``build`` (``README.md``): a fresh clone's set-up and demo times, from
-  ``docs/bench/build/fresh_clone.json``.
+  ``docs/bench/setup/fresh_clone.json``.
 """
 
 from __future__ import annotations
@@ -104,7 +104,7 @@ BLOCKS: dict[tuple[str, str], Callable[[], str]] = {
     ),
     ("docs/benchmark.md", "mpc-tick"): _mpc_tick,
     ("README.md", "build"): lambda: _benchmark("bench_build").summary(
-        json.loads((DOCS / "bench" / "build" / "fresh_clone.json").read_text())
+        json.loads((DOCS / "bench" / "setup" / "fresh_clone.json").read_text())
     ),
 }
 
