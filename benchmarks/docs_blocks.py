@@ -99,6 +99,8 @@ BLOCKS: dict[tuple[str, str], Callable[[], str]] = {
     ("docs/benchmark.md", "deployment-walk"): lambda: _deployment("walk"),
     ("docs/env.md", "replay-walk"): _replay,
     ("docs/benchmark.md", "attribution-walk"): lambda: _attribution("walk"),
+    ("docs/benchmark.md", "attribution-walk_fast"): lambda: _attribution("walk_fast"),
+    ("docs/benchmark.md", "attribution-stairs_80mm"): lambda: _attribution("stairs_80mm"),
     ("docs/benchmark.md", "mpc-tasks"): lambda: _benchmark("mpc_tasks").table(
         DOCS / "bench" / "mpc"
     ),

@@ -49,7 +49,7 @@ def test_every_generated_block_of_the_docs_is_its_records() -> None:
     rewrites them."""
     blocks = _docs_blocks()
     assert not blocks.differences()
-    assert len(blocks.BLOCKS) == 9
+    assert len(blocks.BLOCKS) == 11
 
 
 def test_a_changed_block_is_found(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
