@@ -82,7 +82,7 @@ LONGEST_FIRST = ("closed_loop_action_model.cpp", "closed_loop_dynamics.cpp", "mo
 
 class ParallelBuildExt(build_ext):
     """``build_ext`` that compiles the extension's translation units on every core, longest
-    first (each takes from 15 s to 2 min: Pinocchio's and Crocoddyl's templates; setuptools
+    first (each takes from 12 s to 2.5 min: Pinocchio's and Crocoddyl's templates; setuptools
     compiles them one by one), and keeps the objects in :data:`OBJECTS`: a build recompiles only
     the units whose source, or any header of the module, changed since. So ``python setup.py
     build_ext`` can compile while the dependencies install, and ``pip install -e .`` then only
