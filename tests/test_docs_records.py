@@ -253,3 +253,34 @@ def test_the_deployment_ablations_say_what_the_benchmark_page_says() -> None:
             cell = json.loads((cells / f"{r['control']}-warm-s{r['seed']}.json").read_text())
             (on_complete,) = [c for c in cell["rows"] if c["robot"] == "complete"]
             assert r["duration_s"] == pytest.approx(on_complete["duration_s"])
+
+
+def _cells(task: str) -> list[dict]:
+    """Every row of the attribution bench's cell records of ``task``."""
+    cells = sorted((DOCS / "bench" / "attribution" / task / "cells").glob("*.json"))
+    return [row for path in cells for row in json.loads(path.read_text())["rows"]]
+
+
+def test_what_the_benchmark_page_says_of_walk_fast_and_stairs_is_the_records() -> None:
+    """docs/benchmark.md's words on the WalkFast and Stairs 0.08 m benches: the deployed
+    simplified policies' falls, the motors' speeds, every climb, and which effects separate."""
+    from parawalk.training.bench import attribution, summarize
+
+    text = " ".join((DOCS / "benchmark.md").read_text().split())
+    fast = _cells("walk_fast")
+    deployed = [r for r in fast if r["control"] == "simplified" and r["robot"] == "complete"]
+    tilts = sum(r["ends"].get("tilt", 0) for r in deployed)
+    episodes = sum(sum(r["ends"].values()) for r in deployed)
+    assert f"(`tilt`) in {tilts} of their {episodes} episodes" in text
+    others = [r for r in fast if r not in deployed]
+    assert all("tilt" not in r["ends"] for r in others)
+    own = [r for r in fast if r["control"] == "complete"]
+    assert min(r["peak_speed_ratio"] for r in own) > 0.995  # "to the no-load speed"
+    rest = [r for r in others if r["control"] != "complete" and r["robot"] == "complete"]
+    assert f"to at most {max(r['peak_speed_ratio'] for r in rest):.2f} of it" in text
+    assert all(r["success_rate"] == 1.0 for r in _cells("stairs_80mm"))  # "all of its 10"
+    for task in ("walk", "walk_fast", "stairs_80mm"):
+        effects = {e["effect"]: e for e in attribution(summarize(_cells(task)))}
+        gap = effects["the whole gap"]
+        assert not gap["duration_separated"]  # "the time walked does not separate"
+        assert gap["speed_separated"] == (task == "walk_fast")  # "the fast walk, only in speed"
