@@ -272,6 +272,8 @@ def test_what_the_benchmark_page_says_of_walk_fast_and_stairs_is_the_records() -
     tilts = sum(r["ends"].get("tilt", 0) for r in deployed)
     episodes = sum(sum(r["ends"].values()) for r in deployed)
     assert f"(`tilt`) in {tilts} of their {episodes} episodes" in text
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    assert 2 * tilts == episodes and "tip over in half of their episodes" in readme
     others = [r for r in fast if r not in deployed]
     assert all("tilt" not in r["ends"] for r in others)
     own = [r for r in fast if r["control"] == "complete"]
