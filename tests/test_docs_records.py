@@ -226,9 +226,15 @@ def test_the_envelope_and_wallaby_numbers_are_the_records() -> None:
     wallaby = " ".join((DOCS / "wallaby.md").read_text().split())
     policies = ROOT / "parawalk" / "assets" / "policies"
     for name, speed in (("wallaby_complete_walk_slow", "0.3"), ("wallaby_complete_walk", "0.5")):
-        episodes = json.loads((policies / name / "evaluation.json").read_text())["episodes"]
+        record = json.loads((policies / name / "evaluation.json").read_text())
+        episodes, summary = record["episodes"], record["summary"]
         walked = sum(e["success"] for e in episodes)
         assert f"the {speed} m/s" in wallaby and f"{walked} of {len(episodes)}" in wallaby
+        assert f"{record['env_steps']:,}".replace(",", " ") in wallaby  # the best policy's steps
+        assert f"at {summary['speed_mps']:.3f}" in wallaby
+        assert f"{summary['reference_speed_mps']:.3f}" in wallaby
+        assert f"{summary['peak_speed_ratio']:.2f}" in wallaby
+        assert summary["envelope_excess_nm"] < 1e-6  # "inside the envelope"
 
 
 def test_the_deployment_ablations_say_what_the_benchmark_page_says() -> None:
