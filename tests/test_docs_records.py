@@ -292,3 +292,36 @@ def test_what_the_benchmark_page_says_of_walk_fast_and_stairs_is_the_records() -
         gap = effects["the whole gap"]
         assert not gap["duration_separated"]  # "the time walked does not separate"
         assert gap["speed_separated"] == (task == "walk_fast")  # "the fast walk, only in speed"
+
+
+def test_what_the_benchmark_page_says_of_the_impedance_control_is_the_records() -> None:
+    """docs/benchmark.md and the README on ``simplified_motor_gains``: its falls on both
+    robots, none for the reflected rule, and the effect that separates on the simplified robot."""
+    from parawalk.training.bench import attribution, summarize
+
+    text = " ".join((DOCS / "benchmark.md").read_text().split())
+    walk = _cells("walk")
+
+    def tilts(control: str, robot: str) -> tuple[int, int]:
+        rows = [r for r in walk if r["control"] == control and r["robot"] == robot]
+        return sum(r["ends"].get("tilt", 0) for r in rows), sum(
+            sum(r["ends"].values()) for r in rows
+        )
+
+    on_complete, on_own = (
+        tilts("simplified_motor_gains", "complete"),
+        tilts("simplified_motor_gains", "simplified"),
+    )
+    assert f"(`tilt`) in {on_complete[0]} of their {on_complete[1]} episodes" in text
+    assert f"in {on_own[0]} of {on_own[1]} on their own robot" in text
+    assert tilts("simplified", "complete")[0] == tilts("simplified", "simplified")[0] == 0
+    own = [
+        r for r in walk if r["control"] == "simplified_motor_gains" and r["robot"] == "simplified"
+    ]
+    assert all(r["success_rate"] == 0.0 for r in own)  # "none ... walks to the end"
+    effects = {e["effect"]: e for e in attribution(summarize(walk))}
+    itself = effects["the impedance rule, on the simplified robot itself"]
+    assert itself["duration_separated"] and itself["speed_separated"]
+    assert not effects["the impedance rule (reflected against the motors' gains)"][
+        "duration_separated"
+    ]

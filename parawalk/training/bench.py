@@ -311,6 +311,11 @@ EFFECTS: tuple[tuple[str, tuple[str, str], tuple[str, str]], ...] = (
         ("simplified", "complete"),
         ("simplified_motor_gains", "complete"),
     ),
+    (
+        "the impedance rule, on the simplified robot itself",
+        ("simplified", "simplified"),
+        ("simplified_motor_gains", "simplified"),
+    ),
 )
 
 
