@@ -25,6 +25,7 @@ import numpy as np
 
 from parawalk.envs import observations, rewards
 from parawalk.envs.config import TaskCfg
+from parawalk.envs.lookahead import ReferenceLookahead
 from parawalk.envs.motors import MotorEnvelope
 from parawalk.envs.physics import BatchPhysics
 from parawalk.envs.randomization import ModelRandomizer, observation_noise
@@ -81,18 +82,6 @@ class StepResult:
 
 #: the info entries of a step that a reset does not give (:meth:`WalkTask.step_info`)
 STEP_ONLY_INFO = ("envelope_excess", "unstable", "termination")
-
-
-def _rows(ref: ReferenceState, rows: slice) -> ReferenceState:
-    """The worlds ``rows`` of a batched reference state."""
-    return ReferenceState(
-        ref.qpos[rows],
-        ref.qvel[rows],
-        ref.tau[rows],
-        ref.feet[rows],
-        ref.com[rows],
-        ref.phase[rows],
-    )
 
 
 def task_reference(cfg: TaskCfg, robot: Robot, gait: Any = None) -> ReferenceMotion | SpeedLibrary:
@@ -231,10 +220,16 @@ class WalkTask:
             self._set_models()
 
         self.time = np.zeros(nworld)
+        #: the reference mid-step (the targets) and at the end of each world's coming steps
+        self._lookahead = ReferenceLookahead(
+            self.reference, self.quat_adr, self.dt, (0.5 * self.dt, self.dt), nworld
+        )
         #: each world's commanded forward speed (m/s): the reference's own without a command
         self.command = np.full(nworld, self.reference.speed)
         self.elapsed = np.zeros(nworld, dtype=int)
         self.latency = np.zeros(nworld, dtype=int)
+        #: (nworld, frame_skip, 1): the substeps of each world that apply the new targets
+        self._late = np.ones((nworld, self.frame_skip, 1), dtype=bool)
         self.action = np.zeros((nworld, m.nu))
         self.ctrl = np.zeros((nworld, m.nu))
         self.sensordata = np.zeros((nworld, m.nsensordata))
@@ -323,6 +318,7 @@ class WalkTask:
         for row, (world, rng, time, speed) in enumerate(zip(ids, rngs, times, speeds, strict=True)):
             model = self.models[world] if len(self.models) > 1 else self.models[0]
             self.latency[world] = self._randomizer.sample(model, rng).latency_steps
+            self._late[world, :, 0] = np.arange(self.frame_skip) >= self.latency[world]
             if speed_range is not None:  # drawn even when given: the same stream either way
                 drawn = rng.uniform(*speed_range)
                 self.command[world] = drawn if speed is None else speed
@@ -341,6 +337,7 @@ class WalkTask:
                 v = self.robot.project_velocity(q, self.robot.qvel_to_v(qpos[row], qvel[row]))
                 qpos[row], qvel[row] = self.robot.q_to_qpos(q), self.robot.v_to_qvel(q, v)
             self.time[world], self.elapsed[world] = t0, 0
+        self._lookahead.restart(ids)
         if self.cfg.randomization.enabled:  # the worlds' models were edited
             self._set_models()
         self.action[ids] = 0.0
@@ -353,18 +350,10 @@ class WalkTask:
         """One policy step of every world (``frame_skip`` physics substeps): ``actions``
         ``(nworld, nu)``, finite; ``rngs`` the worlds' generators (observation noise)."""
         actions = np.clip(actions, -self.cfg.action_bound, self.cfg.action_bound)
-        n = self.nworld
-        # the reference mid-step (the targets) and at the end of the step, in one lookup
-        both = self.reference.states(
-            np.concatenate([self.time + 0.5 * self.dt, self.time + self.dt]),
-            self.quat_adr,
-            np.concatenate([self.command, self.command]),
-        )
-        ref_mid, ref = _rows(both, slice(0, n)), _rows(both, slice(n, 2 * n))
+        ref_mid, ref = self._lookahead.next(self.time, self.command)
         target = self._targets(ref_mid, actions)
         # the previous targets hold for the first `latency` substeps of each world
-        late = np.arange(self.frame_skip)[None, :, None] >= self.latency[:, None, None]
-        ctrl = np.where(late, target[:, None, :], self.ctrl[:, None, :])
+        ctrl = np.where(self._late, target[:, None, :], self.ctrl[:, None, :])
         self.ctrl = target
         substeps, unstable = self.physics.step(ctrl)
         self.sensordata = self.physics.sensordata.copy()
@@ -453,11 +442,12 @@ class WalkTask:
         """Position-actuator controls: reference + residual, with the velocity target and the
         feed-forward torque folded in as an offset of kp."""
         target = ref.qpos[:, self.actuated_q] + self.cfg.action_scale * action
-        offset = np.zeros_like(target)
         if self.cfg.velocity_targets:
-            offset += self._kv * ref.qvel[:, self.actuated_v]
+            offset = self._kv * ref.qvel[:, self.actuated_v]
+        else:
+            offset = np.zeros_like(target)
         if self.cfg.feedforward:
-            offset += np.clip(ref.tau, -self.torque_limits, self.torque_limits)
+            offset = offset + np.clip(ref.tau, -self.torque_limits, self.torque_limits)
         return target + offset / self._kp
 
     def _reward_context(self, ref: ReferenceState, action: np.ndarray) -> rewards.RewardContext:
