@@ -2,7 +2,8 @@
 actions.
 
 Run: ``python benchmarks/bench_env.py [--steps 1000] [--repeat 3] [--worlds 8 32]
-[--threads 1 2] [--closure-steps 10000] [--open-loop-episodes 32] [--warp 0] [--json out.json]``
+[--threads 1 2] [--closure-steps 10000] [--open-loop-episodes 32] [--warp 0]
+[--out docs/bench/env/throughput.json]``
 
 For each actuation it reports, in the same process and on the same model (throughputs: best of
 ``--repeat`` interleaved runs, against the load of a shared machine):
@@ -11,6 +12,11 @@ For each actuation it reports, in the same process and on the same model (throug
 - raw ``mj_step`` on the same trajectory (same controls and resets, one
   ``mj_step(model, data, nstep=frame_skip)`` per policy step) and the environment's overhead:
   its step time over raw ``mj_step``'s;
+- where that overhead goes, on the same trajectory: the environment's own physics
+  (:class:`~parawalk.envs.physics.BatchPhysics` of one world: the sensors recorded after every
+  substep, then the position and velocity stages at the new state), the resets (per step, at
+  the run's rate of falls), and the rest, the task's numpy (reference, targets, observation and
+  reward terms, measures, ends, info);
 - the batched environment (``gym.make_vec``'s vector entry point) at ``--worlds`` worlds and
   ``--threads`` physics threads: env steps/s of all worlds together, and over the single
   ``gym.make`` environment's; with one thread, its time per world-step over raw ``mj_step``'s
@@ -23,12 +29,16 @@ For each actuation it reports, in the same process and on the same model (throug
   threshold), and its falls per 3000 steps;
 - with ``--warp N``: the batched environment on MuJoCo Warp with ``N`` worlds (its first call
   compiles the kernels; the ``warp`` extra, and a GPU to be fast).
+
+``--out`` writes the record (with the machine, the commit and the versions) and its table
+beside it (``.md``); ``docs/env.md``'s measurements are generated from the committed one.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
+import os
+import platform
 import time
 from pathlib import Path
 
@@ -38,21 +48,23 @@ import numpy as np
 
 import parawalk  # noqa: F401  (registers the environments)
 from parawalk.envs import ENV_ID
+from parawalk.envs.physics import BatchPhysics
 from parawalk.envs.vector import make_vector_env
 from parawalk.robots import VARIANTS
+from parawalk.utils.io import write_record
 
 
 def env_steps(env: gym.Env, steps: int, seed: int = 0) -> dict:
-    """Env steps/s of ``env`` (a ``gym.make`` environment) with random actions, the largest
-    closure opening (m, rad), the number of non-finite steps, and what the physics did (controls,
-    states after resets) for a replay."""
+    """Env steps/s of ``env`` (a ``gym.make`` environment) with random actions, the time its
+    resets took (s) and their number, the largest closure opening (m, rad), the number of
+    non-finite steps, and what the physics did (controls, states after resets) for a replay."""
     walk = env.unwrapped
     env.reset(seed=seed)
     env.action_space.seed(seed)
     actions = [env.action_space.sample() for _ in range(steps)]
     start_state = (walk.data.qpos.copy(), walk.data.qvel.copy(), walk.data.ctrl.copy())
     ctrls, resets = [], {}
-    worst_pos = worst_rot = 0.0
+    worst_pos = worst_rot = reset_time = 0.0
     bad = 0
     start = time.perf_counter()
     for i, action in enumerate(actions):
@@ -62,11 +74,15 @@ def env_steps(env: gym.Env, steps: int, seed: int = 0) -> dict:
         worst_rot = max(worst_rot, info["closure_rot"])
         bad += int(not np.all(np.isfinite(obs)) or info["unstable"])
         if terminated or truncated:
+            reset_start = time.perf_counter()
             env.reset()
+            reset_time += time.perf_counter() - reset_start
             resets[i] = (walk.data.qpos.copy(), walk.data.qvel.copy())
     elapsed = time.perf_counter() - start
     return {
         "rate": steps / elapsed,
+        "reset_time": reset_time,
+        "resets": len(resets),
         "closure_pos": worst_pos,
         "closure_rot": worst_rot,
         "bad": bad,
@@ -90,6 +106,23 @@ def raw_mj_step(model: mujoco.MjModel, frame_skip: int, replay: tuple) -> float:
             d.qpos[:], d.qvel[:] = resets[i]
             mujoco.mj_forward(model, d)
     return len(ctrls) * frame_skip / (time.perf_counter() - start)
+
+
+def physics_replay(model: mujoco.MjModel, frame_skip: int, replay: tuple) -> float:
+    """Seconds per policy step of the environment's physics alone (one world of
+    :class:`~parawalk.envs.physics.BatchPhysics`) on the trajectory of :func:`env_steps`, its
+    resets as :func:`raw_mj_step`'s."""
+    (qpos, qvel, ctrl), ctrls, resets = replay
+    physics = BatchPhysics(model, 1)
+    world = np.zeros(1, dtype=int)
+    physics.set_state(world, qpos[None], qvel[None], ctrl[None])
+    controls = [np.broadcast_to(c, (1, frame_skip, len(c))) for c in ctrls]
+    start = time.perf_counter()
+    for i, c in enumerate(controls):
+        physics.step(c)
+        if i in resets:
+            physics.set_state(world, resets[i][0][None], resets[i][1][None], c[:, 0])
+    return (time.perf_counter() - start) / len(ctrls)
 
 
 def batched_steps(envs: gym.vector.VectorEnv, steps: int) -> float:
@@ -122,6 +155,95 @@ def open_loop(env: gym.Env, episodes: int) -> tuple[float, float, float]:
     return float(np.mean(returns)), float(np.mean(durations)), 3000.0 * falls / total_steps
 
 
+#: the rows of the table, in order: (record key, what it is, format)
+ROWS = (
+    ("raw_mj_step_per_s", "raw `mj_step`, same trajectory (physics steps/s)", "{:,.0f}"),
+    ("env_steps_per_s", "one `gym.make` env (env steps/s)", "{:,.0f}"),
+    ("env_overhead_ratio", "one env: step time over raw `mj_step`'s", "**{:.2f}**"),
+    ("physics_ratio", "of which the env's physics (records, new state's stages)", "{:.2f}"),
+    ("reset_ratio", "of which the resets", "{:.2f}"),
+    ("task_ratio", "of which the task's numpy (the rest)", "{:.2f}"),
+    ("resets_per_1000_steps", "resets per 1000 random-action steps", "{:.0f}"),
+    ("reset_ms", "one reset (ms)", "{:.2f}"),
+)
+
+
+def table(results: dict) -> str:
+    """The record's measurements as a markdown table, one column per actuation."""
+    actuations = list(results["actuations"])
+    rows = [f"| | {' | '.join(actuations)} |", "|---|" + "---|" * len(actuations)]
+    keys = dict.fromkeys(k for a in actuations for k in results["actuations"][a])
+    for key, label, fmt in ROWS:
+        rows.append(_row(results, actuations, key, label, fmt))
+    for key in keys:
+        if key.startswith("batched_") and key.endswith("_steps_per_s"):
+            n, t = key.split("_")[1:3]
+            ratio = key.replace("steps_per_s", "over_single")
+            cells = [
+                f"{results['actuations'][a][key]:,.0f} ({results['actuations'][a][ratio]:.2f}x)"
+                for a in actuations
+            ]
+            rows.append(
+                f"| batched env, {n[:-1]} worlds, {t[:-1]} thread{'s' * (t != '1t')} "
+                f"(env steps/s; over one env) | {' | '.join(cells)} |"
+            )
+    for key in keys:
+        if key.endswith("w_1t_overhead_ratio"):
+            n = key.split("_")[1][:-1]
+            label = f"batched, {n} worlds, 1 thread: world-step time over raw `mj_step`'s"
+            rows.append(_row(results, actuations, key, label, "{:.2f}"))
+    rows.append(
+        _row(
+            results,
+            actuations,
+            "async_2_env_steps_per_s",
+            "`AsyncVectorEnv`, 2 envs (env steps/s)",
+            "{:,.0f}",
+        )
+    )
+    closure = [
+        f"{r['closure_pos_max_m'] * 1e3:.2f} mm, {r['closure_rot_max_rad'] * 1e3:.1f} mrad"
+        if "closure_pos_max_m" in r
+        else "(no loops)"
+        for r in (results["actuations"][a] for a in actuations)
+    ]
+    steps = next(
+        (r["closure_steps"] for r in results["actuations"].values() if "closure_steps" in r), 0
+    )
+    rows.append(
+        f"| largest loop opening at any substep, {steps:,} random-action steps | "
+        f"{' | '.join(closure)} |"
+    )
+    loop = [
+        f"{r['open_loop_duration_s']:.2f} s, {r['open_loop_return']:.0f}, "
+        f"{r['open_loop_falls_per_3000_steps']:.0f}"
+        for r in (results["actuations"][a] for a in actuations)
+    ]
+    rows.append(
+        f"| zero-residual replay, {results['open_loop_episodes']} episodes from random times: "
+        f"duration, return, falls per 3000 steps | {' | '.join(loop)} |"
+    )
+    return "\n".join(rows)
+
+
+def _row(results: dict, actuations: list[str], key: str, label: str, fmt: str) -> str:
+    cells = [fmt.format(results["actuations"][a][key]) for a in actuations]
+    return f"| {label} | {' | '.join(cells)} |"
+
+
+def machine() -> str:
+    """The processor and core count of this machine."""
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{model}, {os.cpu_count()} cores"
+
+
 def main() -> None:
     """Measure each actuation and print (and optionally write) the numbers."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -134,10 +256,17 @@ def main() -> None:
     parser.add_argument("--closure-steps", type=int, default=10_000)
     parser.add_argument("--open-loop-episodes", type=int, default=32)
     parser.add_argument("--warp", type=int, default=0, help="MuJoCo Warp worlds (0: skip)")
-    parser.add_argument("--json", type=Path, help="also write the numbers here")
+    parser.add_argument("--out", type=Path, help="write the record here (and its table, .md)")
     args = parser.parse_args()
 
-    results = {}
+    results = {
+        "machine": machine(),
+        "load_average_at_start": os.getloadavg()[0],
+        "steps": args.steps,
+        "repeat": args.repeat,
+        "open_loop_episodes": args.open_loop_episodes,
+        "actuations": {},
+    }
     for actuation in VARIANTS:
         env = gym.make(ENV_ID, actuation=actuation)
         walk = env.unwrapped
@@ -146,12 +275,18 @@ def main() -> None:
             for n in args.worlds
             for t in args.threads
         }
-        rate = raw = vec = 0.0
+        step = raw = physics = reset = np.inf
+        vec, resets = 0.0, 0
         rates = dict.fromkeys(batched, 0.0)
         for _ in range(args.repeat):  # interleaved, so all see the same machine load
             run = env_steps(env, args.steps)
-            rate = max(rate, run["rate"])
-            raw = max(raw, raw_mj_step(walk.model, walk.frame_skip, run["replay"]))
+            # the best of each part; the resets of the run whose step time is the best
+            if 1.0 / run["rate"] < step:
+                step, resets = 1.0 / run["rate"], run["resets"]
+                reset = run["reset_time"] / max(run["resets"], 1)
+            rate = raw_mj_step(walk.model, walk.frame_skip, run["replay"])
+            raw = min(raw, walk.frame_skip / rate)
+            physics = min(physics, physics_replay(walk.model, walk.frame_skip, run["replay"]))
             for key, envs in batched.items():
                 rates[key] = max(rates[key], batched_steps(envs, max(1, args.steps // key[0])))
             async_envs = make_vector_env(2, asynchronous=True, seed=0, actuation=actuation)
@@ -159,19 +294,25 @@ def main() -> None:
                 vec = max(vec, batched_steps(async_envs, args.steps // 2))
             finally:
                 async_envs.close()
+        reset_per_step = reset * resets / args.steps
         row = {
             "timestep_s": walk.model.opt.timestep,
             "frame_skip": walk.frame_skip,
-            "raw_mj_step_per_s": raw,
-            "env_steps_per_s": rate,
-            "env_overhead_ratio": raw / (rate * walk.frame_skip),
+            "raw_mj_step_per_s": walk.frame_skip / raw,
+            "env_steps_per_s": 1.0 / step,
+            "env_overhead_ratio": step / raw,
+            "physics_ratio": physics / raw,
+            "reset_ratio": reset_per_step / raw,
+            "task_ratio": (step - physics - reset_per_step) / raw,
+            "resets_per_1000_steps": 1000.0 * resets / args.steps,
+            "reset_ms": 1e3 * reset,
             "async_2_env_steps_per_s": vec,
         }
         for (n, t), value in rates.items():
             row[f"batched_{n}w_{t}t_steps_per_s"] = value
-            row[f"batched_{n}w_{t}t_over_single"] = value / rate
+            row[f"batched_{n}w_{t}t_over_single"] = value * step
             if t == 1:  # one thread: the time per world-step over raw mj_step's
-                row[f"batched_{n}w_1t_overhead_ratio"] = raw / (value * walk.frame_skip)
+                row[f"batched_{n}w_1t_overhead_ratio"] = 1.0 / (value * raw)
         if args.warp:
             warp = gym.make_vec(ENV_ID, num_envs=args.warp, actuation=actuation, backend="warp")
             batched_steps(warp, 1)  # compiles the kernels
@@ -189,14 +330,15 @@ def main() -> None:
             row["open_loop_duration_s"],
             row["open_loop_falls_per_3000_steps"],
         ) = open_loop(env, args.open_loop_episodes)
-        results[actuation] = row
+        results["actuations"][actuation] = row
         print(f"{actuation}:")
         for key, value in row.items():
             print(
                 f"  {key:<32} {value:.4g}" if isinstance(value, float) else f"  {key:<32} {value}"
             )
-    if args.json:
-        args.json.write_text(json.dumps(results, indent=2))
+    print(table(results))
+    if args.out:
+        write_record(args.out, results, table(results))
 
 
 if __name__ == "__main__":
