@@ -226,6 +226,25 @@ def table(results: dict) -> str:
     return "\n".join(rows)
 
 
+def summary(results: dict) -> str:
+    """The record in one sentence, for the README's results table."""
+    complete = results["actuations"]["complete"]
+    best = max(
+        (k for k in complete if k.startswith("batched_") and k.endswith("_over_single")),
+        key=lambda k: complete[k],
+    )
+    n, t = best.split("_")[1:3]
+    return (
+        f"loop openings <= {complete['closure_pos_max_m'] * 1e3:.2f} mm at every physics "
+        f"substep over {complete['closure_steps']:,} random-action steps "
+        f"({1.0 / complete['timestep_s']:.0f} Hz); one `gym.make` env takes "
+        f"{complete['env_overhead_ratio']:.2f} times raw `mj_step`'s time a step, its physics "
+        f"alone {complete['physics_ratio']:.2f}; a batched env of {n[:-1]} worlds on "
+        f"{t[:-1]} thread{'s' * (t != '1t')} steps {complete[best]:.2f} times one env "
+        f"(complete robot, {results['machine']})"
+    )
+
+
 def _row(results: dict, actuations: list[str], key: str, label: str, fmt: str) -> str:
     cells = [fmt.format(results["actuations"][a][key]) for a in actuations]
     return f"| {label} | {' | '.join(cells)} |"

@@ -20,7 +20,10 @@ A block is the text between ``<!-- NAME: begin -->`` and ``<!-- NAME: end -->`` 
 - ``mpc-tasks`` and ``mpc-tick`` (``docs/benchmark.md``): the MPC episodes and the tick's cost,
   from ``docs/bench/mpc/``;
 - ``build`` (``README.md``): a fresh clone's set-up and demo times, from
-  ``docs/bench/setup/fresh_clone.json``.
+  ``docs/bench/setup/fresh_clone.json``;
+- ``env-throughput`` (``docs/env.md``) and ``env-summary`` (``README.md``): the environments'
+  throughput, one env's overhead and where it goes, the loop openings and the zero-residual
+  replays, from ``docs/bench/env/throughput.json``.
 """
 
 from __future__ import annotations
@@ -86,6 +89,10 @@ def _replay() -> str:
     return _benchmark("replay_attribution").format_table(record["task"], record["rows"])
 
 
+def _throughput() -> dict:
+    return json.loads((DOCS / "bench" / "env" / "throughput.json").read_text())
+
+
 def _mpc_tick() -> str:
     rows = json.loads((DOCS / "bench" / "mpc" / "tick.json").read_text())["rows"]
     return _benchmark("bench_mpc").table(rows)
@@ -108,6 +115,8 @@ BLOCKS: dict[tuple[str, str], Callable[[], str]] = {
     ("README.md", "build"): lambda: _benchmark("bench_build").summary(
         json.loads((DOCS / "bench" / "setup" / "fresh_clone.json").read_text())
     ),
+    ("docs/env.md", "env-throughput"): lambda: _benchmark("bench_env").table(_throughput()),
+    ("README.md", "env-summary"): lambda: _benchmark("bench_env").summary(_throughput()),
 }
 
 
@@ -140,10 +149,12 @@ def write() -> None:
         path = ROOT / doc
         text = path.read_text()
         body = make().strip()
-        inline = "\n" not in body and name == "verdicts"
+        # a block written within a line (a table cell) stays within its line
         new, count = pattern(name).subn(
-            lambda m, body=body, inline=inline: (
-                m.group(1) + (body if inline else f"\n{body}\n") + m.group(3)
+            lambda m, body=body: (
+                m.group(1)
+                + (body if "\n" not in m.group(2) and "\n" not in body else f"\n{body}\n")
+                + m.group(3)
             ),
             text,
         )

@@ -22,12 +22,10 @@ Every cell trains one PPO run with the same budget of environment steps and then
 reports, per cell and robot:
 
 * environment steps and wall time until the mean training-episode return first reaches
-  ``threshold`` (the reward is at most 1.4 per step at 50 Hz; tracking the shipped reference
-  with a zero residual from random reset times earns about 170 on the complete robot and 94 on
-  the simplified one, falling after 2.9 s and 1.8 s on average (32 episodes,
-  ``benchmarks/bench_env.py``), so the default 250, about 1.5 times the better of the two, asks
-  for clearly better than the reference's open loop); wall time includes the warm start's
-  preparation;
+  ``threshold`` (the reward is at most 1.4 per step at 50 Hz; the default 250 is above what
+  tracking the shipped reference with a zero residual from random reset times earns on either
+  robot, measured by ``benchmarks/bench_env.py`` into ``docs/env.md``, so it asks for better
+  than the reference's open loop); wall time includes the warm start's preparation;
 * the mean return at the end of the budget;
 * the success rate (full reference walked without falling), the mean time walked, how the
   evaluation episodes ended (``time``, a fall, ``off_path``), the mean forward speed next to the
