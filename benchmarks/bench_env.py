@@ -172,7 +172,11 @@ def table(results: dict) -> str:
     """The record's measurements as a markdown table, one column per actuation."""
     actuations = list(results["actuations"])
     rows = [f"| | {' | '.join(actuations)} |", "|---|" + "---|" * len(actuations)]
-    keys = dict.fromkeys(k for a in actuations for k in results["actuations"][a])
+    # the batched rows by worlds, then threads
+    keys = sorted(
+        {k for a in actuations for k in results["actuations"][a] if k.startswith("batched_")},
+        key=lambda k: (int(k.split("_")[1][:-1]), int(k.split("_")[2][:-1]), k),
+    )
     for key, label, fmt in ROWS:
         rows.append(_row(results, actuations, key, label, fmt))
     for key in keys:

@@ -44,12 +44,12 @@ def _docs_blocks():
 
 
 def test_every_generated_block_of_the_docs_is_its_records() -> None:
-    """The findings (docs/ocp.md, README), the replays (docs/env.md), the attribution bench
-    and the MPC episodes and tick (docs/benchmark.md): ``python benchmarks/docs_blocks.py``
-    rewrites them."""
+    """The findings (docs/ocp.md, README), the replays and the throughput (docs/env.md,
+    README), the attribution bench and the MPC episodes and tick (docs/benchmark.md), the build
+    (README): ``python benchmarks/docs_blocks.py`` rewrites them."""
     blocks = _docs_blocks()
     assert not blocks.differences()
-    assert len(blocks.BLOCKS) == 11
+    assert len(blocks.BLOCKS) == 13
 
 
 def test_a_changed_block_is_found(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
