@@ -46,3 +46,10 @@ def test_a_lookahead_block_needs_a_step() -> None:
     task = WalkTask(TaskCfg(), nworld=1)
     with pytest.raises(ValueError, match="at least one step"):
         ReferenceLookahead(task.reference, task.quat_adr, task.dt, (task.dt,), nworld=1, block=0)
+
+
+def test_many_worlds_look_fewer_steps_ahead() -> None:
+    task = WalkTask(TaskCfg(), nworld=1)
+    for nworld, block in ((1, 32), (64, 32), (256, 8), (4096, 1)):
+        lookahead = ReferenceLookahead(task.reference, task.quat_adr, task.dt, (task.dt,), nworld)
+        assert lookahead.block == block

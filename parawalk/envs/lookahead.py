@@ -15,6 +15,11 @@ import numpy as np
 
 from parawalk.envs.reference import ReferenceMotion, ReferenceState, SpeedLibrary
 
+#: steps a lookup interpolates for each world, by default
+BLOCK = 32
+#: world-steps the blocks of all worlds hold at most, by default (a few megabytes)
+MAX_ROWS = 2048
+
 
 class ReferenceLookahead:
     """The reference at ``offsets`` after the start of each world's coming policy steps.
@@ -25,7 +30,9 @@ class ReferenceLookahead:
         dt: the policy step (s).
         offsets: times after a step's start at which the step reads the reference (s).
         nworld: number of worlds.
-        block: steps interpolated per lookup of a world.
+        block: steps interpolated per lookup of a world (default :data:`BLOCK`, fewer when
+            the worlds are many, so that the blocks of all worlds hold at most
+            :data:`MAX_ROWS` world-steps: many worlds already share one lookup's cost).
     """
 
     def __init__(
@@ -35,8 +42,9 @@ class ReferenceLookahead:
         dt: float,
         offsets: tuple[float, ...],
         nworld: int,
-        block: int = 32,
+        block: int | None = None,
     ) -> None:
+        block = max(1, min(BLOCK, MAX_ROWS // nworld)) if block is None else block
         if block < 1:
             raise ValueError(f"a lookahead block needs at least one step, not {block}")
         self.reference = reference
