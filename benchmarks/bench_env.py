@@ -13,10 +13,11 @@ For each actuation it reports, in the same process and on the same model (throug
   ``mj_step(model, data, nstep=frame_skip)`` per policy step) and the environment's overhead:
   its step time over raw ``mj_step``'s;
 - where that overhead goes, on the same trajectory: the environment's own physics
-  (:class:`~parawalk.envs.physics.BatchPhysics` of one world: the sensors recorded after every
-  substep, then the position and velocity stages at the new state), the resets (per step, at
-  the run's rate of falls), and the rest, the task's numpy (reference, targets, observation and
-  reward terms, measures, ends, info);
+  (:class:`~parawalk.envs.physics.WorldPhysics`: the sensors recorded after every substep, then
+  the position and velocity stages at the new state; beside it one world of the batched env's
+  :class:`~parawalk.envs.physics.BatchPhysics`, the same results through the batch's calls),
+  the resets (per step, at the run's rate of falls), and the rest, the task's numpy (reference,
+  targets, observation and reward terms, measures, ends, info);
 - the batched environment (``gym.make_vec``'s vector entry point) at ``--worlds`` worlds and
   ``--threads`` physics threads: env steps/s of all worlds together, and over the single
   ``gym.make`` environment's; with one thread, its time per world-step over raw ``mj_step``'s
@@ -48,7 +49,7 @@ import numpy as np
 
 import parawalk  # noqa: F401  (registers the environments)
 from parawalk.envs import ENV_ID
-from parawalk.envs.physics import BatchPhysics
+from parawalk.envs.physics import BatchPhysics, WorldPhysics
 from parawalk.envs.vector import make_vector_env
 from parawalk.robots import VARIANTS
 from parawalk.utils.io import write_record
@@ -108,12 +109,10 @@ def raw_mj_step(model: mujoco.MjModel, frame_skip: int, replay: tuple) -> float:
     return len(ctrls) * frame_skip / (time.perf_counter() - start)
 
 
-def physics_replay(model: mujoco.MjModel, frame_skip: int, replay: tuple) -> float:
-    """Seconds per policy step of the environment's physics alone (one world of
-    :class:`~parawalk.envs.physics.BatchPhysics`) on the trajectory of :func:`env_steps`, its
-    resets as :func:`raw_mj_step`'s."""
+def physics_replay(physics: BatchPhysics | WorldPhysics, frame_skip: int, replay: tuple) -> float:
+    """Seconds per policy step of ``physics`` (of one world) alone on the trajectory of
+    :func:`env_steps`, its resets as :func:`raw_mj_step`'s."""
     (qpos, qvel, ctrl), ctrls, resets = replay
-    physics = BatchPhysics(model, 1)
     world = np.zeros(1, dtype=int)
     physics.set_state(world, qpos[None], qvel[None], ctrl[None])
     controls = [np.broadcast_to(c, (1, frame_skip, len(c))) for c in ctrls]
@@ -161,6 +160,7 @@ ROWS = (
     ("env_steps_per_s", "one `gym.make` env (env steps/s)", "{:,.0f}"),
     ("env_overhead_ratio", "one env: step time over raw `mj_step`'s", "**{:.2f}**"),
     ("physics_ratio", "of which the env's physics (records, new state's stages)", "{:.2f}"),
+    ("batch_physics_ratio", "(the same physics as one world of the batch)", "{:.2f}"),
     ("reset_ratio", "of which the resets", "{:.2f}"),
     ("task_ratio", "of which the task's numpy (the rest)", "{:.2f}"),
     ("resets_per_1000_steps", "resets per 1000 random-action steps", "{:.0f}"),
@@ -298,7 +298,7 @@ def main() -> None:
             for n in args.worlds
             for t in args.threads
         }
-        step = raw = physics = reset = np.inf
+        step = raw = physics = batch_physics = reset = np.inf
         vec, resets = 0.0, 0
         rates = dict.fromkeys(batched, 0.0)
         for _ in range(args.repeat):  # interleaved, so all see the same machine load
@@ -309,7 +309,11 @@ def main() -> None:
                 reset = run["reset_time"] / max(run["resets"], 1)
             rate = raw_mj_step(walk.model, walk.frame_skip, run["replay"])
             raw = min(raw, walk.frame_skip / rate)
-            physics = min(physics, physics_replay(walk.model, walk.frame_skip, run["replay"]))
+            world, one_batch = WorldPhysics(walk.model), BatchPhysics(walk.model, 1)
+            physics = min(physics, physics_replay(world, walk.frame_skip, run["replay"]))
+            batch_physics = min(
+                batch_physics, physics_replay(one_batch, walk.frame_skip, run["replay"])
+            )
             for key, envs in batched.items():
                 rates[key] = max(rates[key], batched_steps(envs, max(1, args.steps // key[0])))
             async_envs = make_vector_env(2, asynchronous=True, seed=0, actuation=actuation)
@@ -325,6 +329,7 @@ def main() -> None:
             "env_steps_per_s": 1.0 / step,
             "env_overhead_ratio": step / raw,
             "physics_ratio": physics / raw,
+            "batch_physics_ratio": batch_physics / raw,
             "reset_ratio": reset_per_step / raw,
             "task_ratio": (step - physics - reset_per_step) / raw,
             "resets_per_1000_steps": 1000.0 * resets / args.steps,

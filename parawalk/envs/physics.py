@@ -1,4 +1,4 @@
-"""Many worlds of one MuJoCo model, stepped together: the physics under every walking env.
+"""The physics under every walking env: worlds of one MuJoCo model, stepped together.
 
 :class:`BatchPhysics` keeps ``nworld`` simulations in a :class:`mujoco.batch.Batch` (one
 ``MjData`` per world, stepped on a C thread pool without the GIL; bit-identical to a loop of
@@ -8,9 +8,13 @@ controls; it records the sensors after every substep (the loop closures are chec
 and then computes the position and velocity stages at the new state, so that the sensors and
 kinematics describe the state the policy observes.
 
+:class:`WorldPhysics` is the same for one world, the single environment's: one ``MjData``
+stepped by :mod:`mujoco.rollout` in the calling thread, which spares one world the batch's
+calls; its states, records and sensors are those of :class:`BatchPhysics` to the bit.
+
 The environments read only ``qpos``, ``qvel`` and ``sensordata`` (see
 :mod:`parawalk.envs.scene` for the sensors), so another engine with the same interface, such as
-:class:`parawalk.envs.warp_physics.WarpPhysics` (MuJoCo Warp), can replace this one.
+:class:`parawalk.envs.warp_physics.WarpPhysics` (MuJoCo Warp), can replace these.
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ from collections.abc import Sequence
 
 import mujoco
 import numpy as np
-from mujoco import batch
+from mujoco import batch, rollout
 
 #: warnings that mean the world's physics diverged (MuJoCo then resets that world)
 _DIVERGED = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS)
@@ -68,6 +72,10 @@ class BatchPhysics:
         self._ctrl[ids] = ctrl
         self._batch.forward(ids)
 
+    def write_state(self, world: int, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        """Move world ``world`` to ``qpos``, ``qvel``, its warm start and time kept."""
+        self.qpos[world], self.qvel[world] = qpos, qvel
+
     def step(self, ctrl: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Advance every world by ``nstep`` substeps, ``ctrl[:, k]`` applied during substep ``k``.
 
@@ -102,3 +110,106 @@ class BatchPhysics:
     def get_data(self, world: int, data: mujoco.MjData) -> mujoco.MjData:
         """Copy world ``world``'s whole ``MjData`` (state and derived fields) into ``data``."""
         return self._batch.get_data(world, data)
+
+
+class WorldPhysics:
+    """One simulation of ``model`` on one ``MjData``: :class:`BatchPhysics` of one world, with its
+    interface and its results to the bit, stepped by :mod:`mujoco.rollout` in the calling thread
+    from the state and warm start it holds.
+
+    As a :class:`mujoco.batch.Batch` rollout does, a step whose warning counters rise stops at
+    the substep where they rose, its remaining records repeating that one: such a step is run
+    again from its start, one ``mj_step`` at a time.
+
+    Attributes:
+        model: the world's model.
+        nworld: 1.
+        qpos, qvel: live ``(1, nq)`` and ``(1, nv)`` views of the state.
+        sensordata: ``(1, nsensordata)``, as :attr:`BatchPhysics.sensordata`.
+    """
+
+    nworld = 1
+    nthread = 1
+
+    def __init__(self, model: mujoco.MjModel) -> None:
+        self.model = model
+        self._data = mujoco.MjData(model)
+        self.qpos = self._data.qpos[None]
+        self.qvel = self._data.qvel[None]
+        self.sensordata = self._data.sensordata[None]
+        self._rollout = rollout.Rollout(nthread=0)
+        self._spec = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
+        self._start = np.empty((1, mujoco.mj_stateSize(model, self._spec)))
+        self._warmstart = np.empty((1, model.nv))
+        self._substeps: np.ndarray | None = None
+        self._states: np.ndarray | None = None
+
+    def set_models(self, models: mujoco.MjModel | Sequence[mujoco.MjModel]) -> None:
+        """Run on ``models`` (one model, or a sequence of one)."""
+        self.model = models if isinstance(models, mujoco.MjModel) else models[0]
+
+    def set_state(
+        self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ctrl: np.ndarray
+    ) -> None:
+        """Start afresh at this state and control (``ids``: ``[0]``), as
+        :meth:`BatchPhysics.set_state`."""
+        m, d = self.model, self._data
+        mujoco.mj_resetData(m, d)
+        d.qpos[:], d.qvel[:], d.ctrl[:] = qpos[0], qvel[0], ctrl[0]
+        mujoco.mj_forward(m, d)
+
+    def write_state(self, world: int, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        """Move to ``qpos``, ``qvel``, the warm start and time kept."""
+        self._data.qpos[:], self._data.qvel[:] = qpos, qvel
+
+    def step(self, ctrl: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Advance by ``nstep`` substeps, ``ctrl[0, k]`` applied during substep ``k``; returns the
+        records and ``unstable`` as :meth:`BatchPhysics.step`."""
+        m, d = self.model, self._data
+        nstep = ctrl.shape[1]
+        if self._substeps is None or self._substeps.shape[1] != nstep:
+            self._substeps = np.empty((1, nstep, m.nsensordata))
+            self._states = np.empty((1, nstep, self._start.shape[1]))
+        counts = d.warning.number.copy()
+        mujoco.mj_getState(m, d, self._start[0], self._spec)
+        self._warmstart[0] = d.qacc_warmstart
+        self._rollout.rollout(
+            [m],
+            [d],
+            self._start,
+            np.ascontiguousarray(ctrl, dtype=float),
+            skip_checks=True,
+            nstep=nstep,
+            initial_warmstart=self._warmstart,
+            state=self._states,
+            sensordata=self._substeps,
+        )
+        if (d.warning.number != counts).any():
+            self._step_to_warning(ctrl, counts)
+        mujoco.mj_fwdPosition(m, d)  # the new state's stages, as Batch.forward computes them
+        mujoco.mj_sensorPos(m, d)
+        mujoco.mj_fwdVelocity(m, d)
+        mujoco.mj_sensorVel(m, d)
+        risen = d.warning.number - counts
+        unstable = risen[[int(w) for w in _DIVERGED]].sum() > 0 or not np.isfinite(d.qpos).all()
+        return self._substeps, np.array([unstable])
+
+    def _step_to_warning(self, ctrl: np.ndarray, counts: np.ndarray) -> None:
+        """Run the step again from its start, stopping after the substep whose warnings rise."""
+        m, d = self.model, self._data
+        mujoco.mj_setState(m, d, self._start[0], self._spec)
+        d.qacc_warmstart[:] = self._warmstart[0]
+        d.warning.number[:] = counts
+        records = self._substeps[0]
+        for k in range(ctrl.shape[1]):
+            d.ctrl[:] = ctrl[0, k]
+            mujoco.mj_step(m, d)
+            records[k] = d.sensordata
+            if (d.warning.number != counts).any():
+                records[k + 1 :] = records[k]
+                return
+
+    def get_data(self, world: int, data: mujoco.MjData) -> mujoco.MjData:
+        """Copy the whole ``MjData`` (state and derived fields) into ``data``."""
+        mujoco.mj_copyData(data, self.model, self._data)
+        return data

@@ -4,8 +4,9 @@
 worlds that share a model and a reference: the single environment is a task of one world, the
 batched one (:class:`~parawalk.envs.batched.BatchedWalkEnv`) a task of many, so both compute
 the same observations, rewards and ends with the same code. Physics is a
-:class:`~parawalk.envs.physics.BatchPhysics` (CPU threads) or, with ``backend="warp"``, a
-:class:`~parawalk.envs.warp_physics.WarpPhysics` (MuJoCo Warp); observations and rewards are
+:class:`~parawalk.envs.physics.BatchPhysics` (CPU threads; for one world a
+:class:`~parawalk.envs.physics.WorldPhysics`, the same to the bit) or, with ``backend="warp"``,
+a :class:`~parawalk.envs.warp_physics.WarpPhysics` (MuJoCo Warp); observations and rewards are
 numpy over the worlds, from ``qpos``, ``qvel`` and the scene's sensors
 (:mod:`parawalk.envs.scene`).
 
@@ -27,7 +28,7 @@ from parawalk.envs import observations, rewards
 from parawalk.envs.config import TaskCfg
 from parawalk.envs.lookahead import ReferenceLookahead
 from parawalk.envs.motors import MotorEnvelope
-from parawalk.envs.physics import BatchPhysics
+from parawalk.envs.physics import BatchPhysics, WorldPhysics
 from parawalk.envs.randomization import ModelRandomizer, observation_noise
 from parawalk.envs.reference import (
     ReferenceMotion,
@@ -216,7 +217,7 @@ class WalkTask:
 
             self.physics = WarpPhysics(m, nworld)
         else:
-            self.physics = BatchPhysics(m, nworld, nthread)
+            self.physics = WorldPhysics(m) if nworld == 1 else BatchPhysics(m, nworld, nthread)
             self._set_models()
 
         self.time = np.zeros(nworld)

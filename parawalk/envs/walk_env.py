@@ -333,8 +333,7 @@ class WalkEnv(gym.Env):
         """Apply ``action`` for one policy step (``frame_skip`` physics steps)."""
         action = check_actions(np.asarray(action, dtype=float), self.action_space.shape)
         if self._data_current:  # the state may have been written: it is the one to step
-            physics = self.task.physics
-            physics.qpos[0], physics.qvel[0] = self._data.qpos, self._data.qvel
+            self.task.physics.write_state(0, self._data.qpos, self._data.qvel)
         result = self.task.step(action[None], [self.np_random])
         self._data_current = False
         info = {
