@@ -46,9 +46,7 @@ def test_one_world_is_one_world_of_the_batch(start, burst: float) -> None:
         ctrl = data.ctrl + rng.uniform(-0.5, 0.5, (1, 10, model.nu))  # a control per substep
         if step == 30:  # the joints thrown: the physics diverges, then goes on from its reset
             for physics in (batch, world):
-                qvel = physics.qvel[0].copy()
-                qvel[6:] = burst
-                physics.write_state(0, physics.qpos[0].copy(), qvel)
+                physics.qvel[0, 6:] = burst
         records_a, unstable_a = batch.step(ctrl)
         records_b, unstable_b = world.step(ctrl)
         assert same(batch, world, records_a, records_b), step

@@ -27,6 +27,7 @@ from mujoco import batch, rollout
 
 #: warnings that mean the world's physics diverged (MuJoCo then resets that world)
 _DIVERGED = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS)
+_DIVERGED_INDEX = np.array([int(w) for w in _DIVERGED])
 
 
 class BatchPhysics:
@@ -71,10 +72,6 @@ class BatchPhysics:
         self.qvel[ids] = qvel
         self._ctrl[ids] = ctrl
         self._batch.forward(ids)
-
-    def write_state(self, world: int, qpos: np.ndarray, qvel: np.ndarray) -> None:
-        """Move world ``world`` to ``qpos``, ``qvel``, its warm start and time kept."""
-        self.qpos[world], self.qvel[world] = qpos, qvel
 
     def step(self, ctrl: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Advance every world by ``nstep`` substeps, ``ctrl[:, k]`` applied during substep ``k``.
@@ -142,7 +139,6 @@ class WorldPhysics:
         self._start = np.empty((1, mujoco.mj_stateSize(model, self._spec)))
         self._warmstart = np.empty((1, model.nv))
         self._substeps: np.ndarray | None = None
-        self._states: np.ndarray | None = None
 
     def set_models(self, models: mujoco.MjModel | Sequence[mujoco.MjModel]) -> None:
         """Run on ``models`` (one model, or a sequence of one)."""
@@ -169,7 +165,6 @@ class WorldPhysics:
         nstep = ctrl.shape[1]
         if self._substeps is None or self._substeps.shape[1] != nstep:
             self._substeps = np.empty((1, nstep, m.nsensordata))
-            self._states = np.empty((1, nstep, self._start.shape[1]))
         counts = d.warning.number.copy()
         mujoco.mj_getState(m, d, self._start[0], self._spec)
         self._warmstart[0] = d.qacc_warmstart
@@ -181,7 +176,6 @@ class WorldPhysics:
             skip_checks=True,
             nstep=nstep,
             initial_warmstart=self._warmstart,
-            state=self._states,
             sensordata=self._substeps,
         )
         if (d.warning.number != counts).any():
@@ -190,8 +184,8 @@ class WorldPhysics:
         mujoco.mj_sensorPos(m, d)
         mujoco.mj_fwdVelocity(m, d)
         mujoco.mj_sensorVel(m, d)
-        risen = d.warning.number - counts
-        unstable = risen[[int(w) for w in _DIVERGED]].sum() > 0 or not np.isfinite(d.qpos).all()
+        diverged = (d.warning.number - counts)[_DIVERGED_INDEX].sum() > 0
+        unstable = diverged or not np.isfinite(d.qpos).all()
         return self._substeps, np.array([unstable])
 
     def _step_to_warning(self, ctrl: np.ndarray, counts: np.ndarray) -> None:

@@ -443,12 +443,11 @@ class WalkTask:
         """Position-actuator controls: reference + residual, with the velocity target and the
         feed-forward torque folded in as an offset of kp."""
         target = ref.qpos[:, self.actuated_q] + self.cfg.action_scale * action
+        offset = np.zeros_like(target)
         if self.cfg.velocity_targets:
-            offset = self._kv * ref.qvel[:, self.actuated_v]
-        else:
-            offset = np.zeros_like(target)
+            offset += self._kv * ref.qvel[:, self.actuated_v]
         if self.cfg.feedforward:
-            offset = offset + np.clip(ref.tau, -self.torque_limits, self.torque_limits)
+            offset += np.clip(ref.tau, -self.torque_limits, self.torque_limits)
         return target + offset / self._kp
 
     def _reward_context(self, ref: ReferenceState, action: np.ndarray) -> rewards.RewardContext:
