@@ -282,6 +282,23 @@ def test_what_the_benchmark_page_says_of_walk_fast_and_stairs_is_the_records() -
     assert 2 * tilts == episodes and "tip over in half of their episodes" in readme
     others = [r for r in fast if r not in deployed]
     assert all("tilt" not in r["ends"] for r in others)
+    assert all(r["ends"].get("tilt", 0) >= 1 for r in deployed)  # "every seed ... at least once"
+    walk = _cells("walk")
+
+    def ends(control: str, robot: str, end: str) -> list[int]:
+        rows = [r for r in walk if r["control"] == control and r["robot"] == robot]
+        return sorted(r["ends"].get(end, 0) for r in rows)
+
+    # "two seeds of three of the plain simplified policies end every episode off the path"
+    assert ends("simplified", "complete", "off_path") == [0, 10, 10]
+    assert ends("simplified_randomized", "complete", "time") == [10, 10, 10]  # never leave it
+    assert ends("simplified_randomized", "simplified", "tilt") == [0, 9, 9]  # "two Walk seeds"
+    for cells in (walk, fast):  # "none of this separates in time walked", on either walk
+        effects = {e["effect"]: e for e in attribution(summarize(cells))}
+        assert not effects["domain randomisation of the serial dynamics"]["duration_separated"]
+        # the deployment "carries what remains of the gap in the means ... do not separate"
+        deployment = effects["the deployment through the linkages (model against robot)"]
+        assert deployment["duration_s_difference"] > 0 and not deployment["duration_separated"]
     own = [r for r in fast if r["control"] == "complete"]
     assert min(r["peak_speed_ratio"] for r in own) > 0.995  # "to the no-load speed"
     rest = [r for r in others if r["control"] != "complete" and r["robot"] == "complete"]
@@ -325,3 +342,14 @@ def test_what_the_benchmark_page_says_of_the_impedance_control_is_the_records() 
     assert not effects["the impedance rule (reflected against the motors' gains)"][
         "duration_separated"
     ]
+
+
+def test_what_the_env_page_says_of_one_env_is_the_record() -> None:
+    """docs/env.md: the single env misses 1.25x raw ``mj_step``, the task's numpy alone being
+    more than that margin, the physics and the resets adding to it."""
+    text = " ".join((DOCS / "env.md").read_text().split())
+    assert "the task's numpy alone is more than that margin" in text
+    record = json.loads((DOCS / "bench" / "env" / "throughput.json").read_text())
+    for row in record["actuations"].values():
+        assert row["env_overhead_ratio"] > 1.25
+        assert row["task_ratio"] > 0.25 and row["physics_ratio"] > 1.0 and row["reset_ratio"] > 0

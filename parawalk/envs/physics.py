@@ -126,7 +126,6 @@ class WorldPhysics:
     """
 
     nworld = 1
-    nthread = 1
 
     def __init__(self, model: mujoco.MjModel) -> None:
         self.model = model
