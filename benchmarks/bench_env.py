@@ -17,7 +17,9 @@ For each actuation it reports, in the same process and on the same model (throug
   the position and velocity stages at the new state; beside it one world of the batched env's
   :class:`~parawalk.envs.physics.BatchPhysics`, the same results through the batch's calls),
   the resets (per step, at the run's rate of falls), and the rest, the task's numpy (reference,
-  targets, observation and reward terms, measures, ends, info);
+  targets, observation and reward terms, measures, ends, info); the table gives them in µs a
+  step too, with what :data:`SINGLE_ENV_BUDGET` leaves to the task once the physics and the
+  resets are paid;
 - the batched environment (``gym.make_vec``'s vector entry point) at ``--worlds`` worlds and
   ``--threads`` physics threads: env steps/s of all worlds together, and over the single
   ``gym.make`` environment's; with one thread, its time per world-step over raw ``mj_step``'s
@@ -154,7 +156,10 @@ def open_loop(env: gym.Env, episodes: int) -> tuple[float, float, float]:
     return float(np.mean(returns)), float(np.mean(durations)), 3000.0 * falls / total_steps
 
 
-#: the rows of the table, in order: (record key, what it is, format)
+#: the time a step of one ``gym.make`` env is meant to stay within, over raw ``mj_step``'s
+SINGLE_ENV_BUDGET = 1.25
+
+#: the rows of the table, in order: (record or :func:`derived` key, what it is, format)
 ROWS = (
     ("raw_mj_step_per_s", "raw `mj_step`, same trajectory (physics steps/s)", "{:,.0f}"),
     ("env_steps_per_s", "one `gym.make` env (env steps/s)", "{:,.0f}"),
@@ -165,7 +170,29 @@ ROWS = (
     ("task_ratio", "of which the task's numpy (the rest)", "{:.2f}"),
     ("resets_per_1000_steps", "resets per 1000 random-action steps", "{:.0f}"),
     ("reset_ms", "one reset (ms)", "{:.2f}"),
+    ("raw_step_us", "raw `mj_step`, one env step's substeps (µs)", "{:.0f}"),
+    ("task_us", "the task's numpy a step (µs)", "{:.0f}"),
+    (
+        "task_budget_us",
+        f"left to the task within {SINGLE_ENV_BUDGET}x raw `mj_step`, once the physics and the "
+        "resets are paid (µs)",
+        "{:.0f}",
+    ),
 )
+
+
+def derived(row: dict) -> dict:
+    """The times in µs a step that the ratios of an actuation's ``row`` stand for: raw
+    ``mj_step``'s (``frame_skip`` substeps), the task's numpy, and what
+    :data:`SINGLE_ENV_BUDGET` leaves to the task once the env's physics and resets are paid
+    (negative: they alone exceed it)."""
+    raw_step_us = 1e6 * row["frame_skip"] / row["raw_mj_step_per_s"]
+    budget = SINGLE_ENV_BUDGET - row["physics_ratio"] - row["reset_ratio"]
+    return {
+        "raw_step_us": raw_step_us,
+        "task_us": row["task_ratio"] * raw_step_us,
+        "task_budget_us": budget * raw_step_us,
+    }
 
 
 def table(results: dict) -> str:
@@ -250,7 +277,8 @@ def summary(results: dict) -> str:
 
 
 def _row(results: dict, actuations: list[str], key: str, label: str, fmt: str) -> str:
-    cells = [fmt.format(results["actuations"][a][key]) for a in actuations]
+    rows = (results["actuations"][a] for a in actuations)
+    cells = [fmt.format({**row, **derived(row)}[key]) for row in rows]
     return f"| {label} | {' | '.join(cells)} |"
 
 

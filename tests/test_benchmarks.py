@@ -49,4 +49,21 @@ def test_the_table_beside_the_record_is_the_record(record: tuple[dict, str]) -> 
     bench_env = _bench_env()
     assert table.strip() == bench_env.table(results)
     assert "2 worlds, 1 thread" in table
+    assert "left to the task within 1.25x raw `mj_step`" in table
     assert "times raw `mj_step`'s time a step" in bench_env.summary(results)
+
+
+def test_the_times_a_step_are_the_ratios_of_one_env_step(record: tuple[dict, str]) -> None:
+    """raw ``mj_step``'s time times the env's overhead is the env's step; what the budget
+    leaves to the task plus the physics and resets is the budget."""
+    results, _ = record
+    bench_env = _bench_env()
+    for row in results["actuations"].values():
+        times = bench_env.derived(row)
+        step_us = 1e6 / row["env_steps_per_s"]
+        assert times["raw_step_us"] * row["env_overhead_ratio"] == pytest.approx(step_us)
+        assert times["task_us"] == pytest.approx(row["task_ratio"] * times["raw_step_us"])
+        spent = row["physics_ratio"] + row["reset_ratio"]
+        assert times["task_budget_us"] / times["raw_step_us"] + spent == pytest.approx(
+            bench_env.SINGLE_ENV_BUDGET
+        )

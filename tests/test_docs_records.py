@@ -349,7 +349,13 @@ def test_what_the_env_page_says_of_one_env_is_the_record() -> None:
     more than that margin, the physics and the resets adding to it."""
     text = " ".join((DOCS / "env.md").read_text().split())
     assert "the task's numpy alone is more than that margin" in text
+    assert "less than a tenth of what its numpy takes on the complete robot" in text
+    assert "whose physics and resets alone exceed it" in text
     record = json.loads((DOCS / "bench" / "env" / "throughput.json").read_text())
     for row in record["actuations"].values():
         assert row["env_overhead_ratio"] > 1.25
         assert row["task_ratio"] > 0.25 and row["physics_ratio"] > 1.0 and row["reset_ratio"] > 0
+    derived = _docs_blocks()._benchmark("bench_env").derived
+    complete, simplified = (derived(record["actuations"][a]) for a in ("complete", "simplified"))
+    assert 0 < complete["task_budget_us"] < complete["task_us"] / 10
+    assert simplified["task_budget_us"] < 0
