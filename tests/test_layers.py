@@ -140,3 +140,21 @@ def test_a_violation_is_found(module: str, source: str, expected: str, tmp_path:
     path.write_text(source)
     assert any(expected in v for v in violations(module, path))
     assert not violations("parawalk.cli", path)  # the top command line may import anything
+
+
+def test_every_sub_package_has_a_layer() -> None:
+    """A sub-package outside :data:`LAYERS` would be read as the top and go unchecked."""
+    packages = {p.parent.name for p in PACKAGE.glob("*/__init__.py")}
+    assert packages == set(LAYERS)
+
+
+def test_the_readme_layout_names_every_part_of_the_package() -> None:
+    """The README's layout table has a row for every folder of the package and every module
+    at its root."""
+    readme = (PACKAGE.parent / "README.md").read_text()
+    table = readme.split("## Layout", 1)[1].split("\n## ", 1)[0]
+    folders = {p.name for p in PACKAGE.iterdir() if p.is_dir() and p.name != "__pycache__"}
+    modules_ = {p.name for p in PACKAGE.glob("*.py") if not p.name.startswith("__")}
+    missing = [f"parawalk/{f}/" for f in sorted(folders) if f"`parawalk/{f}/`" not in table]
+    missing += [f"parawalk/{m}" for m in sorted(modules_) if f"`parawalk/{m}`" not in table]
+    assert not missing, f"the README's layout table misses {missing}"
