@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -359,3 +360,26 @@ def test_what_the_env_page_says_of_one_env_is_the_record() -> None:
     complete, simplified = (derived(record["actuations"][a]) for a in ("complete", "simplified"))
     assert 0 < complete["task_budget_us"] < complete["task_us"] / 10
     assert simplified["task_budget_us"] < 0
+
+
+def test_the_docs_name_every_field_of_the_task_and_training_configurations() -> None:
+    """docs/env.md's ``TaskCfg`` paragraph and docs/training.md's tree list every field, and the
+    selection's defaults are the configuration's."""
+    import dataclasses
+
+    from parawalk.envs.config import TaskCfg
+    from parawalk.training.config import TrainCfg
+
+    env = (DOCS / "env.md").read_text()
+    paragraph = env.split("## The task: `TaskCfg`", 1)[1].split("\n\n", 2)[1]
+    missing = [f.name for f in dataclasses.fields(TaskCfg) if f"`{f.name}`" not in paragraph]
+    assert not missing, f"docs/env.md's TaskCfg paragraph misses {missing}"
+    training = (DOCS / "training.md").read_text()
+    tree = training.split("├── train: TrainCfg", 1)[1].split("└── env_id", 1)[0]
+    words = set(re.findall(r"[a-z_]+", tree))
+    missing = [f.name for f in dataclasses.fields(TrainCfg) if f.name not in words]
+    assert not missing, f"docs/training.md's TrainCfg tree misses {missing}"
+    text = " ".join(training.split())
+    cfg = TrainCfg()
+    assert f"`train.select_every` PPO iterations (default {cfg.select_every}," in text
+    assert f"`select_episodes` episodes (default {cfg.select_episodes})" in text
