@@ -144,7 +144,7 @@ def test_rendering_from_python_needs_no_mujoco_gl() -> None:
 def test_a_refused_value_is_one_line_naming_it(capsys: pytest.CaptureFixture) -> None:
     assert main(["train", "--train.ppo.lr", "-1"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err == "parawalk train: error: ppo.lr must be positive, not -1.0"
+    assert err == "parawalk train: error: ppo.lr must be positive and finite, not -1.0"
     assert main(["gait", "--gait.speed", "9", "-o", "never.npz"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("parawalk gait: error: commanded speed 9.0") and "\n" not in err

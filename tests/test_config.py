@@ -51,6 +51,9 @@ def test_nested_config_round_trips_through_json(tmp_path):
         ({"steps": "three"}, "steps"),
         ({"steps": True}, "steps"),
         ({"inner": {"pair": [1.0]}}, "inner.pair"),
+        ({"inner": {"gain": "abc"}}, "inner.gain: expected a number"),
+        ({"inner": {"gain": False}}, "inner.gain: expected a number"),
+        ({"rate": "fast"}, "rate"),
     ],
 )
 def test_bad_config_data_names_the_option(data, message):

@@ -14,7 +14,7 @@ import pinocchio as pin
 import pytest
 
 from parawalk.envs import ENV_ID, TASKS, env_id, observations, rewards
-from parawalk.envs.config import RandomizationCfg, TaskCfg, TerminationCfg
+from parawalk.envs.config import RandomizationCfg, SimCfg, TaskCfg, TerminationCfg
 from parawalk.envs.reference import standing
 from parawalk.envs.rewards import RewardsCfg, RewardTermCfg
 from parawalk.envs.walk_env import WalkEnv
@@ -404,6 +404,38 @@ def test_a_task_refuses_itself_before_any_env_is_built() -> None:
         TaskCfg(robot="cassie")
     with pytest.raises(ValueError, match="has no simplified model"):
         TaskCfg(robot="wallaby", actuation="simplified")
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda: SimCfg(timestep=0.0), "sim.timestep must be positive"),
+        (lambda: SimCfg(timestep=-1.0), "sim.timestep must be positive"),
+        (lambda: SimCfg(timestep=float("nan")), "sim.timestep must be positive"),
+        (lambda: SimCfg(frame_skip=0), "sim.frame_skip must be positive"),
+        (lambda: SimCfg(closure_solref=(float("inf"), 1.0)), "sim.closure_solref must be finite"),
+        (lambda: TaskCfg(action_scale=float("nan")), "task.action_scale must be finite"),
+        (lambda: TaskCfg(action_scale=-1.0), "task.action_scale must be finite and >= 0"),
+        (lambda: TaskCfg(reset_noise_scale=-1.0), "task.reset_noise_scale"),
+        (lambda: TerminationCfg(max_episode_s=-1.0), "termination.max_episode_s"),
+        (
+            lambda: TerminationCfg(reset_at_start_prob=5.0),
+            r"reset_at_start_prob must be in \[0, 1\]",
+        ),
+        (lambda: TerminationCfg(min_base_height=float("nan")), "termination.min_base_height"),
+        (lambda: RandomizationCfg(friction_range=(1.0, 0.2)), "randomization.friction_range"),
+        (lambda: RandomizationCfg(mass_scale_range=(0.0, 1.0)), "mass_scale_range"),
+        (lambda: RandomizationCfg(obs_noise_scale=-0.5), "randomization.obs_noise_scale"),
+    ],
+)
+def test_a_nonsensical_setting_is_refused_naming_its_field(make, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        make()
+
+
+def test_no_horizon_is_a_setting() -> None:
+    """An infinite horizon (the replay's) is not refused: the reference's end truncates."""
+    assert TerminationCfg(max_episode_s=float("inf")).max_episode_s == float("inf")
 
 
 def test_standing_reference_is_held() -> None:

@@ -11,6 +11,7 @@ keyword arguments of :class:`parawalk.envs.walk_env.WalkEnv`.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -19,6 +20,12 @@ from parawalk.envs.rewards import RewardsCfg
 from parawalk.gaits.preparation import shipped_gait, shipped_library
 from parawalk.gaits.reference_gait import Motion
 from parawalk.robots import DEFAULT_ROBOT, Variant, robot_cfg
+from parawalk.utils.checks import (
+    check_interval,
+    check_nonnegative,
+    check_positive,
+    check_range,
+)
 
 #: MuJoCo integrators a task can run on, by their MJCF names
 Integrator = Literal["discrete", "implicitfast", "implicit", "euler", "rk4"]
@@ -62,6 +69,15 @@ class SimCfg:
     #: back-EMF and the torque limits stay the file's). The complete robot ignores it
     serial_impedance: Literal["reflected", "motor"] = "reflected"
 
+    def __post_init__(self) -> None:
+        check_positive("sim", timestep=self.timestep, frame_skip=self.frame_skip)
+        if not isinstance(self.frame_skip, int):
+            raise ValueError(f"sim.frame_skip must be a whole number, not {self.frame_skip!r}")
+        check_nonnegative("sim", floor_friction=self.floor_friction)
+        for name in ("closure_solref", "closure_solimp"):
+            if not all(math.isfinite(v) for v in getattr(self, name)):
+                raise ValueError(f"sim.{name} must be finite, not {getattr(self, name)!r}")
+
     @property
     def dt(self) -> float:
         """Policy step (s): ``timestep * frame_skip``."""
@@ -88,6 +104,20 @@ class TerminationCfg:
     #: first 2 s of it (a policy trained with uniform resets fell there)
     reset_at_start_prob: float = 0.2
 
+    def __post_init__(self) -> None:
+        check_range("termination", "min_base_height", self.min_base_height, -math.inf, math.inf)
+        check_nonnegative(
+            "termination",
+            max_tilt=self.max_tilt,
+            max_base_position_error=self.max_base_position_error,
+            min_remaining_s=self.min_remaining_s,
+        )
+        if not self.max_episode_s > 0:  # inf: no horizon (the reference's end still truncates)
+            raise ValueError(
+                f"termination.max_episode_s must be positive, not {self.max_episode_s!r}"
+            )
+        check_range("termination", "reset_at_start_prob", self.reset_at_start_prob, 0.0, 1.0)
+
 
 @dataclass(frozen=True)
 class RandomizationCfg:
@@ -113,6 +143,20 @@ class RandomizationCfg:
     obs_noise_joint_vel: float = 1.5
     #: action latency: physics steps (0..max) during which the previous target is still applied
     max_latency_steps: int = 0
+
+    def __post_init__(self) -> None:
+        check_interval("randomization", "friction_range", self.friction_range, 0.0, math.inf)
+        for name in ("mass_scale_range", "motor_strength_range"):
+            check_interval("randomization", name, getattr(self, name), 0.0, math.inf)
+            check_positive("randomization", **{f"{name}[0]": getattr(self, name)[0]})
+        check_nonnegative(
+            "randomization",
+            obs_noise_scale=self.obs_noise_scale,
+            obs_noise_gravity=self.obs_noise_gravity,
+            obs_noise_ang_vel=self.obs_noise_ang_vel,
+            obs_noise_joint_pos=self.obs_noise_joint_pos,
+            obs_noise_joint_vel=self.obs_noise_joint_vel,
+        )
 
 
 @dataclass(frozen=True)
@@ -204,6 +248,9 @@ class TaskCfg:
         group_terms(self.observation)
         if not self.action_bound > 0.0:
             raise ValueError(f"action_bound must be positive, not {self.action_bound}")
+        check_nonnegative(
+            "task", action_scale=self.action_scale, reset_noise_scale=self.reset_noise_scale
+        )
         if not 0 <= self.randomization.max_latency_steps < self.sim.frame_skip:
             raise ValueError(
                 f"max_latency_steps must be in [0, frame_skip={self.sim.frame_skip}), not "

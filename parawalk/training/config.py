@@ -22,32 +22,12 @@ from typing import ClassVar, Literal
 from parawalk.envs import ENV_ID
 from parawalk.envs.config import TaskCfg
 from parawalk.robots import VARIANTS, Variant, robot_cfg
+from parawalk.utils.checks import check_choice, check_positive, check_range
 
 Algo = Literal["sb3", "rsl-rl"]
 Init = Literal["scratch", "warm"]
 Activation = Literal["elu", "tanh"]
 VectorEnvKind = Literal["batched", "sync", "async"]
-
-
-def _check_choice(name: str, value: object, choices: object) -> None:
-    """Raise ``ValueError`` unless ``value`` is one of ``choices`` (a tuple or a ``Literal``)."""
-    options = getattr(choices, "__args__", choices)
-    if value not in options:
-        raise ValueError(f"{name} must be one of {', '.join(map(str, options))}, not {value!r}")
-
-
-def _check_positive(section: str, **values: float | None) -> None:
-    """Raise ``ValueError`` naming the first of ``values`` that is not a positive number
-    (``None`` passes: the field's "off")."""
-    for name, value in values.items():
-        if value is not None and not value > 0:
-            raise ValueError(f"{section}.{name} must be positive, not {value!r}")
-
-
-def _check_range(section: str, name: str, value: float, low: float, high: float) -> None:
-    """Raise ``ValueError`` unless ``low <= value <= high``."""
-    if not low <= value <= high:
-        raise ValueError(f"{section}.{name} must be in [{low:g}, {high:g}], not {value!r}")
 
 
 @dataclass(frozen=True)
@@ -84,7 +64,7 @@ class PpoCfg:
     n_steps: int = 128
 
     def __post_init__(self) -> None:
-        _check_positive(
+        check_positive(
             "ppo",
             lr=self.lr,
             critic_lr=self.critic_lr,
@@ -95,9 +75,9 @@ class PpoCfg:
             reward_scale=self.reward_scale,
             n_steps=self.n_steps,
         )
-        _check_range("ppo", "gamma", self.gamma, 0.0, 1.0)
-        _check_range("ppo", "gae_lambda", self.gae_lambda, 0.0, 1.0)
-        _check_range("ppo", "entropy_coef", self.entropy_coef, 0.0, math.inf)
+        check_range("ppo", "gamma", self.gamma, 0.0, 1.0)
+        check_range("ppo", "gae_lambda", self.gae_lambda, 0.0, 1.0)
+        check_range("ppo", "entropy_coef", self.entropy_coef, 0.0, math.inf)
 
 
 @dataclass(frozen=True)
@@ -112,7 +92,7 @@ class PolicyCfg:
     init_log_std: float = -0.5
 
     def __post_init__(self) -> None:
-        _check_choice("activation", self.activation, Activation)
+        check_choice("activation", self.activation, Activation)
         if not self.hidden or min(self.hidden) < 1:
             raise ValueError(f"policy.hidden must be positive layer sizes, not {self.hidden}")
 
@@ -137,7 +117,7 @@ class WarmStartCfg:
     lr: float = 1e-3
 
     def __post_init__(self) -> None:
-        _check_positive(
+        check_positive(
             "warm",
             episodes=self.episodes,
             bc_epochs=self.bc_epochs,
@@ -145,7 +125,7 @@ class WarmStartCfg:
             batch_size=self.batch_size,
             lr=self.lr,
         )
-        _check_range("warm", "action_noise", self.action_noise, 0.0, math.inf)
+        check_range("warm", "action_noise", self.action_noise, 0.0, math.inf)
 
 
 @dataclass(frozen=True)
@@ -209,11 +189,11 @@ class TrainCfg:
     warm: WarmStartCfg = field(default_factory=WarmStartCfg)
 
     def __post_init__(self) -> None:
-        _check_choice("algo", self.algo, Algo)
-        _check_choice("init", self.init, Init)
-        _check_choice("vector_env", self.vector_env, VectorEnvKind)
-        _check_choice("select_variant", self.select_variant, VARIANTS)
-        _check_positive(
+        check_choice("algo", self.algo, Algo)
+        check_choice("init", self.init, Init)
+        check_choice("vector_env", self.vector_env, VectorEnvKind)
+        check_choice("select_variant", self.select_variant, VARIANTS)
+        check_positive(
             "train",
             steps=self.steps,
             num_envs=self.num_envs,
@@ -222,7 +202,8 @@ class TrainCfg:
             select_episodes=self.select_episodes,
             norm_episodes=self.norm_episodes,
         )
-        _check_range("train", "select_every", self.select_every, 0, math.inf)
+        check_range("train", "select_every", self.select_every, 0, math.inf)
+        check_range("train", "physics_threads", self.physics_threads, 0, math.inf)
 
     @property
     def batch_size(self) -> int:
@@ -269,7 +250,7 @@ PRESETS: dict[str, TrainCfg] = {
 
 def preset(init: Init) -> TrainCfg:
     """The :data:`PRESETS` entry of a start, ``"scratch"`` or ``"warm"``."""
-    _check_choice("init", init, tuple(PRESETS))
+    check_choice("init", init, tuple(PRESETS))
     return PRESETS[init]
 
 
@@ -285,7 +266,7 @@ class RunCfg:
     env_id: str = ENV_ID
 
     def __post_init__(self) -> None:
-        _check_choice("task.actuation", self.task.actuation, VARIANTS)
+        check_choice("task.actuation", self.task.actuation, VARIANTS)
         robot_cfg(self.task.robot).check_variant(self.task.actuation)
         selectable = VARIANTS if self.task.actuation == "simplified" else ("complete",)
         if self.train.select_variant not in selectable:

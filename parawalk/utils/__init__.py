@@ -1,1 +1,2 @@
-"""Small shared helpers: atomic file writes and the versions recorded in result files."""
+"""Small shared helpers: the configuration tree's file form and the checks of its fields, atomic
+file writes and the versions recorded in result files, intervals for the benchmarks' means."""

@@ -133,7 +133,9 @@ def _value(hint: Any, value: Any, where: str, default: Any = None) -> Any:
         if value not in typing.get_args(hint):
             raise ValueError(f"{where}: {value!r} is not one of {typing.get_args(hint)}")
         return value
-    if hint is float and isinstance(value, int | float) and not isinstance(value, bool):
+    if hint is float:
+        if not isinstance(value, int | float) or isinstance(value, bool):
+            raise ValueError(f"{where}: expected a number, not {value!r}")
         return float(value)
     if hint in (int, str, bool) and not isinstance(value, hint):
         raise ValueError(f"{where}: expected {hint.__name__}, not {value!r}")
