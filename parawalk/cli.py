@@ -72,7 +72,9 @@ def _usage(table: dict[str, type]) -> str:
         "commands:",
     ]
     for name, cls in table.items():
-        summary = (cls.__doc__ or "").strip().splitlines()[0]
+        # the docstring's first sentence, which may run over several lines
+        paragraph = " ".join((cls.__doc__ or "").strip().split("\n\n")[0].split())
+        summary = paragraph.split(". ")[0].rstrip(".") + "."
         lines.append(f"  {name:<9}{summary}")
     lines += ["", "`parawalk COMMAND --help` lists a command's options and their defaults."]
     return "\n".join(lines)
@@ -159,7 +161,13 @@ def parse(name: str, argv: list[str]) -> Any:
     if name not in table:
         raise ValueError(f"unknown command {name!r}; commands: {', '.join(table)}")
     default, rest = _defaults(name, table[name], argv)
-    return tyro.cli(table[name], prog=f"parawalk {name}", args=rest, default=default)
+    return tyro.cli(
+        table[name],
+        prog=f"parawalk {name}",
+        args=rest,
+        default=default,
+        config=(tyro.conf.SuppressFixed,),  # a reward term's function is code, not an option
+    )
 
 
 def _parse_reporting_values(name: str, argv: list[str]) -> Any:

@@ -22,6 +22,17 @@ def test_every_command_has_help_with_defaults(name: str, capsys: pytest.CaptureF
     assert main([name, "--help"]) == 0
     text = capsys.readouterr().out
     assert f"parawalk {name}" in text and "default" in text
+    assert "fixed to:" not in text  # a field that holds code is not an option
+
+
+def test_the_top_level_help_gives_each_command_a_whole_sentence(
+    capsys: pytest.CaptureFixture,
+) -> None:
+    assert main(["--help"]) == 0
+    rows = [line.split(None, 1) for line in capsys.readouterr().out.splitlines()]
+    summaries = {row[0]: row[1] for row in rows if len(row) == 2 and row[0] in commands()}
+    assert set(summaries) == set(commands())
+    assert all(summary.endswith(".") for summary in summaries.values()), summaries
 
 
 def test_top_level_usage_version_and_unknown_command(capsys: pytest.CaptureFixture) -> None:

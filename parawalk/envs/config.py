@@ -88,7 +88,7 @@ class SimCfg:
 class TerminationCfg:
     """Early termination (a fall) and truncation (the horizon)."""
 
-    #: terminate when the base is lower than this (m); nominal 0.5725, walking 0.56 to 0.63
+    #: terminate when the base is lower than this (m), well below a walk's base heights
     min_base_height: float = 0.35
     #: terminate when the base z axis tilts more than this from the vertical (rad)
     max_tilt: float = 0.8
@@ -100,8 +100,8 @@ class TerminationCfg:
     #: initialisation)
     min_remaining_s: float = 1.0
     #: share of the resets made at the start of the reference (t = 0) rather than at a uniform
-    #: time: the start from rest is where evaluation begins and, in a 10 s reference, only the
-    #: first 2 s of it (a policy trained with uniform resets fell there)
+    #: time: the start from rest is where evaluation begins, and a policy trained with uniform
+    #: resets alone lost it (docs/training.md)
     reset_at_start_prob: float = 0.2
 
     def __post_init__(self) -> None:

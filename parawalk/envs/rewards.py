@@ -194,10 +194,9 @@ class RewardsCfg:
     #: base height (squared error, m²)
     base_height: RewardTermCfg = RewardTermCfg(base_height, "imitation", 0.15, 0.05)
     #: base horizontal position (squared distance, m²): the integral of the speed error, so the
-    #: term that holds the walking speed over a whole episode. Scale 0.25 m still reaches the
-    #: off-path termination (0.5 m, where the term is 2 % of its weight). With scale 0.5 m and
-    #: weight 0.2, being 0.2 m behind cost 0.03 per step, and a policy 3 % slower than the
-    #: reference ended 0.5 m behind after 9 to 10 s
+    #: term that holds the walking speed over a whole episode. Its scale is half the default
+    #: off-path distance, so the term still grades a base near that termination; a wider,
+    #: lighter term let slightly slow policies fall behind (docs/training.md)
     base_position: RewardTermCfg = RewardTermCfg(base_position, "imitation", 0.3, 0.25)
     #: base horizontal velocity, world frame (squared error, (m/s)²): the speed within the gait
     #: cycle, which the position term sees only once it has accumulated

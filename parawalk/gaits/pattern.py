@@ -39,7 +39,8 @@ class Gait:
             double support (the ``parawalk gait`` command writes walks: at least one step).
         single_support_nodes: nodes per single-support phase (26 x 15 ms = 0.39 s).
         double_support_nodes: nodes per double-support phase between steps.
-        initial_nodes, final_nodes: nodes of double support at the start and at the end.
+        initial_nodes: nodes of double support at the start, before the first step.
+        final_nodes: nodes of double support at the end, after the last step.
         dt: integration step (s).
         first_swing: index in the robot's legs (``RobotCfg.legs``) of the leg that moves first;
             1 is the second leg (BattoBot's right leg, the reference walk's first swing).

@@ -29,8 +29,7 @@ class MpcCfg:
 
     #: nodes of the window (of the gait's node duration ``gait.dt`` each)
     horizon: int = 34
-    #: FDDP iterations per tick, a fixed budget (one kept the robot standing through a push;
-    #: walking took three, see docs/benchmark.md)
+    #: FDDP iterations per tick, a fixed budget (what each budget walks: docs/benchmark.md)
     max_iter: int = 3
     #: FDDP's regularisation at each tick (a warm start is near an optimum)
     reg_init: float = 1e-6

@@ -50,8 +50,11 @@ class PushCfg:
     """A push on the base: ``force`` (N, world frame) for ``duration`` s from ``start`` s; its
     impulse is ``force * duration``. A zero force (the default) is no push."""
 
+    #: the force on the base (N, world frame); zero: no push
     force: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    #: when the push starts (s from the episode's start)
     start: float = 1.0
+    #: how long the push lasts (s)
     duration: float = 0.1
 
 

@@ -90,11 +90,9 @@ class ModelOptions:
             implementations of the same model and residuals (the same solve, several times
             slower: ``docs/ocp.md``).
         closure_kp: Baumgarte position gain of the loop closures (complete model).
-        closure_kd: Baumgarte velocity gain of the loop closures. With (100, 20) the loops'
-            drift stays below 6e-3 (log6 norm) over the 3.6 s reference walk and the 8-step
-            walk converges in 45 iterations; the reference OCP has none (0, 0): explicit Euler
-            then lets the loops drift open by about 0.1 and FDDP stalls (stop 0.1 after 200
-            iterations).
+        closure_kd: Baumgarte velocity gain of the loop closures. The reference OCP has none
+            (0, 0), under which explicit Euler lets the loops drift open and FDDP stalls; the
+            drift and the convergence with each are measured in ``docs/ocp.md``.
     """
 
     contact_kd: float = 100.0

@@ -43,7 +43,7 @@ class PpoCfg:
     critic_lr: float | None = None
     #: target KL of rsl-rl's adaptive learning rate (``None``: fixed ``lr``); SB3 stops an update
     #: early at 1.5 times this value. rsl-rl lowers the rate only above twice the target, per
-    #: minibatch, so an iteration moves the policy by a KL of two to five times it
+    #: minibatch, so an iteration moves the policy by more than the target
     desired_kl: float | None = 0.01
     #: discount factor
     gamma: float = 0.99
@@ -148,8 +148,8 @@ class TrainCfg:
     steps: int = 200_000
     #: seed of the networks, the environments and the sampling
     seed: int = 0
-    #: parallel environments; the main knob for a GPU or a cluster (32 batched worlds fill
-    #: two cores)
+    #: parallel environments; the main knob for a GPU or a cluster (the throughput at each
+    #: count is measured in docs/env.md)
     num_envs: int = 32
     #: torch device of the learner (``"cpu"``, ``"cuda"``, ``"cuda:1"``...)
     device: str = "cpu"
