@@ -563,6 +563,12 @@ def test_play_command_writes_an_mp4(tmp_path, capsys: pytest.CaptureFixture[str]
     strip = imageio.imread(tmp_path / "stand.png")
     assert strip.shape == (48, 6 * 64, 3)
     assert main([*args, "--frames", str(tmp_path / "stand.jpg")]) == 2
+    # a strip that cannot be written is refused before anything is rendered or written
+    (tmp_path / "file").write_text("")
+    again = tmp_path / "again.mp4"
+    frames = ["--frames", str(tmp_path / "file" / "strip.png")]
+    assert main([*args[:3], "-o", str(again), *args[5:], *frames]) == 2
+    assert "cannot write the strip of frames" in capsys.readouterr().err and not again.exists()
     assert main([*args, "--reference-only", "--policy", str(tmp_path)]) == 2
 
 

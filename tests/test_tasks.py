@@ -198,6 +198,12 @@ def test_a_stair_height_without_a_shipped_climb_names_the_command() -> None:
         gym.make(env_id("Stairs"), actuation="simplified", stair_height=0.037)
 
 
+@pytest.mark.parametrize("height", [-0.1, 0.0, 0.33])
+def test_a_stair_height_no_gait_can_climb_is_refused_naming_the_range(height: float) -> None:
+    with pytest.raises(ValueError, match=r"task.stair_height must be in \(0, 0.2\] m"):
+        gym.make(env_id("Stairs"), stair_height=height)
+
+
 def test_a_climb_is_not_extended_into_a_walk() -> None:
     gait = ReferenceGait.load(default_gait_path("simplified", motion="stairs", stair_height=0.05))
     assert cycle_starts(gait) == []

@@ -191,8 +191,11 @@ def test_checkpoints_are_weights_only(tmp_path: Path) -> None:
     run = train(tiny("sb3", steps=64), tmp_path / "run", progress=False)
     for name in ("checkpoint.pt", "policy.pt"):
         torch.load(run / name, weights_only=True)
-    with pytest.raises(FileNotFoundError):
+    with pytest.raises(FileNotFoundError, match="nothing: no such run, folder or file"):
         load_policy(tmp_path / "nothing")
+    (run / "policy.json").unlink()
+    with pytest.raises(FileNotFoundError, match=r"no policy at .*run: .*policy\.json is missing"):
+        load_policy(run)
 
 
 def test_onnx_matches_torch(tmp_path: Path) -> None:

@@ -17,6 +17,7 @@ from typing import Literal
 
 from parawalk.envs.observations import group_terms
 from parawalk.envs.rewards import RewardsCfg
+from parawalk.gaits.pattern import MAX_STAIR_HEIGHT
 from parawalk.gaits.preparation import shipped_gait, shipped_library
 from parawalk.gaits.reference_gait import Motion
 from parawalk.robots import DEFAULT_ROBOT, Variant, robot_cfg
@@ -251,6 +252,11 @@ class TaskCfg:
         check_nonnegative(
             "task", action_scale=self.action_scale, reset_noise_scale=self.reset_noise_scale
         )
+        if not 0.0 < self.stair_height <= MAX_STAIR_HEIGHT:
+            raise ValueError(
+                f"task.stair_height must be in (0, {MAX_STAIR_HEIGHT}] m, the climbs a gait "
+                f"can be solved for, not {self.stair_height!r}"
+            )
         if not 0 <= self.randomization.max_latency_steps < self.sim.frame_skip:
             raise ValueError(
                 f"max_latency_steps must be in [0, frame_skip={self.sim.frame_skip}), not "

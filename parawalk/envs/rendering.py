@@ -46,24 +46,44 @@ def tracking_frame(renderer: mujoco.Renderer, data: mujoco.MjData, body: int) ->
 
 
 def check_video_path(path: str | Path) -> Path:
-    """``path`` if an MP4 can be written there, checked before any frame is rendered: it ends
-    in ``.mp4``, is not a folder, and its folder exists or can be made and takes a file (a
+    """``path`` if an MP4 can be written there, checked before any frame is rendered
+    (:func:`check_output_path`).
+
+    Raises:
+        ValueError: naming ``path`` and what is wrong.
+    """
+    return check_output_path(path, ".mp4", "video", "an MP4")
+
+
+def check_frames_path(path: str | Path) -> Path:
+    """``path`` if a strip of frames (PNG) can be written there, checked before any frame is
+    rendered (:func:`check_output_path`).
+
+    Raises:
+        ValueError: naming ``path`` and what is wrong.
+    """
+    return check_output_path(path, ".png", "strip of frames", "a PNG")
+
+
+def check_output_path(path: str | Path, suffix: str, what: str, kind: str) -> Path:
+    """``path`` if a ``what`` (a ``kind`` file, ending in ``suffix``) can be written there: it
+    has the suffix, is not a folder, and its folder exists or can be made and takes a file (a
     probe file is created there and removed).
 
     Raises:
         ValueError: naming ``path`` and what is wrong.
     """
     path = Path(path)
-    if path.suffix.lower() != ".mp4":
-        raise ValueError(f"{path}: the video is an MP4, its name must end in .mp4")
+    if path.suffix.lower() != suffix:
+        raise ValueError(f"{path}: the {what} is {kind}, its name must end in {suffix}")
     if path.is_dir():
-        raise ValueError(f"{path} is a folder, not a video file")
+        raise ValueError(f"{path} is a folder, not a {what} file")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.stem}.", suffix=".probe"):
             pass
     except OSError as exc:
-        raise ValueError(f"cannot write the video {path}: {exc.strerror or exc}") from None
+        raise ValueError(f"cannot write the {what} {path}: {exc.strerror or exc}") from None
     return path
 
 

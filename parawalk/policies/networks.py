@@ -127,13 +127,14 @@ def load_tensors(path: str | Path, what: str, device: str = "cpu") -> Any:
 
 def policy_files(path: str | Path) -> tuple[Path, Path]:
     """``(policy.pt, policy.json)`` of a run directory, a policy directory or either file."""
-    path = Path(path)
-    if path.is_dir():
-        path = path / "policy.pt"
+    given = Path(path)
+    if not given.exists() and given.suffix not in (".pt", ".json"):
+        raise FileNotFoundError(f"no policy at {given}: no such run, folder or file")
+    path = given / "policy.pt" if given.is_dir() else given
     weights, meta = path.with_suffix(".pt"), path.with_suffix(".json")
     for p in (weights, meta):
         if not p.is_file():
-            raise FileNotFoundError(f"no policy at {p}")
+            raise FileNotFoundError(f"no policy at {given}: {p} is missing")
     return weights, meta
 
 

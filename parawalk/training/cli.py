@@ -217,14 +217,20 @@ class Play:
             deployment_task,
             deploys_through_ik,
         )
-        from parawalk.envs.rendering import check_video_path, view, write_frame_strip, write_mp4
+        from parawalk.envs.rendering import (
+            check_frames_path,
+            check_video_path,
+            view,
+            write_frame_strip,
+            write_mp4,
+        )
         from parawalk.envs.replay import replay_gait
         from parawalk.envs.walk_env import WalkEnv
 
         if not self.human:
             check_video_path(self.output)
-        if self.frames is not None and self.frames.suffix != ".png":
-            raise ValueError(f"--frames {self.frames}: the strip of frames is a .png file")
+        if self.frames is not None:
+            check_frames_path(self.frames)
         policy, wrap, gait = None, None, None
         actuation = self.actuation
         policy_path = self.policy_path()
