@@ -29,16 +29,16 @@ from pathlib import Path
 # made the analytical back-end 25 times slower (measured). Must be set before numpy loads.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import crocoddyl  # noqa: E402
-import numpy as np  # noqa: E402
-import pinocchio as pin  # noqa: E402
+import crocoddyl
+import numpy as np
+import pinocchio as pin
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from linkages import humanoid, regularised_model  # noqa: E402
+from linkages import humanoid, regularised_model
 
-from parawalk.dynamics import KinematicConstraint  # noqa: E402
-from parawalk.robots import DEFAULT_ROBOT, load  # noqa: E402
+from parawalk.dynamics import KinematicConstraint
+from parawalk.robots import DEFAULT_ROBOT, load
 
 
 def time_us(fn: Callable[[], None], calls: int) -> float:

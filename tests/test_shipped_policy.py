@@ -14,12 +14,12 @@ import pytest
 
 pytest.importorskip("torch")
 
-from parawalk.envs.config import TaskCfg  # noqa: E402
-from parawalk.policies import default_policy_path, load_policy  # noqa: E402
-from parawalk.robots import DEFAULT_ROBOT  # noqa: E402
-from parawalk.training.config import RunCfg  # noqa: E402
-from parawalk.training.evaluate import run_episode  # noqa: E402
-from parawalk.utils.config import load  # noqa: E402
+from parawalk.envs.config import TaskCfg
+from parawalk.policies import default_policy_path, load_policy
+from parawalk.robots import DEFAULT_ROBOT
+from parawalk.training.config import RunCfg
+from parawalk.training.evaluate import run_episode
+from parawalk.utils.config import load
 
 FOLDER = default_policy_path(DEFAULT_ROBOT)
 

@@ -14,10 +14,10 @@ import pytest
 
 pytest.importorskip("mujoco_warp")
 
-from parawalk.envs.config import SimCfg  # noqa: E402
-from parawalk.envs.scene import build_model  # noqa: E402
-from parawalk.envs.warp_physics import WarpPhysics  # noqa: E402
-from parawalk.robots import load  # noqa: E402
+from parawalk.envs.config import SimCfg
+from parawalk.envs.scene import build_model
+from parawalk.envs.warp_physics import WarpPhysics
+from parawalk.robots import load
 
 NWORLD = 4
 NSTEP = 20

@@ -35,7 +35,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import crocoddyl  # noqa: F401  (loads libcrocoddyl and Crocoddyl's Python classes first)
+import crocoddyl
 import numpy as np
 import pinocchio as pin
 
