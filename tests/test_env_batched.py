@@ -37,11 +37,11 @@ def same_info(a: dict, b: dict) -> None:
     for key, value in a.items():
         if key in ("final_obs", "_final_obs") or key.startswith("_"):
             continue
+        mask = a[f"_{key}"]
+        assert np.array_equal(mask, b[f"_{key}"]), key
         if isinstance(value, dict):
             same_info(value, b[key])
             continue
-        mask = a[f"_{key}"]
-        assert np.array_equal(mask, b[f"_{key}"]), key
         if value.dtype == object:
             assert list(value[mask]) == list(b[key][mask]), key
         else:
@@ -126,6 +126,21 @@ def test_batched_env_refuses_bad_actions_and_arguments() -> None:
         BatchedWalkEnv(2, backend="gpu")
     with pytest.raises(ValueError, match="at least one world"):
         BatchedWalkEnv(0)
+
+
+@pytest.mark.parametrize(
+    "make", [lambda: WalkEnv(), lambda: BatchedWalkEnv(2)], ids=["single", "batched"]
+)
+def test_a_bad_reset_option_is_refused_naming_it(make) -> None:
+    env = make()
+    duration = env.task.reference.duration
+    with pytest.raises(ValueError, match="unknown reset option.*'tme'.*time, speed"):
+        env.reset(seed=0, options={"tme": 1.0})
+    for time in (-5.0, duration, float("nan")):
+        with pytest.raises(ValueError, match=r"reset time .* is outside the reference, \[0, "):
+            env.reset(seed=0, options={"time": time})
+    _, info = env.reset(seed=0, options={"time": 1.0})
+    assert np.all(np.asarray(info["time"]) == 1.0)
 
 
 @pytest.mark.parametrize("actuation", ACTUATIONS)

@@ -31,7 +31,7 @@ import numpy as np
 from gymnasium.utils import seeding
 
 from parawalk.envs.config import TaskCfg
-from parawalk.envs.task import STEP_ONLY_INFO, StepResult, WalkTask
+from parawalk.envs.task import STEP_ONLY_INFO, StepResult, WalkTask, reset_options
 from parawalk.envs.walk_env import check_actions, gait_object, task_config
 
 
@@ -98,7 +98,8 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Reset every world (``seed``: one int for ``seed + i``, or one seed per world;
         ``options={"time": t}`` starts every world at reference time ``t``, ``{"speed": v}``
-        commands every world forward speed ``v`` in a commanded task)."""
+        commands every world forward speed ``v`` in a commanded task; another option, a time
+        outside the reference or a speed outside the command's range is a ``ValueError``)."""
         seeds = (
             seed
             if isinstance(seed, list)
@@ -111,11 +112,9 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         for i, s in enumerate(seeds):
             if s is not None:
                 self._rngs[i] = seeding.np_random(s)[0]
-        options = options or {}
+        time, speed = reset_options(options)
         n = self.num_envs
-        groups = self.task.reset(
-            self._all, self._rngs, [options.get("time")] * n, [options.get("speed")] * n
-        )
+        groups = self.task.reset(self._all, self._rngs, [time] * n, [speed] * n)
         self._obs = groups[self.cfg.observation]
         return self._obs.copy(), self._info(self._all, groups, {})
 
@@ -160,6 +159,8 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         info: dict[str, Any] = {
             "reward_terms": {**r.reward_terms, **{f"_{k}": all_ for k in r.reward_terms}},
             "observations": {"critic": r.observations["critic"], "_critic": all_},
+            "_reward_terms": all_,
+            "_observations": all_,
         }
         for key, values in self.task.step_info(r).items():
             info[key], info[f"_{key}"] = values, all_
@@ -184,6 +185,8 @@ class BatchedWalkEnv(gym.vector.VectorEnv):
         info["observations"]["critic"] = info["observations"]["critic"].copy()
         info["observations"]["critic"][ids] = groups["critic"]
         info["observations"]["_critic"] = np.ones(n, bool)
+        # every world's info holds both dicts (a reset's reward_terms empty), as in a vector env
+        info["_observations"] = info["_reward_terms"] = np.ones(n, bool)
         for key, values in reset.items():
             info[key] = info[key].copy()
             info[key][ids] = values

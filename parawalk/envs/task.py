@@ -81,6 +81,28 @@ class StepResult:
     envelope_excess: np.ndarray
 
 
+#: the options a reset takes: a reference time (s) and a commanded speed (m/s)
+RESET_OPTIONS = ("time", "speed")
+
+
+def reset_options(options: dict[str, Any] | None) -> tuple[float | None, float | None]:
+    """The reference time and the commanded speed of a reset's ``options`` (``None`` where not
+    given).
+
+    Raises:
+        ValueError: an option other than :data:`RESET_OPTIONS` (a misspelt one would be
+            ignored otherwise).
+    """
+    options = options or {}
+    unknown = sorted(set(options) - set(RESET_OPTIONS))
+    if unknown:
+        raise ValueError(
+            f"unknown reset option(s) {', '.join(map(repr, unknown))}; the options: "
+            f"{', '.join(RESET_OPTIONS)}"
+        )
+    return options.get("time"), options.get("speed")
+
+
 #: the info entries of a step that a reset does not give (:meth:`WalkTask.step_info`)
 STEP_ONLY_INFO = ("envelope_excess", "unstable", "termination")
 
@@ -299,12 +321,19 @@ class WalkTask:
         returns their observation groups.
 
         Raises:
-            ValueError: a speed given without a command, or outside the command's range.
+            ValueError: a speed given without a command, or outside the command's range; a time
+                outside the reference, [0, duration).
         """
         ids = np.asarray(ids, dtype=int)
         times = [None] * len(ids) if times is None else times
         speeds = [None] * len(ids) if speeds is None else speeds
         speed_range = self.cfg.command.speed_range
+        for time in times:
+            if time is not None and not 0.0 <= time < self.reference.duration:
+                raise ValueError(
+                    f"reset time {time} s is outside the reference, [0, "
+                    f"{self.reference.duration:g}) s"
+                )
         for speed in speeds:
             if speed is not None and (
                 speed_range is None or not speed_range[0] <= speed <= speed_range[1]

@@ -15,7 +15,7 @@ from parawalk.envs import observations
 from parawalk.envs.config import TaskCfg
 from parawalk.envs.reference import ReferenceState
 from parawalk.envs.rendering import offscreen_renderer, tracking_frame
-from parawalk.envs.task import WalkTask
+from parawalk.envs.task import WalkTask, reset_options
 from parawalk.robots import DEFAULT_ROBOT, robot_cfg
 
 
@@ -320,12 +320,15 @@ class WalkEnv(gym.Env):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Start at a random reference time (``options={"time": t}`` fixes it) and, in a
-        commanded task, at a random commanded speed (``options={"speed": v}`` fixes it)."""
+        commanded task, at a random commanded speed (``options={"speed": v}`` fixes it).
+
+        Raises:
+            ValueError: another option, a time outside the reference or a speed outside the
+                command's range.
+        """
+        time, speed = reset_options(options)
         super().reset(seed=seed)
-        options = options or {}
-        groups = self.task.reset(
-            np.array([0]), [self.np_random], [options.get("time")], [options.get("speed")]
-        )
+        groups = self.task.reset(np.array([0]), [self.np_random], [time], [speed])
         self._data_current = False
         return groups[self.cfg.observation][0], self._info(groups)
 
