@@ -225,6 +225,9 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, FileNotFoundError, RuntimeError) as exc:
         print(f"parawalk {name}: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # Ctrl-C: what was written stays (the commands write atomically)
+        print(f"parawalk {name}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -255,7 +255,8 @@ def test_walk_env_simplified_policy_evaluated_on_complete_robot(tmp_path: Path) 
     ended = result["episodes"][0]["end"]
     assert ended in ("time", "base_height", "tilt", "off_path", "unstable")
     assert (ended == "time") == result["episodes"][0]["success"]
-    assert (run / "eval_complete.json").is_file()
+    record = json.loads((run / "eval_complete.json").read_text())  # says what made it
+    assert record["versions"]["mujoco"] and "commit" in record
 
 
 def test_best_policy_is_selected_and_evaluated(tmp_path: Path) -> None:
@@ -281,6 +282,25 @@ def test_best_policy_is_selected_and_evaluated(tmp_path: Path) -> None:
     for flags, steps in (([], best["env_steps"]), (["--final"], 96)):  # export follows eval
         assert main(["export", str(run), "-o", str(tmp_path / "p.onnx"), *flags]) == 0
         assert json.loads((tmp_path / "p.json").read_text())["env_steps"] == steps
+    from parawalk.training.cli import Play
+
+    assert Play(policy=run).policy_path() == run / "best"  # play takes the run as eval does
+
+
+def test_a_resumed_run_selects_as_one_never_interrupted(tmp_path: Path) -> None:
+    """The selection's schedule counts from the last selection, not from the resume: a run
+    stopped before its first selection still selects; a resume cannot shorten a run."""
+    pytest.importorskip("parawalk.envs.walk_env")
+    cfg = tiny_walk(steps=32, checkpoint_every=1, select_every=2, select_episodes=1)
+    run = train(cfg, tmp_path / "run", progress=False)  # one iteration: no selection yet
+    assert not (run / "selection.csv").exists()
+    train(run_dir=run, resume=True, steps=96, progress=False)
+    rows = (run / "selection.csv").read_text().splitlines()[1:]
+    assert [int(r.split(",")[0]) for r in rows] == [64]  # as the uninterrupted run's
+    assert (run / "best" / "policy.json").is_file()
+    with pytest.raises(ValueError, match="has trained 96 env steps already"):
+        train(run_dir=run, resume=True, steps=32, progress=False)
+    assert ck.load_run_config(run).train.steps == 96  # the refused resume wrote nothing
 
 
 @pytest.mark.parametrize("algo", ["sb3", "rsl-rl"])
@@ -351,6 +371,11 @@ def test_bench_table_and_curves(tmp_path: Path) -> None:
     assert not (tmp_path / "runs").exists()
     for key in ("rows", "cells"):  # (as JSON: NaN, a threshold not reached, equals itself)
         assert json.dumps(again[key], sort_keys=True) == json.dumps(result[key], sort_keys=True)
+    # a cell recorded with other settings is not taken for one of these
+    record = json.loads((tmp_path / "cells" / "simplified-warm-s0.json").read_text())
+    assert record["settings"]["steps"] == 32 and record["commit"]
+    with pytest.raises(ValueError, match=r"other settings: steps 32 \(now 64\).*another --out"):
+        run_bench(dataclasses.replace(cfg, steps=64), tmp_path, report_only=True)
 
 
 def test_bench_intervals_and_contrasts() -> None:

@@ -50,6 +50,7 @@ trains) with the cell's seed and budget.
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -60,7 +61,7 @@ from parawalk.robots import Variant, robot_cfg
 from parawalk.training import checkpoints as ck
 from parawalk.training.config import Algo, Init, RunCfg, TrainCfg, preset
 from parawalk.utils.config import to_dict
-from parawalk.utils.io import atomic_open, read_json, versions, write_json
+from parawalk.utils.io import atomic_open, read_json, source_commit, versions, write_json
 from parawalk.utils.stats import interval
 
 
@@ -186,6 +187,16 @@ def cell_name(control: str, init: Init, seed: int) -> str:
     return f"{control}-{init}-s{seed}"
 
 
+#: the fields of a :class:`BenchCfg` that make each cell what it is (the rest choose the cells)
+CELL_SETTINGS = ("algo", "steps", "threshold", "eval_seeds", "task", "scratch", "warm")
+
+
+def cell_settings(cfg: BenchCfg) -> dict[str, Any]:
+    """What makes a cell of ``cfg`` (:data:`CELL_SETTINGS`), as its record keeps it (JSON)."""
+    data = to_dict(cfg)
+    return json.loads(json.dumps({k: data[k] for k in CELL_SETTINGS}))
+
+
 def run_cell(cfg: BenchCfg, control: str, init: Init, seed: int, out: Path) -> dict[str, Any]:
     """Train (or resume) and evaluate one cell; its record (read back when the cell has one):
     its table rows, one per evaluation robot, and its learning curve."""
@@ -194,8 +205,23 @@ def run_cell(cfg: BenchCfg, control: str, init: Init, seed: int, out: Path) -> d
 
     name = cell_name(control, init, seed)
     record = out / "cells" / f"{name}.json"
+    settings = cell_settings(cfg)
     if record.is_file():
-        return read_json(record, "bench cell record")
+        kept = read_json(record, "bench cell record")
+        made = kept.get("settings")  # records written before the settings were kept have none
+        if made is not None and made != settings:
+            changed = ", ".join(
+                f"{k} {made.get(k)!r} (now {settings[k]!r})"
+                if not isinstance(settings[k], dict)
+                else k
+                for k in settings
+                if made.get(k) != settings[k]
+            )
+            raise ValueError(
+                f"{record}: the cell was made with other settings: {changed}; give another "
+                "--out, or remove the record to run the cell again"
+            )
+        return kept
     run_dir = out / "runs" / name
     if (run_dir / ck.CONFIG).exists():
         train(run_dir=run_dir, resume=True, steps=cfg.steps)
@@ -242,9 +268,11 @@ def run_cell(cfg: BenchCfg, control: str, init: Init, seed: int, out: Path) -> d
         )
     result = {
         "cell": name,
+        "settings": settings,
         "rows": rows,
         "curve": [{k: p[k] for k in ("env_steps", "mean_return")} for p in curve],
         "versions": versions(),
+        "commit": source_commit(),
     }
     write_json(record, result)
     return result

@@ -214,6 +214,14 @@ def append_csv(path: str | Path, row: dict[str, float]) -> None:
         f.write("\n")
 
 
+def last_selection(run_dir: str | Path) -> int:
+    """The env steps of a run's last selection (``selection.csv``'s last row), 0 before its
+    first: a resumed run selects on the same schedule as one never interrupted."""
+    path = Path(run_dir) / SELECTION
+    rows = path.read_text().splitlines()[1:] if path.is_file() else []
+    return int(rows[-1].split(",")[0]) if rows else 0
+
+
 def read_progress(run_dir: str | Path) -> list[dict[str, float]]:
     """The learning curve of a run, one dict per checkpoint."""
     path = Path(run_dir) / PROGRESS

@@ -31,6 +31,7 @@ from parawalk.envs.cli import task_for
 from parawalk.envs.config import TaskCfg
 from parawalk.robots import Variant
 from parawalk.training.bench import BenchCfg
+from parawalk.training.checkpoints import CONFIG, policy_dir
 from parawalk.training.config import Init, RunCfg, preset
 
 if TYPE_CHECKING:
@@ -67,7 +68,7 @@ class Train:
                 t = self.cfg.train
                 default = f"runs/{t.algo}-{self.cfg.task.actuation}-{t.init}-s{t.seed}"
                 run = train(self.cfg, self.run_dir or default)
-        except KeyboardInterrupt:
+        except KeyboardInterrupt:  # train has said how to resume
             return 130
         print(f"run directory: {run} (TensorBoard: tensorboard --logdir {Path(run) / 'tb'})")
         return 0
@@ -155,7 +156,11 @@ class Bench:
         """Run the missing cells (none with --report-only) and print the table."""
         from parawalk.training.bench import format_table, run_bench
 
-        result = run_bench(self.cfg, self.out, report_only=self.report_only)
+        try:
+            result = run_bench(self.cfg, self.out, report_only=self.report_only)
+        except KeyboardInterrupt:
+            print(f"interrupted: the cells are kept in {self.out}; the same command resumes")
+            raise
         print(format_table(result))
         print(f"results in {self.out}")
         return 0
@@ -170,8 +175,9 @@ class Play:
     """gait file (default: the task's, else the shipped walk); with a gait and no --policy,
     the reference itself is played"""
     policy: Path | None = None
-    """policy: a run directory, policy.pt or .onnx (parawalk.policies.load_policy); default:
-    the policy shipped for the task's robot, walking its shipped gait"""
+    """policy: a run directory (its best policy, as eval and export take it), policy.pt or
+    .onnx (parawalk.policies.load_policy); default: the policy shipped for the task's robot,
+    walking its shipped gait"""
     reference_only: bool = False
     """play the reference gait itself (zero residual action), not a policy"""
     actuation: Variant | None = None
@@ -196,6 +202,8 @@ class Play:
             if self.policy is not None:
                 raise ValueError("--reference-only plays no policy: leave out --policy")
             return None
+        if self.policy is not None and (self.policy / CONFIG).is_file():  # a run directory
+            return policy_dir(self.policy, "best")[0]
         if self.policy is not None or self.gait is not None:
             return self.policy
         from parawalk.policies import default_policy_path

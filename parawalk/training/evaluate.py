@@ -63,7 +63,7 @@ from parawalk.robots import Linkage
 from parawalk.training import checkpoints as ck
 from parawalk.training.config import RunCfg
 from parawalk.training.envs import make_env
-from parawalk.utils.io import write_json
+from parawalk.utils.io import source_commit, versions, write_json
 
 #: per linkage with dead centres, the suffixes of its metrics: the smallest value of its first
 #: driven joint (summarised by the minimum), its motors' peak torque and speed (by the maximum)
@@ -354,6 +354,8 @@ def evaluate(
         "randomize": randomize,
         "summary": summarize(episodes),
         "episodes": episodes,
+        "versions": versions(),
+        "commit": source_commit(),
     }
     if video:
         result["video"] = _record(run, robot, out, reset_noise, randomize, policy)

@@ -138,6 +138,12 @@ def policy_net(run: RunCfg, layers: list[Any], norm: ObsNormalizer, action_space
     return net
 
 
+def _trained_steps(run_dir: Path) -> int:
+    """The env steps of a run's last checkpointed policy (``policy.json``), 0 before any."""
+    meta = run_dir / "policy.json"
+    return int(read_json(meta, "policy description").get("env_steps", 0)) if meta.is_file() else 0
+
+
 class _Selection:
     """Keeps the best policy of a run in ``<run>/best`` (see ``TrainCfg.select_every``).
 
@@ -145,9 +151,10 @@ class _Selection:
     is a row of ``selection.csv`` (env steps, mean time walked, base error, speed, success).
     """
 
-    def __init__(self, run: RunCfg, run_dir: Path, env_steps: int) -> None:
+    def __init__(self, run: RunCfg, run_dir: Path) -> None:
         self.run, self.run_dir = run, run_dir
-        self.last = env_steps
+        # the last selection's steps, not the resume's: an interrupted run still selects
+        self.last = ck.last_selection(run_dir)
         self._selector: Any = None
         best = run_dir / ck.BEST / "policy.json"
         self.best = (
@@ -271,6 +278,12 @@ def train(
     else:
         ck.check_new_run_dir(run_dir)
     if steps is not None:
+        trained = _trained_steps(run_dir) if resume else 0
+        if steps < trained:
+            raise ValueError(
+                f"steps {steps}: the run in {run_dir} has trained {trained} env steps already; "
+                "give at least as many to extend it"
+            )
         run = dataclasses.replace(run, train=dataclasses.replace(run.train, steps=steps))
     check_run(run)
     cfg = run.train
@@ -295,7 +308,14 @@ def train(
     torch.set_num_threads(cfg.torch_threads)
     torch.manual_seed(cfg.seed)
     if not prepared:
-        prep = _prepare(run, run_dir)
+        try:
+            prep = _prepare(run, run_dir)
+        except KeyboardInterrupt:
+            print(
+                f"interrupted while preparing: `parawalk train --resume --run-dir {run_dir}` "
+                "prepares again and trains"
+            )
+            raise
         norms = load_normalizers(run_dir / NORMALIZER)
         if warm:
             weights = load_tensors(run_dir / WARM_START, "warm start", cfg.device)
@@ -319,7 +339,7 @@ def train(
         "seed": cfg.seed,
     }
 
-    selection = _Selection(run, run_dir, learner.env_steps)
+    selection = _Selection(run, run_dir)
 
     def on_checkpoint() -> None:
         elapsed = wall + time.perf_counter() - clock
