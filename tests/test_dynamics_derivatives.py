@@ -186,6 +186,27 @@ def test_non_finite_inputs_are_rejected(name: str) -> None:
         dyn.forward(dyn.createData(), **args)
 
 
+def test_derivatives_are_refused_off_the_last_solved_state() -> None:
+    """The derivatives read what the last solve left: another state, or none, is refused, as
+    are inputs of the wrong size or not finite."""
+    link = linkage("spatial_four_bar")
+    dyn = ClosedLoopDynamics(link.model, link.constraints)
+    data = dyn.createData()
+    q, v = link.q0.copy(), np.zeros(link.model.nv)
+    with pytest.raises(ValueError, match="at the last solved state"):
+        constrained_dynamics_derivatives(dyn, data, q, v)  # nothing solved yet
+    dyn.forward(data, q, v, np.zeros(link.model.nv))
+    constrained_dynamics_derivatives(dyn, data, q, v)
+    with pytest.raises(ValueError, match="at the last solved state"):
+        constrained_dynamics_derivatives(dyn, data, q, v + 0.1)
+    with pytest.raises(ValueError, match="v must be a vector of size"):
+        constrained_dynamics_derivatives(dyn, data, q, v[:-1])
+    bad = q.copy()
+    bad[0] = np.nan
+    with pytest.raises(ValueError, match=r"q has non-finite entries at indices \[0\]"):
+        constrained_dynamics_derivatives(dyn, data, bad, v)
+
+
 def test_constraint_description_errors() -> None:
     link = linkage("spatial_four_bar")
     model = link.model

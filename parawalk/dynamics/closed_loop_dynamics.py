@@ -153,6 +153,7 @@ class ClosedLoopDynamicsData:
             iteration count.
         ddq: accelerations of the last solve.
         lambda_c: stacked constraint forces of the last solve.
+        q, v: the state of the last solve (NaN before the first), where the derivatives are.
     """
 
     def __init__(self, dynamics: ClosedLoopDynamics) -> None:
@@ -171,6 +172,8 @@ class ClosedLoopDynamicsData:
         self.settings = pin.ProximalSettings(dynamics.accuracy, dynamics.mu, dynamics.max_iter)
         self.ddq = np.zeros(model.nv)
         self.lambda_c = np.zeros(dynamics.nc)
+        self.q = np.full(model.nq, np.nan)
+        self.v = np.full(model.nv, np.nan)
 
 
 class ClosedLoopDynamics:
@@ -237,9 +240,9 @@ class ClosedLoopDynamics:
         self, data: ClosedLoopDynamicsData, q: np.ndarray, v: np.ndarray, tau: np.ndarray
     ) -> np.ndarray:
         """Solve the constrained dynamics without input checks (hot path of the OCP), with
-        Pinocchio's ``constraintDynamics`` (on Wallaby's 16 3D loops a node's ``calc`` takes 0.38 ms
-        with it against 4.8 ms with :meth:`kkt_solve`, ``benchmarks/bench_ocp.py``; the same
-        solution to 1e-13)."""
+        Pinocchio's ``constraintDynamics``, for every model (the same solution as
+        :meth:`kkt_solve`, several times faster: ``docs/dynamics.md``)."""
+        data.q[:], data.v[:] = q, v
         data.ddq[:] = pin.constraintDynamics(
             self.model,
             data.pinocchio,
@@ -268,6 +271,7 @@ class ClosedLoopDynamics:
         from scipy.linalg import lapack  # see proximal_solve
 
         model, kin = self.model, data.pinocchio
+        data.q[:], data.v[:] = q, v
         pin.computeAllTerms(model, kin, q, v)
         jac = np.empty((self.nc, model.nv))
         drift = np.empty(self.nc)

@@ -56,6 +56,8 @@ from parawalk.dynamics.closed_loop_dynamics import (
     ClosedLoopDynamicsData,
     classical_acceleration,
     proximal_solve,
+    require_finite,
+    require_size,
 )
 from parawalk.dynamics.constraints import KinematicConstraint
 
@@ -98,13 +100,28 @@ def constrained_dynamics_derivatives(
     v: np.ndarray,
     backend: str = "analytical",
 ) -> ConstrainedDynamicsDerivatives:
-    """Derivatives at the last solved state, with the back-end ``backend``.
+    """Derivatives at the last solved state (``q``, ``v``: that state), with the back-end
+    ``backend``.
 
-    "analytical" is the default: it matches Pinocchio's to 1e-12 and its cost is steady (1 to
-    3.4 ms per biped node), where ``computeConstraintDynamicsDerivatives`` took from 0.6 ms to
-    170 ms per node on the same model (docs/dynamics.md).
+    "analytical" is the default: it matches Pinocchio's and its cost does not depend on the
+    state, where ``computeConstraintDynamicsDerivatives``'s does (the measurements are in
+    ``docs/dynamics.md``).
+
+    Raises:
+        ValueError: ``q`` or ``v`` of the wrong size or not finite, a state other than the
+            last solved one (the derivatives would be another state's), or a back-end that
+            cannot differentiate ``dynamics``.
     """
     require_backend(dynamics, backend)
+    model = dynamics.model
+    for name, value, size in (("q", q, model.nq), ("v", v, model.nv)):
+        require_size(name, value, size)
+        require_finite(name, value)
+    if not (np.array_equal(q, data.q) and np.array_equal(v, data.v)):
+        raise ValueError(
+            "the derivatives are at the last solved state: call forward(data, q, v, tau) at "
+            "this q and v first"
+        )
     if backend == "analytical":
         return analytical_derivatives(dynamics, data, q, v)
     return pinocchio_derivatives(dynamics, data)
