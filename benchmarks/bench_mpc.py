@@ -27,7 +27,7 @@ from parawalk.mpc import MpcCfg, RecedingHorizon
 from parawalk.mpc.run import reference
 from parawalk.ocp.fddp import openmp_threads
 from parawalk.robots import load
-from parawalk.utils.io import atomic_open, versions, write_json
+from parawalk.utils.io import write_record
 
 START_NODE = 100
 
@@ -92,9 +92,7 @@ def main() -> None:
     text = table(rows)
     print(text)
     if args.json:
-        write_json(args.json, {"rows": rows, "versions": versions()})
-        with atomic_open(args.json.with_suffix(".md")) as f:
-            f.write(text + "\n")
+        write_record(args.json, {"rows": rows}, text)
 
 
 def table(rows: list[dict[str, float]]) -> str:

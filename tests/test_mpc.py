@@ -9,7 +9,7 @@ import pytest
 
 from parawalk.gaits.pattern import Gait
 from parawalk.mpc import MpcCfg, RecedingHorizon, TorqueSim
-from parawalk.mpc.run import MpcRunCfg
+from parawalk.mpc.run import MpcRunCfg, PushCfg
 from parawalk.ocp.problem import WalkingProblem
 from parawalk.robots import load
 
@@ -85,6 +85,15 @@ def test_an_mpc_episode_refuses_what_it_cannot_run() -> None:
         MpcRunCfg(task=TASKS["WalkCommand"].config)
     with pytest.raises(ValueError, match="no motors to drive on the simplified robot"):
         MpcRunCfg(task=TaskCfg(actuation="complete"), plant="simplified")
+    with pytest.raises(ValueError, match="push.force must be finite"):
+        PushCfg(force=(float("nan"), 0.0, 0.0))
+    with pytest.raises(ValueError, match="push.duration must be positive"):
+        PushCfg(duration=-1.0)
+    with pytest.raises(ValueError, match="push.start must be finite and >= 0"):
+        PushCfg(start=-1.0)
+    with pytest.raises(ValueError, match="after the episode's end.*never happen"):
+        MpcRunCfg(duration=0.5, push=PushCfg(force=(0.0, 60.0, 0.0), start=1.0))
+    assert MpcRunCfg(duration=0.5).push.start == 1.0  # no force: no push to miss
 
 
 def test_a_simplified_controller_drives_the_complete_robot_through_the_transmission() -> None:
@@ -114,6 +123,10 @@ def test_the_mpc_command_walks_and_writes_its_scores(tmp_path) -> None:
     assert result["duration_s"] == pytest.approx(0.3, abs=0.02) and not result["fell"]
     assert result["envelope_excess_nm"] < 1e-6 and result["closure_pos_m"] < 1e-3
     assert record["config"]["mpc"]["horizon"] == 6 and "mujoco" in record["versions"]
+    assert "commit" in record
+    # an output that cannot be written is refused before the episode runs
+    (tmp_path / "file").write_text("")
+    assert main(["mpc", "--duration", "0.3", "-o", str(tmp_path / "file" / "m.json")]) == 2
 
 
 def test_the_reference_is_lengthened_by_whole_cycles(complete) -> None:

@@ -9,7 +9,6 @@ machine without a display MuJoCo needs ``MUJOCO_GL=egl`` or ``MUJOCO_GL=osmesa``
 
 from __future__ import annotations
 
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -17,6 +16,8 @@ from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
+
+from parawalk.utils.io import check_output_path
 
 if TYPE_CHECKING:
     import gymnasium as gym
@@ -63,28 +64,6 @@ def check_frames_path(path: str | Path) -> Path:
         ValueError: naming ``path`` and what is wrong.
     """
     return check_output_path(path, ".png", "strip of frames", "a PNG")
-
-
-def check_output_path(path: str | Path, suffix: str, what: str, kind: str) -> Path:
-    """``path`` if a ``what`` (a ``kind`` file, ending in ``suffix``) can be written there: it
-    has the suffix, is not a folder, and its folder exists or can be made and takes a file (a
-    probe file is created there and removed).
-
-    Raises:
-        ValueError: naming ``path`` and what is wrong.
-    """
-    path = Path(path)
-    if path.suffix.lower() != suffix:
-        raise ValueError(f"{path}: the {what} is {kind}, its name must end in {suffix}")
-    if path.is_dir():
-        raise ValueError(f"{path} is a folder, not a {what} file")
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.stem}.", suffix=".probe"):
-            pass
-    except OSError as exc:
-        raise ValueError(f"cannot write the {what} {path}: {exc.strerror or exc}") from None
-    return path
 
 
 def write_mp4(frames: Sequence[np.ndarray], path: str | Path, fps: float) -> Path:

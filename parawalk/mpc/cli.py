@@ -5,7 +5,8 @@
     parawalk mpc --task WalkFast --mpc.horizon 34 --mpc.max-iter 3
 
 Progress shows the simulated time, the base's forward position and each tick's solve time;
-``-o`` writes the scores (with how they were made: the configuration and versions) as JSON.
+``-o`` writes the scores (with how they were made: the configuration, versions and commit) as
+JSON; the output paths are checked before the episode runs.
 """
 
 from __future__ import annotations
@@ -37,10 +38,12 @@ class Mpc:
         from parawalk.envs.rendering import check_video_path, write_mp4
         from parawalk.mpc.run import run_mpc
         from parawalk.utils.config import to_dict
-        from parawalk.utils.io import versions, write_json
+        from parawalk.utils.io import check_output_path, source_commit, versions, write_json
 
         if self.video is not None:
             check_video_path(self.video)
+        if self.output is not None:  # before the episode, which can take minutes
+            check_output_path(self.output, ".json", "record", "a JSON file")
         with tqdm(total=round(self.cfg.duration, 3), unit="s", desc="mpc") as bar:
 
             def progress(t: float, scores: dict[str, float]) -> None:
@@ -54,7 +57,12 @@ class Mpc:
         for key, value in summary.items():
             print(f"  {key:<22}{value:.4g}" if isinstance(value, float) else f"  {key:<22}{value}")
         if self.output is not None:
-            record = {"config": to_dict(self.cfg), "result": summary, "versions": versions()}
+            record = {
+                "config": to_dict(self.cfg),
+                "result": summary,
+                "versions": versions(),
+                "commit": source_commit(),
+            }
             write_json(self.output, record)
             print(f"wrote {self.output}")
         if self.video is not None:

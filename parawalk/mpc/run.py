@@ -26,6 +26,7 @@ on this machine.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -43,6 +44,7 @@ from parawalk.mpc.simulation import TorqueSim
 from parawalk.ocp.config import OcpCfg
 from parawalk.ocp.problem import WalkingProblem
 from parawalk.robots import Robot, Variant, load
+from parawalk.utils.checks import check_nonnegative, check_positive
 
 
 @dataclass(frozen=True)
@@ -56,6 +58,17 @@ class PushCfg:
     start: float = 1.0
     #: how long the push lasts (s)
     duration: float = 0.1
+
+    def __post_init__(self) -> None:
+        if not all(math.isfinite(f) for f in self.force):
+            raise ValueError(f"push.force must be finite, not {self.force}")
+        check_nonnegative("push", start=self.start)
+        check_positive("push", duration=self.duration)
+
+    @property
+    def pushes(self) -> bool:
+        """Whether there is a push (a nonzero force)."""
+        return any(self.force)
 
 
 @dataclass(frozen=True)
@@ -87,6 +100,11 @@ class MpcRunCfg:
         if (self.task.actuation, self.plant) == ("complete", "simplified"):
             raise ValueError(
                 "a complete-model controller has no motors to drive on the simplified robot"
+            )
+        if self.push.pushes and self.push.start >= self.duration:
+            raise ValueError(
+                f"push.start {self.push.start} s is after the episode's end ({self.duration} s): "
+                "the push would never happen"
             )
         if not self.trunk_mass_scale > 0.0:
             raise ValueError(f"trunk_mass_scale must be positive, not {self.trunk_mass_scale}")
@@ -230,7 +248,7 @@ def run_mpc(
     ticks = min(int(round(cfg.duration / dt)), len(us))
     fell = False
     for tick in range(ticks):
-        if any(cfg.push.force) and abs(tick * dt - cfg.push.start) < 0.5 * dt:
+        if cfg.push.pushes and abs(tick * dt - cfg.push.start) < 0.5 * dt:
             sim.push(np.asarray(cfg.push.force), cfg.push.duration)
         begun = time.perf_counter()
         plan = mpc.tick(plant.model_state(sim.state()))

@@ -62,6 +62,31 @@ def write_json(path: str | Path, obj: Any, default: Callable[[Any], Any] = str) 
         f.write("\n")
 
 
+def check_output_path(path: str | Path, suffix: str, what: str, kind: str) -> Path:
+    """``path`` if a ``what`` (a ``kind`` file, ending in ``suffix``) can be written there: it
+    has the suffix, is not a folder, and its folder exists or can be made and takes a file (a
+    probe file is created there and removed).
+
+    Raises:
+        ValueError: naming ``path`` and what is wrong.
+    """
+    path = Path(path)
+    if path.suffix.lower() != suffix:
+        raise ValueError(f"{path}: the {what} is {kind}, its name must end in {suffix}")
+    if path.is_dir():
+        raise ValueError(f"{path} is a folder, not a {what} file")
+    folder = next(p for p in path.absolute().parents if p.exists())
+    if not folder.is_dir():
+        raise ValueError(f"cannot write the {what} {path}: {folder} is a file, not a folder")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path.parent, prefix=f".{path.stem}.", suffix=".probe"):
+            pass
+    except OSError as exc:
+        raise ValueError(f"cannot write the {what} {path}: {exc.strerror or exc}") from None
+    return path
+
+
 def source_commit() -> str:
     """The source's commit (``git describe --always --dirty``), or ``""`` outside a checkout."""
     try:
