@@ -408,6 +408,14 @@ def test_the_shipped_climbs_are_feasible_and_of_their_height(variant: str, heigh
         (["--gait.n-steps", "0"], "--gait.n-steps"),
         (["--stair-height", "-0.5"], "--stair-height"),
         (["--stair-height", "0.5"], "--stair-height"),
+        (
+            ["--stair-height", "0.05", "--gait.n-steps", "2", "--gait.step-heights", "0.1", "0.1"],
+            "--gait.step-heights",
+        ),
+        (["--th-stop", "-1"], "th_stop"),
+        (["--weights.com-height", "nan"], "weights.com_height"),
+        (["--weights.base-q", "1", "2"], "weights.base_q"),
+        (["--options.closure-kp", "nan"], "options.closure_kp"),
     ],
 )
 def test_gait_command_refuses_a_walk_without_steps_or_impossible_stairs(
@@ -422,6 +430,31 @@ def test_gait_command_refuses_a_walk_without_steps_or_impossible_stairs(
     err = captured.err.strip()
     assert "\n" not in err and err.startswith("parawalk gait: error: ") and option in err, err
     assert "battobot/simplified" not in captured.out and not out.exists()
+
+
+def test_gait_command_checks_its_output_before_solving(
+    tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    from parawalk.cli import main
+
+    (tmp_path / "file").write_text("")
+    out = tmp_path / "file" / "g.npz"
+    assert main(["gait", "--variant", "simplified", "-o", str(out), "--quiet"]) == 2
+    captured = capsys.readouterr()
+    assert "is a file, not a folder" in captured.err and "battobot/simplified" not in captured.out
+
+
+def test_stairs_keep_a_given_timing() -> None:
+    """``--stair-height`` uses the stair timing unless the gait's timing is given."""
+    from parawalk.ocp.cli import climb
+
+    stairs = climb(Gait(n_steps=2), 0.05)
+    assert stairs.step_heights == (0.05, 0.05)
+    assert (stairs.single_support_nodes, stairs.double_support_nodes) == (33, 7)
+    given = climb(Gait(n_steps=2, single_support_nodes=20), 0.05)
+    assert (given.single_support_nodes, given.double_support_nodes) == (20, 7)
+    with pytest.raises(ValueError, match="leave out --gait.step-heights"):
+        climb(Gait(n_steps=2, step_heights=(0.1, 0.1)), 0.05)
 
 
 def test_a_lifted_motion_out_of_the_linkages_range_is_marked(robots, tiny_gait: Gait) -> None:

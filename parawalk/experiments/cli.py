@@ -41,7 +41,11 @@ class Compare:
     def run(self) -> int:
         """Solve the cases and write the report."""
         from parawalk.experiments.paper_comparison import run_comparison
+        from parawalk.utils.io import check_output_dir
 
+        if self.jobs is not None and self.jobs < 1:
+            raise ValueError(f"--jobs {self.jobs}: give at least one process")
+        check_output_dir(self.output, "comparison")
         run_comparison(
             self.output,
             quick=self.quick,

@@ -21,12 +21,47 @@ import dataclasses
 import shlex
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import tyro
 
 from parawalk.ocp.config import OcpCfg
 from parawalk.utils.config import to_dict, to_flags
+
+if TYPE_CHECKING:
+    from parawalk.gaits.pattern import Gait as GaitPattern
+
+#: the gait's timing that ``--stair-height`` sets unless given (the reference's stair timing,
+#: :meth:`parawalk.gaits.pattern.Gait.stairs`)
+STAIR_TIMING = ("single_support_nodes", "double_support_nodes")
+
+
+def climb(gait: GaitPattern, height: float) -> GaitPattern:
+    """``gait`` up stairs of ``height`` (``--stair-height``): one stair up per step, with the
+    stair timing of :meth:`~parawalk.gaits.pattern.Gait.stairs` unless ``gait`` has a timing of
+    its own (one other than the flat walk's default).
+
+    Raises:
+        ValueError: ``gait`` with step heights of its own, or a height out of range, naming
+            the option.
+    """
+    from parawalk.gaits.pattern import Gait as GaitPattern
+
+    if gait.step_heights:
+        raise ValueError(
+            "--stair-height sets the step heights (one stair up per step): leave out "
+            "--gait.step-heights, or give the heights without --stair-height"
+        )
+    flat = GaitPattern()
+    kept = {
+        k: v
+        for k, v in to_dict(gait).items()
+        if k != "step_heights" and (k not in STAIR_TIMING or v != getattr(flat, k))
+    }
+    try:
+        return GaitPattern.stairs(height, **kept)
+    except ValueError as exc:
+        raise ValueError(f"--stair-height {height}: {exc}") from None
 
 
 @dataclass
@@ -39,8 +74,9 @@ class Gait:
     cfg: Annotated[OcpCfg, tyro.conf.arg(name="")] = field(default_factory=OcpCfg)
     """the OCP: robot, variant, gait, weights, dynamics and solver settings"""
     stair_height: float = 0.0
-    """climb stairs of this height (m, at most 0.2), every step one stair up with the stair
-    timing of the reference (single support 0.5 s, double support 0.1 s); 0 is flat ground"""
+    """climb stairs of this height (m, at most 0.2), every step one stair up, with the stair
+    timing of the reference (single support 0.5 s, double support 0.1 s) unless
+    --gait.single-support-nodes or --gait.double-support-nodes is given; 0 is flat ground"""
     warm_start: Path | None = None
     """a gait file whose solution starts FDDP instead of ``--initial-guess``: a solved walk of
     the same robot, variant and number of nodes (continuation from a neighbouring speed or
@@ -57,10 +93,11 @@ class Gait:
             ValueError: a walk without steps or stairs out of range, or a warm start of another
                 robot, variant or length (naming the option), before anything is solved.
         """
-        from parawalk.gaits.pattern import Gait as GaitPattern
         from parawalk.ocp.solve import solve_gait
         from parawalk.robots import load
+        from parawalk.utils.io import check_output_path
 
+        check_output_path(self.output, ".npz", "gait", "a .npz file")  # before the solve
         cfg = self.cfg
         if cfg.gait.n_steps < 1:
             raise ValueError(
@@ -68,17 +105,7 @@ class Gait:
                 "environment's standing reference is --task.gait standing)"
             )
         if self.stair_height:
-            # the gait's own fields, the stair timing and step heights replacing its own
-            kept = {
-                k: v
-                for k, v in to_dict(cfg.gait).items()
-                if k not in ("step_heights", "single_support_nodes", "double_support_nodes")
-            }
-            try:
-                stairs = GaitPattern.stairs(self.stair_height, **kept)
-            except ValueError as exc:
-                raise ValueError(f"--stair-height {self.stair_height}: {exc}") from None
-            cfg = dataclasses.replace(cfg, gait=stairs)
+            cfg = dataclasses.replace(cfg, gait=climb(cfg.gait, self.stair_height))
         robot = load(cfg.robot, cfg.variant)
         gait = cfg.gait
         init = self._warm_start(robot.name, robot.variant, gait.n_nodes)

@@ -21,6 +21,7 @@ from parawalk.gaits.pattern import Gait
 from parawalk.gaits.reference_gait import ReferenceGait
 from parawalk.ocp.weights import CostWeights, ModelOptions
 from parawalk.robots import DEFAULT_ROBOT, VARIANTS, Variant, robot_cfg
+from parawalk.utils.checks import check_positive
 from parawalk.utils.config import from_dict
 
 #: FDDP's reference settings: stopping threshold, iteration cap, smallest regularisation
@@ -75,8 +76,9 @@ class OcpCfg:
             raise ValueError(
                 f"unknown variant {self.variant!r}; available variants: {', '.join(VARIANTS)}"
             )
-        if not self.lifted_reg_init > 0.0:
-            raise ValueError(f"lifted_reg_init must be > 0, got {self.lifted_reg_init}")
+        check_positive(
+            "ocp", th_stop=self.th_stop, reg_min=self.reg_min, lifted_reg_init=self.lifted_reg_init
+        )
         if self.max_iter < 0:
             raise ValueError(f"max_iter must be >= 0, got {self.max_iter}")
         if self.initial_guess not in ("auto", "quasi_static", "lifted"):

@@ -8,7 +8,10 @@ and ``ocp_joint_v``), not weights of the problem.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
+
+from parawalk.utils.checks import check_choice, check_nonnegative, check_positive
 
 
 @dataclass(frozen=True)
@@ -20,15 +23,14 @@ class CostWeights:
 
     The centre-of-pressure and friction-cone barriers weigh 1000 here, against 10 and 0 in the
     paper's runs: their residuals are forces and moments (N, N m), so a weak barrier lets a
-    lightly loaded foot leave the cone or tip over its edge (at weight 10 the complete walk
-    reached a friction ratio of 0.715 against mu 0.7 and a CoP 186 mm from the sole centre on a
-    foot carrying 1 to 5 N). The cone is also tightened by ``friction_margin``: the OCP asks
-    for ``(1 - friction_margin) * friction_mu`` so that the soft barrier keeps the true
-    ``friction_mu``.
+    lightly loaded foot leave the cone or tip over its edge (what the paper's weights let the
+    complete walk do: ``docs/ocp.md``). The cone is also tightened by ``friction_margin``: the
+    OCP asks for ``(1 - friction_margin) * friction_mu`` so that the soft barrier keeps the
+    true ``friction_mu``.
 
     The base's lateral position and yaw get importances 5 and 50 (0 and 0 in the paper's
-    runs): with nothing to hold them, the 8-step walk turned by 29 degrees and drifted 0.12 m
-    sideways, the feet nearly crossing at mid-walk; a reference that a longer walk repeats
+    runs): with nothing to hold them, the walk turned and drifted sideways, the feet nearly
+    crossing (measured in ``docs/ocp.md``); a reference that a longer walk repeats
     (:func:`parawalk.gaits.extend.extend_gait`) must go straight.
 
     Attributes:
@@ -76,6 +78,21 @@ class CostWeights:
     base_q: tuple[float, ...] = (0.0, 5.0, 0.0, 50.0, 50.0, 50.0)
     base_v: tuple[float, ...] = (0.0, 0.0, 0.0, 3.0, 3.0, 1.0)
 
+    def __post_init__(self) -> None:
+        """Refuse a weight that is negative or not finite, naming it: a NaN or negative cost
+        solves to a meaningless gait."""
+        values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        base = {name: values.pop(name) for name in ("base_q", "base_v")}
+        check_nonnegative("weights", **values)
+        check_positive("weights", friction_mu=self.friction_mu, cop_half_size=self.cop_half_size)
+        for name, importances in base.items():
+            if len(importances) != 6:
+                raise ValueError(
+                    f"weights.{name} must have 6 entries (x, y, z, roll, pitch, yaw), not "
+                    f"{len(importances)}"
+                )
+            check_nonnegative("weights", **{f"{name}[{i}]": w for i, w in enumerate(importances)})
+
 
 @dataclass(frozen=True)
 class ModelOptions:
@@ -101,3 +118,13 @@ class ModelOptions:
     compiled: bool = True
     closure_kp: float = 100.0
     closure_kd: float = 20.0
+
+    def __post_init__(self) -> None:
+        check_nonnegative(
+            "options",
+            contact_kd=self.contact_kd,
+            armature=self.armature,
+            closure_kp=self.closure_kp,
+            closure_kd=self.closure_kd,
+        )
+        check_choice("options.backend", self.backend, ("analytical", "pinocchio"))

@@ -22,7 +22,10 @@ class Model:
     def run(self) -> int:
         """Print the summary and write the figure."""
         from parawalk.robots import load
+        from parawalk.utils.io import check_output_path
 
+        if self.plot is not None:
+            check_output_path(self.plot, ".png", "figure", "a PNG")
         robot = load(self.robot, self.variant)
         print(robot.summary())
         if self.plot is not None:

@@ -159,6 +159,8 @@ def load(cls: type[T], path: str | Path) -> T:
         data = json.loads(path.read_text())
     except (OSError, json.JSONDecodeError) as exc:
         raise ValueError(f"cannot read the configuration {path}: {exc}") from exc
+    except UnicodeDecodeError:
+        raise ValueError(f"cannot read the configuration {path}: not a text (JSON) file") from None
     try:
         return from_dict(cls, data)
     except ValueError as exc:

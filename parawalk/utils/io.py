@@ -87,6 +87,23 @@ def check_output_path(path: str | Path, suffix: str, what: str, kind: str) -> Pa
     return path
 
 
+def check_output_dir(path: str | Path, what: str) -> Path:
+    """``path`` if the folder of a ``what`` exists or can be made there (it is made).
+
+    Raises:
+        ValueError: naming ``path`` and what is wrong (a file in its place or above it, no
+            permission).
+    """
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except (FileExistsError, NotADirectoryError):
+        raise ValueError(f"cannot make the {what} folder {path}: a file is in the way") from None
+    except OSError as exc:
+        raise ValueError(f"cannot make the {what} folder {path}: {exc.strerror or exc}") from None
+    return path
+
+
 def source_commit() -> str:
     """The source's commit (``git describe --always --dirty``), or ``""`` outside a checkout."""
     try:
