@@ -717,3 +717,15 @@ def test_a_gait_marked_infeasible_is_refused_unless_allowed(tmp_path) -> None:
         assert env.reference.duration == pytest.approx(20 * 0.015)
     with pytest.raises(InfeasibleGaitError, match="marked.npz"):
         gym.make(ENV_ID, actuation="simplified", gait=str(tmp_path / "marked.npz"))
+
+
+def test_a_robot_without_a_shipped_walk_says_its_reference_stands(monkeypatch) -> None:
+    """Not a silent fallback: training a "walk" of a robot that ships none would train a
+    stand."""
+    from parawalk.envs import reference
+
+    monkeypatch.setattr(reference, "shipped_gait", lambda *args, **kwargs: None)
+    robot = WalkEnv(actuation="simplified", gait="standing").robot
+    with pytest.warns(UserWarning, match="ships no simplified walk: the reference is standing"):
+        ref = reference.load_reference(None, robot, duration=1.0)
+    assert ref.speed == 0.0

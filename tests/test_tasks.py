@@ -194,7 +194,9 @@ def test_stairs_task_runs_and_the_feet_stand_on_the_treads(variant: str) -> None
 
 
 def test_a_stair_height_without_a_shipped_climb_names_the_command() -> None:
-    with pytest.raises(FileNotFoundError, match="parawalk gait --variant simplified --stair-h"):
+    with pytest.raises(
+        FileNotFoundError, match="parawalk gait --robot battobot --variant simplified --stair-h"
+    ):
         gym.make(env_id("Stairs"), actuation="simplified", stair_height=0.037)
 
 

@@ -14,6 +14,7 @@ its base and serial-joint motion), so resetting the simulation onto it closes th
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -405,7 +406,14 @@ def load_reference(
     if isinstance(source, ReferenceMotion | SpeedLibrary):
         return source
     if source is None:
-        source = shipped_gait(robot.variant, robot.name, motion, stair_height) or "standing"
+        source = shipped_gait(robot.variant, robot.name, motion, stair_height)
+        if source is None:  # a robot that ships no walk: said, so no one trains it to stand
+            warnings.warn(
+                f"robot {robot.name!r} ships no {robot.variant} walk: the reference is standing "
+                "(give a gait file to imitate a walk)",
+                stacklevel=2,
+            )
+            source = "standing"
     if isinstance(source, str) and source == "standing":
         return standing(robot, duration)
     if isinstance(source, str | Path):

@@ -35,8 +35,9 @@ def shipped_gait(
     if motion == "stairs":
         raise FileNotFoundError(
             f"no shipped climb of {stair_height} m stairs for the {robot} {variant} model "
-            f"({path.name}); solve one with `parawalk gait --variant {variant} --stair-height "
-            f"{stair_height} --gait.n-steps 6 -o stairs.npz` and give it as the gait"
+            f"({path.name}); solve one with `parawalk gait --robot {robot} --variant {variant} "
+            f"--stair-height {stair_height} --gait.n-steps 6 -o stairs.npz` and give it as the "
+            "gait"
         )
     if motion != "walk":
         raise FileNotFoundError(
