@@ -660,3 +660,11 @@ def test_rejected_runs_write_nothing(tmp_path: Path) -> None:
     (run / ck.CONFIG).unlink()  # the files of a run without its configuration
     with pytest.raises(ValueError, match="holds the files of a run.*checkpoint.pt"):
         train(tiny("sb3", steps=64), run, progress=False)
+
+
+@pytest.mark.skipif(torch.cuda.is_available(), reason="a CUDA device is there to use")
+def test_a_device_torch_cannot_use_is_refused_before_anything_is_written(tmp_path: Path) -> None:
+    run_dir = tmp_path / "run"
+    with pytest.raises(ValueError, match="train.device 'cuda': torch .* cannot use it"):
+        train(tiny("rsl-rl", device="cuda"), run_dir, progress=False)
+    assert not run_dir.exists()

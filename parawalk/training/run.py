@@ -215,10 +215,20 @@ def check_run(run: RunCfg) -> None:
     Raises:
         FileNotFoundError: the reference gait file is missing (the message names ``task.gait``).
         ValueError: a damaged gait file or one of another robot or actuation
-            (:class:`~parawalk.gaits.GaitFileError`), or a task the environment refuses.
+            (:class:`~parawalk.gaits.GaitFileError`), a task the environment refuses, or a
+            learner device torch cannot use here.
     """
+    import torch
+
     from parawalk.gaits.reference_gait import GaitFileError, ReferenceGait
 
+    try:
+        torch.empty(0, device=run.train.device)
+    except (RuntimeError, AssertionError) as exc:  # no such device, or torch not built for it
+        raise ValueError(
+            f"train.device {run.train.device!r}: torch {torch.__version__} cannot use it on "
+            f"this machine ({exc})"
+        ) from None
     task = run.task
     if task.gait is not None and task.gait != "standing":
         try:
