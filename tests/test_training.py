@@ -219,6 +219,8 @@ def test_cli_train_resume_export(tmp_path: Path) -> None:
     assert ck.load_checkpoint(run)["num_timesteps"] >= 128
     assert main(["export", str(run), "-o", str(tmp_path / "p.onnx")]) == 0
     assert (tmp_path / "p.onnx").is_file()
+    assert main(["export", str(run), "-o", str(tmp_path / "p.txt")]) == 2  # not an ONNX name
+    assert not (tmp_path / "p.txt").exists() and not (tmp_path / "p.json").exists()
 
 
 def tiny_walk(steps: int, **kw) -> RunCfg:

@@ -129,11 +129,14 @@ class Export:
         """Export and report the largest difference to torch."""
         from parawalk.policies import export_onnx
         from parawalk.training.checkpoints import CONFIG, policy_dir
+        from parawalk.utils.io import check_output_path
 
         source, chosen = self.source, "given"
         if (source / CONFIG).is_file():  # a run directory: its best policy, as eval takes it
             source, chosen = policy_dir(source, "final" if self.final else "best")
-        out = self.output or self.source / "policy.onnx"
+        out = check_output_path(
+            self.output or self.source / "policy.onnx", ".onnx", "ONNX policy", "an ONNX file"
+        )
         error = export_onnx(source, out)
         print(f"wrote {out} from the {chosen} policy (max |onnxruntime - torch| = {error:.2e})")
         return 0
