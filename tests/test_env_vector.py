@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import torch
@@ -114,3 +116,14 @@ def test_training_envs_take_their_time_limit_from_the_task() -> None:
     with pytest.raises(ValueError, match="max_episode_steps"):
         episode_steps(envs)
     envs.close()
+    # the batched env: its own horizon, not its spec's registered one (500)
+    from parawalk.training.envs import ObsNormalizer, make_run_envs
+
+    for kind in ("batched", "sync"):
+        short = dataclasses.replace(run.train, num_envs=2, vector_env=kind)
+        short_run = dataclasses.replace(run, task=SHORT, train=short)
+        size = _ENV.observation_space.shape[0]
+        norm = ObsNormalizer(np.zeros(size, np.float32), np.ones(size, np.float32))
+        envs = make_run_envs(short_run, norm)
+        assert episode_steps(envs) == SHORT.max_episode_steps == 5, kind
+        envs.close()

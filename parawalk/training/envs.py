@@ -7,7 +7,7 @@
   learning, and then never change: cloning, critic pretraining and PPO all see the same inputs
   (running statistics that drift during PPO are a known way to wreck a warm start), and the
   deployed policy embeds the same numbers.
-* :func:`make_vector_env`: the normalised environments as a Gymnasium vector environment with
+* :func:`make_run_envs`: the normalised environments as a Gymnasium vector environment with
   same-step resets: the batched env (the registered vector entry point), or Gymnasium's vector env
   of single environments (in this process, or one process each). rsl-rl drives it through
   :class:`parawalk.training.rsl_rl_env.RslRlVecEnv`, Stable-Baselines3 through
@@ -47,11 +47,16 @@ def make_env(run: RunCfg, task: TaskCfg | None = None, render_mode: str | None =
 
 
 def episode_steps(envs: gym.vector.VectorEnv) -> int:
-    """Policy steps of an episode of the environments: their Gymnasium ``max_episode_steps``.
+    """Policy steps of an episode of the environments: the batched env's own
+    ``max_episode_steps`` (the task's horizon, which ``gym.make_vec`` passes it while its spec
+    keeps the registered one), else their Gymnasium spec's.
 
     Raises:
         ValueError: the environment id was registered without one.
     """
+    own = getattr(envs.unwrapped, "max_episode_steps", None)
+    if own is not None:
+        return int(own)
     spec = envs.unwrapped.spec
     if spec is None or spec.max_episode_steps is None:
         spec = envs.get_attr("spec")[0] if hasattr(envs, "get_attr") else None
@@ -202,7 +207,7 @@ class NormalizeVectorObservation(gym.vector.VectorWrapper):
         return self.actor_norm(obs), rewards, terminated, truncated, self._info(info)
 
 
-def make_vector_env(
+def make_run_envs(
     run: RunCfg, actor: ObsNormalizer, critic: ObsNormalizer | None = None
 ) -> gym.vector.VectorEnv:
     """``run.train.num_envs`` normalised environments with same-step resets: with

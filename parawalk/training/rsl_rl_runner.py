@@ -33,7 +33,7 @@ from rsl_rl.runners import OnPolicyRunner
 
 from parawalk.policies.networks import copy_linear_weights, linear_layers, mlp
 from parawalk.training.config import RunCfg
-from parawalk.training.envs import ObsNormalizer, episode_steps, make_vector_env
+from parawalk.training.envs import ObsNormalizer, episode_steps, make_run_envs
 from parawalk.training.rsl_rl_env import RslRlVecEnv
 
 
@@ -195,7 +195,7 @@ class RslRlRunner:
     ) -> None:
         self.run, self.run_dir = run, run_dir
         train = run.train
-        envs = make_vector_env(run, actor_norm, critic_norm)
+        envs = make_run_envs(run, actor_norm, critic_norm)
         self.action_space = envs.single_action_space
         self.env = RslRlVecEnv(
             envs,

@@ -1,6 +1,6 @@
 """Stable-Baselines3 PPO on the walking environment.
 
-SB3 steps the run's vector env (:func:`parawalk.training.envs.make_vector_env`: the batched
+SB3 steps the run's vector env (:func:`parawalk.training.envs.make_run_envs`: the batched
 worlds by default, or Gymnasium's vector env of single environments) through
 :class:`~parawalk.training.sb3_vec_env.Sb3VecEnv`; observations go through the run's frozen
 normalisation. Checkpoints hold the policy and
@@ -20,7 +20,7 @@ from torch import nn
 
 from parawalk.policies.networks import ACTIVATIONS, copy_linear_weights, linear_layers, mlp
 from parawalk.training.config import RunCfg
-from parawalk.training.envs import ObsNormalizer, make_vector_env
+from parawalk.training.envs import ObsNormalizer, make_run_envs
 
 
 class Sb3Runner:
@@ -41,7 +41,7 @@ class Sb3Runner:
 
         self.cfg = cfg = run.train
         ppo, policy = cfg.ppo, cfg.policy
-        venv = Sb3VecEnv(make_vector_env(run, actor_norm), ppo.reward_scale)
+        venv = Sb3VecEnv(make_run_envs(run, actor_norm), ppo.reward_scale)
         venv.seed(cfg.seed)
         self.action_space = venv.action_space
         policy_kwargs = {
