@@ -338,7 +338,9 @@ def four_bar_model(backend: str, implementation: str = "compiled"):
 def test_quasi_static_control_cancels_accelerations(
     name: str, backend: str, implementation: str
 ) -> None:
-    """Also on the over-actuated biped in double support (internal-force controls exist)."""
+    """Also on the over-actuated biped in double support (internal-force controls exist): the
+    controls are the minimum-norm ones, with nothing along the controls that only load the
+    loops (the null space of ``Fu``)."""
     builder = four_bar_model if name == "four_bar" else MODELS[name]
     dam, q0 = builder(backend, implementation)
     data = dam.createData()
@@ -346,7 +348,13 @@ def test_quasi_static_control_cancels_accelerations(
     u = dam.quasiStatic(data, x)
     dam.calc(data, x, u)
     assert np.abs(data.xout).max() < 1e-8
-    assert np.abs(u).max() < 1e3
+    dam.calcDiff(data, x, u)
+    fu = np.reshape(data.Fu, (dam.state.nv, dam.nu))
+    _, sv, vt = np.linalg.svd(fu)
+    rank = int((sv > 1e-8 * sv[0]).sum())
+    internal = vt[rank:]  # controls that move nothing: none on the four-bar, some on the biped
+    assert (len(internal) > 0) == (name == "biped_double_support")
+    assert np.abs(internal @ u).max(initial=0.0) < 1e-6 * max(1.0, np.abs(u).max())
 
 
 # ----- bad input and actuation --------------------------------------------------------------------

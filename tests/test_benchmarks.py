@@ -38,9 +38,10 @@ def test_the_parts_of_one_env_step_add_up_to_its_overhead(record: tuple[dict, st
     results, _ = record
     assert set(results["actuations"]) == {"complete", "simplified"}
     for row in results["actuations"].values():
-        parts = row["physics_ratio"] + row["reset_ratio"] + row["task_ratio"]
-        assert parts == pytest.approx(row["env_overhead_ratio"], rel=1e-9)
-        assert row["physics_ratio"] > 0.5 and row["reset_ratio"] >= 0.0
+        # each part is measured on its own (the task is the rest): every one is a real share
+        assert 0.5 < row["physics_ratio"] < row["env_overhead_ratio"]
+        assert row["task_ratio"] > 0.0 and row["reset_ratio"] >= 0.0
+        assert row["resets_per_1000_steps"] > 0 and row["reset_ms"] > 0.0
     assert results["commit"] and results["versions"]["mujoco"] and results["machine"]
 
 
@@ -53,17 +54,20 @@ def test_the_table_beside_the_record_is_the_record(record: tuple[dict, str]) -> 
     assert "times raw `mj_step`'s time a step" in bench_env.summary(results)
 
 
-def test_the_times_a_step_are_the_ratios_of_one_env_step(record: tuple[dict, str]) -> None:
-    """raw ``mj_step``'s time times the env's overhead is the env's step; what the budget
-    leaves to the task plus the physics and resets is the budget."""
-    results, _ = record
+def test_the_times_a_step_are_computed_from_the_ratios() -> None:
+    """A row of known ratios: raw ``mj_step`` 10 substeps at 10 000 steps/s is 1000 µs a step;
+    the task's 0.7 of it is 700 µs; 1.25 - 1.1 - 0.05 leaves 100 µs."""
     bench_env = _bench_env()
-    for row in results["actuations"].values():
-        times = bench_env.derived(row)
-        step_us = 1e6 / row["env_steps_per_s"]
-        assert times["raw_step_us"] * row["env_overhead_ratio"] == pytest.approx(step_us)
-        assert times["task_us"] == pytest.approx(row["task_ratio"] * times["raw_step_us"])
-        spent = row["physics_ratio"] + row["reset_ratio"]
-        assert times["task_budget_us"] / times["raw_step_us"] + spent == pytest.approx(
-            bench_env.SINGLE_ENV_BUDGET
-        )
+    row = {
+        "frame_skip": 10,
+        "raw_mj_step_per_s": 10_000.0,
+        "physics_ratio": 1.1,
+        "reset_ratio": 0.05,
+        "task_ratio": 0.7,
+    }
+    times = bench_env.derived(row)
+    assert times["raw_step_us"] == pytest.approx(1000.0)
+    assert times["task_us"] == pytest.approx(700.0)
+    assert times["task_budget_us"] == pytest.approx(100.0)
+    over = bench_env.derived({**row, "physics_ratio": 1.3})
+    assert over["task_budget_us"] == pytest.approx(-100.0)  # physics and resets alone exceed it

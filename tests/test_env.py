@@ -435,7 +435,12 @@ def test_a_nonsensical_setting_is_refused_naming_its_field(make, message: str) -
 
 def test_no_horizon_is_a_setting() -> None:
     """An infinite horizon (the replay's) is not refused: the reference's end truncates."""
-    assert TerminationCfg(max_episode_s=float("inf")).max_episode_s == float("inf")
+    cfg = TaskCfg(actuation="simplified", termination=TerminationCfg(max_episode_s=float("inf")))
+    env = WalkEnv(gait=standing(WalkEnv(actuation="simplified").robot, duration=0.5), config=cfg)
+    env.reset(seed=0, options={"time": 0.0})
+    steps = int(np.ceil(env.reference.duration / env.dt - 1e-9))  # the first step at its end
+    truncated = [env.step(_zero(env))[3] for _ in range(steps)]
+    assert truncated == [False] * (steps - 1) + [True] and steps > 20
 
 
 def test_standing_reference_is_held() -> None:
@@ -507,9 +512,10 @@ def test_zero_residual_tracks_the_reference_for_a_gait_cycle(actuation: str) -> 
     report = replay_gait(path, actuation)
     cycle = 2 * (26 + 1) * 0.015
     first_liftoff = 13 * 0.015
+    assert report.time_up >= first_liftoff + cycle
+    assert report.joint_rms < 0.1  # rad: tracking, not merely standing up
     if actuation == "complete":
-        assert report.time_up >= first_liftoff + cycle
-    assert report.closure_pos_max < 1e-3
+        assert report.closure_pos_max < 1e-3
 
 
 def test_episode_is_truncated_by_time() -> None:

@@ -132,9 +132,8 @@ def test_train_checkpoint_resume(algo: str, tmp_path: Path) -> None:
         "policy.json",
     ):
         assert (run / name).is_file(), name
-    first = ck.load_checkpoint(run)
-    steps = 256 if algo == "rsl-rl" else first["num_timesteps"]
-    assert steps >= 256
+    assert ck.read_progress(run)[-1]["env_steps"] >= 256  # the first run trained its budget
+    assert json.loads((run / "policy.json").read_text())["env_steps"] >= 256
     assert ck.load_run_config(run) == tiny(algo)
     with pytest.raises(ValueError, match="already holds a run.*--resume"):
         train(tiny(algo), run, progress=False)
