@@ -80,7 +80,7 @@ class MpcRunCfg:
     task: TaskCfg = field(default_factory=TaskCfg)
     #: the robot simulated: ``"complete"`` (the default) or ``"simplified"``
     plant: Variant = "complete"
-    #: episode length (s)
+    #: episode length (s), run as the nearest whole number of the gait's nodes (``gait.dt``)
     duration: float = 10.0
     #: the receding horizon
     mpc: MpcCfg = field(default_factory=MpcCfg)
