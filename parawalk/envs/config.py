@@ -22,6 +22,7 @@ from parawalk.gaits.preparation import shipped_gait, shipped_library
 from parawalk.gaits.reference_gait import Motion
 from parawalk.robots import DEFAULT_ROBOT, Variant, robot_cfg
 from parawalk.utils.checks import (
+    check_finite,
     check_interval,
     check_nonnegative,
     check_positive,
@@ -106,7 +107,7 @@ class TerminationCfg:
     reset_at_start_prob: float = 0.2
 
     def __post_init__(self) -> None:
-        check_range("termination", "min_base_height", self.min_base_height, -math.inf, math.inf)
+        check_finite("termination", min_base_height=self.min_base_height)
         check_nonnegative(
             "termination",
             max_tilt=self.max_tilt,

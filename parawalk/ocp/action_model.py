@@ -66,7 +66,6 @@ from parawalk.dynamics import (
     ClosedLoopDynamics,
     ClosedLoopDynamicsData,
     KinematicConstraint,
-    constrained_dynamics_derivatives,
 )
 from parawalk.dynamics.closed_loop_dynamics import (
     DEFAULT_ACCURACY,
@@ -75,7 +74,7 @@ from parawalk.dynamics.closed_loop_dynamics import (
     require_finite,
     require_size,
 )
-from parawalk.dynamics.derivatives import require_backend
+from parawalk.dynamics.derivatives import require_backend, solved_derivatives
 
 
 def check_state_control(nx: int, nu: int, x: np.ndarray, u: np.ndarray | None) -> None:
@@ -289,9 +288,7 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
             self.costs.calcDiff(data.costs, x)
             return
         nq, nv = self.state.nq, self.state.nv
-        d = constrained_dynamics_derivatives(
-            self.dynamics, data.dynamics, x[:nq], x[nq:], self.backend
-        )
+        d = solved_derivatives(self.dynamics, data.dynamics, x[:nq], x[nq:], self.backend)
         self.actuation.calcDiff(data.actuation, x, u)
         # Crocoddyl returns single-column matrices as vectors: keep them 2D
         dtau_dx = data.actuation.dtau_dx

@@ -22,6 +22,13 @@ def check_positive(section: str, **values: float | None) -> None:
             raise ValueError(f"{section}.{name} must be positive and finite, not {value!r}")
 
 
+def check_finite(section: str, **values: float) -> None:
+    """Raise ``ValueError`` naming the first of ``values`` that is not a finite number."""
+    for name, value in values.items():
+        if not math.isfinite(value):
+            raise ValueError(f"{section}.{name} must be finite, not {value!r}")
+
+
 def check_nonnegative(section: str, **values: float) -> None:
     """Raise ``ValueError`` naming the first of ``values`` that is not a finite number >= 0."""
     for name, value in values.items():
