@@ -383,3 +383,33 @@ def test_the_docs_name_every_field_of_the_task_and_training_configurations() -> 
     cfg = TrainCfg()
     assert f"`train.select_every` PPO iterations (default {cfg.select_every}," in text
     assert f"`select_episodes` episodes (default {cfg.select_episodes})" in text
+
+
+def test_what_the_docs_say_of_the_shipped_walks_starts_and_the_old_benches_is_so() -> None:
+    """docs/ocp.md: the reference walks predate the initial_guess field, the fast walks record
+    the quasi-static guess, the complete slow walks the lifted one; docs/benchmark.md and
+    docs/wallaby.md: the old benches' default evaluation count, and today's."""
+    from parawalk.gaits.reference_gait import ReferenceGait
+    from parawalk.training.bench import BenchCfg
+
+    gaits = ROOT / "parawalk" / "assets" / "gaits"
+
+    def start(name: str) -> str | None:
+        return ReferenceGait.load(gaits / f"{name}.npz").metadata["ocp_cfg"].get("initial_guess")
+
+    assert start("battobot_complete_walk") is None and start("battobot_simplified_walk") is None
+    assert {start(f"battobot_{v}_walk_fast") for v in ("complete", "simplified")} == {
+        "quasi_static"
+    }
+    assert start("battobot_complete_walk_slow") == start("battobot_complete_walk_slowest")
+    assert start("battobot_complete_walk_slow") == "lifted"
+    ocp = " ".join((DOCS / "ocp.md").read_text().split())
+    assert "complete 0.1 and 0.3 m/s walks of the speed library start from the lifted guess" in ocp
+    now = BenchCfg().eval_seeds
+    bench = " ".join((DOCS / "benchmark.md").read_text().split())
+    assert f"`--eval-seeds` was 3 by default; it is {now} now" in bench
+    wallaby = " ".join((DOCS / "wallaby.md").read_text().split())
+    assert f"(`--eval-seeds` was then 3 by default, it is {now} now)" in wallaby
+    for folder in ("walk", "wallaby"):  # the old records were evaluated over 3 episodes
+        record = json.loads((DOCS / "bench" / folder / "bench_rl.json").read_text())
+        assert record["bench"]["eval_seeds"] == 3
