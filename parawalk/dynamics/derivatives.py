@@ -122,21 +122,17 @@ def constrained_dynamics_derivatives(
             "the derivatives are at the last solved state: call forward(data, q, v, tau) at "
             "this q and v first"
         )
-    return solved_derivatives(dynamics, data, q, v, backend)
+    return solved_derivatives(dynamics, data, backend)
 
 
 def solved_derivatives(
-    dynamics: ClosedLoopDynamics,
-    data: ClosedLoopDynamicsData,
-    q: np.ndarray,
-    v: np.ndarray,
-    backend: str = "analytical",
+    dynamics: ClosedLoopDynamics, data: ClosedLoopDynamicsData, backend: str = "analytical"
 ) -> ConstrainedDynamicsDerivatives:
-    """:func:`constrained_dynamics_derivatives` without its checks: the OCP's per-node hot path,
-    whose action model checks its back-end once and differentiates the solve it just made at
-    the state it checked."""
+    """The derivatives at the last solve's state (``data.q``, ``data.v``), without the checks of
+    :func:`constrained_dynamics_derivatives`: the OCP's per-node hot path, whose action model
+    checks its back-end once and differentiates the solve it has just made."""
     if backend == "analytical":
-        return analytical_derivatives(dynamics, data, q, v)
+        return analytical_derivatives(dynamics, data, data.q, data.v)
     return pinocchio_derivatives(dynamics, data)
 
 

@@ -287,8 +287,8 @@ class DifferentialActionModelClosedLoopFwdDynamics(crocoddyl.DifferentialActionM
         if u is None:
             self.costs.calcDiff(data.costs, x)
             return
-        nq, nv = self.state.nq, self.state.nv
-        d = solved_derivatives(self.dynamics, data.dynamics, x[:nq], x[nq:], self.backend)
+        nv = self.state.nv
+        d = solved_derivatives(self.dynamics, data.dynamics, self.backend)
         self.actuation.calcDiff(data.actuation, x, u)
         # Crocoddyl returns single-column matrices as vectors: keep them 2D
         dtau_dx = data.actuation.dtau_dx
