@@ -432,6 +432,21 @@ def test_gait_command_refuses_a_walk_without_steps_or_impossible_stairs(
     assert "battobot/simplified" not in captured.out and not out.exists()
 
 
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("base_q", (0.0, 5.0, 0.0, -50.0, 50.0, 50.0)),
+        ("base_v", (0.0, 0.0, float("nan"), 3.0, 3.0, 1.0)),
+        ("com_height", float("inf")),
+    ],
+)
+def test_cost_weights_refuse_a_bad_entry_naming_the_field(field: str, value: object) -> None:
+    """One negative or non-finite entry of a tuple field is enough to refuse it."""
+    with pytest.raises(ValueError, match=rf"weights\.{field} must be finite and >= 0"):
+        CostWeights(**{field: value})
+    CostWeights(**{field: getattr(CostWeights(), field)})  # its default passes
+
+
 def test_gait_command_checks_its_output_before_solving(
     tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:

@@ -76,9 +76,7 @@ class SimCfg:
         if not isinstance(self.frame_skip, int):
             raise ValueError(f"sim.frame_skip must be a whole number, not {self.frame_skip!r}")
         check_nonnegative("sim", floor_friction=self.floor_friction)
-        for name in ("closure_solref", "closure_solimp"):
-            if not all(math.isfinite(v) for v in getattr(self, name)):
-                raise ValueError(f"sim.{name} must be finite, not {getattr(self, name)!r}")
+        check_finite("sim", closure_solref=self.closure_solref, closure_solimp=self.closure_solimp)
 
     @property
     def dt(self) -> float:

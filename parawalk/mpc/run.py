@@ -26,7 +26,6 @@ on this machine.
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -44,7 +43,7 @@ from parawalk.mpc.simulation import TorqueSim
 from parawalk.ocp.config import OcpCfg
 from parawalk.ocp.problem import WalkingProblem
 from parawalk.robots import Robot, Variant, load
-from parawalk.utils.checks import check_nonnegative, check_positive
+from parawalk.utils.checks import check_finite, check_nonnegative, check_positive
 
 
 @dataclass(frozen=True)
@@ -60,8 +59,7 @@ class PushCfg:
     duration: float = 0.1
 
     def __post_init__(self) -> None:
-        if not all(math.isfinite(f) for f in self.force):
-            raise ValueError(f"push.force must be finite, not {self.force}")
+        check_finite("push", force=self.force)
         check_nonnegative("push", start=self.start)
         check_positive("push", duration=self.duration)
 

@@ -81,17 +81,15 @@ class CostWeights:
     def __post_init__(self) -> None:
         """Refuse a weight that is negative or not finite, naming it: a NaN or negative cost
         solves to a meaningless gait."""
-        values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
-        base = {name: values.pop(name) for name in ("base_q", "base_v")}
-        check_nonnegative("weights", **values)
-        check_positive("weights", friction_mu=self.friction_mu, cop_half_size=self.cop_half_size)
-        for name, importances in base.items():
+        for name, importances in (("base_q", self.base_q), ("base_v", self.base_v)):
             if len(importances) != 6:
                 raise ValueError(
                     f"weights.{name} must have 6 entries (x, y, z, roll, pitch, yaw), not "
                     f"{len(importances)}"
                 )
-            check_nonnegative("weights", **{f"{name}[{i}]": w for i, w in enumerate(importances)})
+        weights = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        check_nonnegative("weights", **weights)  # base_q and base_v entry by entry
+        check_positive("weights", friction_mu=self.friction_mu, cop_half_size=self.cop_half_size)
 
 
 @dataclass(frozen=True)

@@ -22,17 +22,24 @@ def check_positive(section: str, **values: float | None) -> None:
             raise ValueError(f"{section}.{name} must be positive and finite, not {value!r}")
 
 
-def check_finite(section: str, **values: float) -> None:
-    """Raise ``ValueError`` naming the first of ``values`` that is not a finite number."""
+def _entries(value: float | tuple[float, ...]) -> tuple[float, ...]:
+    """A field's numbers: the value itself, or each entry of a tuple field."""
+    return tuple(value) if isinstance(value, tuple | list) else (value,)
+
+
+def check_finite(section: str, **values: float | tuple[float, ...]) -> None:
+    """Raise ``ValueError`` naming the first of ``values`` that is not a finite number (of a
+    tuple field, one entry that is not)."""
     for name, value in values.items():
-        if not math.isfinite(value):
+        if not all(math.isfinite(x) for x in _entries(value)):
             raise ValueError(f"{section}.{name} must be finite, not {value!r}")
 
 
-def check_nonnegative(section: str, **values: float) -> None:
-    """Raise ``ValueError`` naming the first of ``values`` that is not a finite number >= 0."""
+def check_nonnegative(section: str, **values: float | tuple[float, ...]) -> None:
+    """Raise ``ValueError`` naming the first of ``values`` that is not a finite number >= 0 (of
+    a tuple field, one entry that is not)."""
     for name, value in values.items():
-        if not 0 <= value < math.inf:
+        if not all(0 <= x < math.inf for x in _entries(value)):
             raise ValueError(f"{section}.{name} must be finite and >= 0, not {value!r}")
 
 
