@@ -56,6 +56,16 @@ def policy_dir(run_dir: str | Path, which: str = "best") -> tuple[Path, str]:
     return run_dir, "final"
 
 
+def chosen_policy(path: str | Path, which: str = "best") -> tuple[Path, str]:
+    """The policy ``path`` names, and which one it is: of a run directory (one with a
+    ``config.json``), its ``which`` policy (:func:`policy_dir`); else ``path`` itself,
+    ``"given"`` (a policy folder or file)."""
+    path = Path(path)
+    if (path / CONFIG).is_file():
+        return policy_dir(path, which)
+    return path, "given"
+
+
 def check_new_run_dir(run_dir: str | Path) -> None:
     """Refuse to start a new run where one is: ``run_dir`` may be missing or a folder without
     a run (no ``config.json``, checkpoint or training history; files of its own are kept).

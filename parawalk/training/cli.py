@@ -31,7 +31,7 @@ from parawalk.envs.cli import task_for
 from parawalk.envs.config import TaskCfg
 from parawalk.robots import Variant
 from parawalk.training.bench import BenchCfg
-from parawalk.training.checkpoints import CONFIG, policy_dir
+from parawalk.training.checkpoints import chosen_policy
 from parawalk.training.config import Init, RunCfg, preset
 
 if TYPE_CHECKING:
@@ -128,12 +128,10 @@ class Export:
     def run(self) -> int:
         """Export and report the largest difference to torch."""
         from parawalk.policies import export_onnx
-        from parawalk.training.checkpoints import CONFIG, policy_dir
         from parawalk.utils.io import check_output_path
 
-        source, chosen = self.source, "given"
-        if (source / CONFIG).is_file():  # a run directory: its best policy, as eval takes it
-            source, chosen = policy_dir(source, "final" if self.final else "best")
+        # a run directory: its best policy (as eval takes it), or its last with --final
+        source, chosen = chosen_policy(self.source, "final" if self.final else "best")
         out = check_output_path(
             self.output or self.source / "policy.onnx", ".onnx", "ONNX policy", "an ONNX file"
         )
@@ -205,10 +203,10 @@ class Play:
             if self.policy is not None:
                 raise ValueError("--reference-only plays no policy: leave out --policy")
             return None
-        if self.policy is not None and (self.policy / CONFIG).is_file():  # a run directory
-            return policy_dir(self.policy, "best")[0]
-        if self.policy is not None or self.gait is not None:
-            return self.policy
+        if self.policy is not None:  # a run directory plays its best policy
+            return chosen_policy(self.policy)[0]
+        if self.gait is not None:
+            return None
         from parawalk.policies import default_policy_path
 
         shipped = default_policy_path(self.cfg.robot, self.cfg.motion)
